@@ -1,0 +1,61 @@
+"""Control-design datasets: LQR weights, the gains they made, and FCS settings per slice."""
+
+import dataclasses
+
+from robustlv.data.schema import spec
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class AxisDesign:
+    """LQR design of one axis group (pitch, or lateral roll+yaw).
+
+    The gains minimise J = integral(x' Q x + u' R u) dt with Q = diag(q_weights)
+    over ``states`` and R = diag(r_weights) over ``inputs``; ``gains`` holds the
+    rows of K (u = -K x), one per input, in the order of ``inputs``.
+    """
+
+    states: tuple[str, ...] = spec("-", "design-model states in order, e.g. theta, q, alpha, alpha_int")
+    inputs: tuple[str, ...] = spec("-", "acceleration demands in order, e.g. pitch or roll, yaw")
+    q_weights: dict[str, float] = spec("-", "diagonal of Q by state name")
+    r_weights: dict[str, float] = spec("-", "diagonal of R by input name")
+    gains: tuple[tuple[float, ...], ...] = spec("-", "K, one row per input (computed)", default=())
+
+    def _problems(self):
+        for name in self.q_weights:
+            if name not in self.states:
+                yield (f"q_weights[{name}]", f'a weight on "{name}"', f"one of the states {list(self.states)}")
+        for name in self.r_weights:
+            if name not in self.inputs:
+                yield (f"r_weights[{name}]", f'a weight on "{name}"', f"one of the inputs {list(self.inputs)}")
+        for name, w in {**self.q_weights, **self.r_weights}.items():
+            if w < 0:
+                yield (f"q_weights[{name}]", f"{w}", "a non-negative weight")
+        for name in self.inputs:
+            if self.r_weights.get(name, 0.0) <= 0:
+                yield (f"r_weights[{name}]", "no positive weight", "a positive R weight on every input")
+        if self.gains and (len(self.gains) != len(self.inputs)
+                           or any(len(row) != len(self.states) for row in self.gains)):
+            yield ("gains", f"{len(self.gains)} rows", f"{len(self.inputs)} rows of {len(self.states)} gains")
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class FcsSettings:
+    """Analysis-phase flight control system settings."""
+
+    roll_pd: tuple[float, float] = spec("-", "roll proportional and derivative gains [Kp, Kd]",
+                                        default=(0.0, 0.0))
+    lowpass_bandwidth_rad_s: float = spec("rad/s", "bandwidth of the rate/attitude low-pass filters",
+                                          default=30.0, low=0, low_open=True)
+    notch_frequency_rad_s: float = spec("rad/s", "slosh notch in the alpha/beta estimators (0: none)",
+                                        default=0.0, low=0)
+    notch_damping: float = spec("-", "notch zero/pole damping ratios", default=0.3, low=0, high=1)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class ControlDesign:
+    """The control design of one slice."""
+
+    title: str = spec("-", "what the design is", default="")
+    pitch: AxisDesign = spec("-", "pitch LQR design")
+    lateral: AxisDesign = spec("-", "lateral (roll and yaw) LQR design")
+    fcs: FcsSettings = spec("-", "analysis-phase FCS settings", default=FcsSettings())
