@@ -8,6 +8,7 @@ is its own schema, and :mod:`robustlv.data.paths` for dotted field paths.
 from robustlv.data.case import Case, StageTables, load_case, load_record, load_slice
 from robustlv.data.design import AxisDesign, ControlDesign, FcsSettings
 from robustlv.data.paths import PathError, get_values, replace_values
+from robustlv.data.save import dumps_record, edit_file, save_record
 from robustlv.data.schema import from_toml, to_toml
 from robustlv.data.slice import SliceDataset
 from robustlv.data.tables import AeroTable, MassTable, SloshTable, SloshTableTank, Trajectory
@@ -21,7 +22,7 @@ __all__ = [
     "Actuator", "Aerodynamics", "AeroTable", "AxisDesign", "Case", "ControlDesign", "Engine", "FcsSettings",
     "FlexMode", "FlexModeSet", "FlexSettings", "FlightCondition", "Geometry", "Gust", "MassProperties",
     "MassTable", "ModePoint", "PathError", "RcsJet", "Sensors", "SliceDataset", "SloshMass", "SloshTable",
-    "SloshTableTank", "StageTables", "Trajectory", "UncertainParameter", "UncertaintySet", "edit_toml",
-    "from_toml", "get_values", "load_case", "load_record", "load_slice", "replace_values", "to_toml",
+    "SloshTableTank", "StageTables", "Trajectory", "UncertainParameter", "UncertaintySet", "dumps_record",
+    "edit_file", "edit_toml", "from_toml", "get_values", "load_case", "load_record", "load_slice", "replace_values", "save_record", "to_toml",
     "write_atomic",
 ]

@@ -142,10 +142,10 @@ def load_slice(path, root):
 def load_case(path):
     """Load the case in folder ``path`` (or its ``case.toml``), validating every file it names."""
     path = pathlib.Path(path)
-    root = path if path.is_dir() else path.parent
+    root = path.parent if path.name == CASE_FILE else path
     if not (root / CASE_FILE).is_file():
-        raise DatasetError(root / CASE_FILE, "", "no such file",
-                           f"a case folder with a {CASE_FILE} (see the README's case layout)")
+        what = "no such folder" if not root.exists() else f"no {CASE_FILE} in it"
+        raise DatasetError(root, "", what, f"a case folder holding a {CASE_FILE} (see the README's case layout)")
     case_file = from_toml(CaseFile, read_toml(root / CASE_FILE), file=root / CASE_FILE)
     tables = {"trajectory": Trajectory, "mass_table": MassTable, "slosh_table": SloshTable,
               "aero_table": AeroTable}

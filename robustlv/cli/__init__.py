@@ -1,0 +1,1 @@
+"""The ``robustlv`` command line: one module per subcommand, wired in :mod:`robustlv.cli.main`."""

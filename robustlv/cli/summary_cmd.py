@@ -1,0 +1,55 @@
+"""``robustlv summary CASE``: a table of a case's slices (or JSON with ``--json``)."""
+
+import argparse
+import json
+
+from robustlv.data import load_case
+
+
+def add_parser(sub):
+    parser = sub.add_parser(
+        "summary", help="table of the case's slices",
+        description="Load every dataset of a case, validate it, and print one row per time slice.",
+        epilog="Example: robustlv summary cases/classic_lv --json",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("case", help="case folder (holding case.toml)")
+    parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    parser.set_defaults(run=run)
+
+
+def slice_row(dataset):
+    """The summary numbers of one slice."""
+    return {
+        "stage": dataset.stage,
+        "time_s": dataset.flight.time_s,
+        "mach": dataset.flight.mach,
+        "velocity_ft_s": dataset.flight.velocity_ft_s,
+        "qbar_psf": dataset.flight.qbar_psf,
+        "mass_slug": dataset.mass.mass_slug,
+        "thrust_lbf": sum(e.thrust_lbf for e in dataset.engines),
+        "n_flex_modes": dataset.flex.n_modes,
+        "n_uncertain": len(dataset.uncertainty_set.parameters) if dataset.uncertainty_set else 0,
+    }
+
+
+def format_table(case_name, rows):
+    """Fixed-width text table of ``{slice: row}``."""
+    header = ("slice", "stage", "time s", "Mach", "V ft/s", "Qbar psf", "mass slug", "thrust lbf",
+              "flex", "uncert")
+    lines = [f"case {case_name}: {len(rows)} slices",
+             "{:<7}{:>6}{:>8}{:>7}{:>9}{:>10}{:>11}{:>12}{:>6}{:>8}".format(*header)]
+    for name, r in rows.items():
+        lines.append(f"{name:<7}{r['stage']:>6}{r['time_s']:>8.1f}{r['mach']:>7.2f}{r['velocity_ft_s']:>9.1f}"
+                     f"{r['qbar_psf']:>10.1f}{r['mass_slug']:>11.1f}{r['thrust_lbf']:>12.0f}"
+                     f"{r['n_flex_modes']:>6}{r['n_uncertain']:>8}")
+    return "\n".join(lines)
+
+
+def run(args):
+    case = load_case(args.case)
+    rows = {name: slice_row(case.slice(name)) for name in case.slice_names}
+    if args.json:
+        print(json.dumps({"case": case.name, "slices": rows}, indent=2))
+    else:
+        print(format_table(case.name, rows))
+    return 0
