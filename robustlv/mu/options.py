@@ -1,0 +1,69 @@
+"""Tolerances and effort of the mu engine."""
+
+from dataclasses import dataclass
+
+from robustlv.mu.errors import MuError
+
+
+@dataclass(frozen=True)
+class MuOptions:
+    """Tolerances and effort for the mu bounds and sweeps.
+
+    Attributes
+    ----------
+    gap_rtol : float
+        Relative gap ``(upper - lower) / upper`` under which the fast upper
+        bound is accepted without the exact LMI (SDP) solve.
+    sdp : str
+        Where the exact D,G-scaling LMI is solved with cvxpy + Clarabel:
+        ``"gap"`` wherever the fast bound is not within ``gap_rtol`` of the
+        lower bound (and, in a sweep, only where it could hold the peak),
+        ``"never"`` (fast bound only), ``"always"``.
+    sdp_rtol : float
+        Relative tolerance of the bisection on beta in the exact solve.
+    max_sdp : int
+        Most exact solves a sweep does.
+    upper_iterations : int
+        Iterations of the first-order D,G optimisation.
+    lmi_rtol : float
+        Scale-aware tolerance of the eigenvalue check of the LMI certificate.
+    lower_restarts : int
+        Random restarts of the power iteration (besides the deterministic start).
+    lower_iterations : int
+        Iterations of each power iteration.
+    real_search_max : int
+        Largest number of real scalar blocks for which a purely real structure
+        gets the local search over the real parameters.
+    seed : int
+        Seed of the restarts; results are deterministic given the seed.
+    peak_rtol : float
+        Relative tolerance on the peak frequency of a sweep.
+    peak_candidates : int
+        Number of grid intervals a sweep refines when searching for the peak.
+    """
+
+    gap_rtol: float = 1e-3
+    sdp: str = "gap"
+    sdp_rtol: float = 1e-4
+    max_sdp: int = 4
+    upper_iterations: int = 150
+    lmi_rtol: float = 1e-9
+    lower_restarts: int = 4
+    lower_iterations: int = 60
+    real_search_max: int = 8
+    seed: int = 0
+    peak_rtol: float = 1e-6
+    peak_candidates: int = 4
+
+    def __post_init__(self):
+        if self.sdp not in ("gap", "never", "always"):
+            raise MuError(f"MuOptions.sdp: found {self.sdp!r}; expected 'gap', 'never' or 'always'.")
+        for name in ("gap_rtol", "sdp_rtol", "lmi_rtol", "peak_rtol"):
+            value = getattr(self, name)
+            if not 0 < value < 1:
+                raise MuError(f"MuOptions.{name}: found {value!r}; expected a number in (0, 1).")
+        for name in ("max_sdp", "upper_iterations", "lower_restarts", "lower_iterations",
+                     "real_search_max", "peak_candidates"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or value < 0:
+                raise MuError(f"MuOptions.{name}: found {value!r}; expected a non-negative integer.")
