@@ -1,0 +1,15 @@
+"""Vehicle models of one time slice: rigid body, aerodynamics, TVC, tail-wags-dog, slosh, flex and sensors.
+
+:func:`build_model` turns a :class:`robustlv.data.SliceDataset` into a named
+``control.StateSpace``; :func:`split_axes` separates its pitch and lateral
+parts by signal name; :func:`actuator_model` and :func:`actuator_bank` give the
+gimbal actuators; :func:`mixing_matrix` the effector combination logic over
+:func:`effector_partials`. Sign conventions are in :mod:`robustlv.vehicle.model`
+and :mod:`robustlv.vehicle.effectors`.
+"""
+
+from robustlv.vehicle.effectors import EffectorLoad, effector_partials
+from robustlv.vehicle.model import RIGID_STATES, build_model, model_modes, signal_names, slosh_frequency_at
+
+__all__ = ["EffectorLoad", "RIGID_STATES", "build_model", "effector_partials", "model_modes", "signal_names",
+           "slosh_frequency_at"]
