@@ -1,0 +1,351 @@
+"""IFL extraction: one-at-a-time perturbations of a slice dataset pulled out into normalised wires.
+
+Reference document, sections 4.1-4.2. For each uncertain parameter the
+vehicle model is rebuilt at the upper and lower ends of the parameter's
+range, ``dP+ = P(+) - P0`` and ``dP- = P(-) - P0`` with ``P = [A B; C D]``.
+The parameter enters the model through the normalised delta ``|delta| <= 1``
+by the bilinear map
+
+    value(delta) = nominal + a delta / (1 - b delta),
+    a = 2 up down / (up + down),  b = (up - down) / (up + down),
+
+which gives the nominal value at 0, ``nominal + up`` at +1 and
+``nominal - down`` at -1 (``up``, ``down`` the stated variation sizes; for a
+symmetric variation ``a = up``, ``b = 0``, a straight line). With
+``t(delta) = delta / (1 - b delta)`` the first-order (secant) term is
+
+    W = (dP+ - dP-) / (t(+1) - t(-1)),
+
+so that ``P0 + t(delta) W`` is exact at both ends when P is affine in the
+parameter. ``W`` is split into pitch, lateral and coupled entries
+(:mod:`robustlv.uncertainty.axes`), each part is decomposed by SVD, singular
+values below ``svd_tolerance`` times the largest are dropped, and every kept
+singular triple ``sigma u v^T`` becomes a wire pair: column ``sqrt(sigma) u`` (into
+the state derivatives and outputs) and row ``sqrt(sigma) v^T`` (from the states
+and inputs). The wire loop ``wp = delta zp`` with the feedthrough ``zp = ... + b wp``
+then reproduces ``t(delta) W`` exactly.
+
+The residual ``R = (t(+1) dP- - t(-1) dP+) / (t(+1) - t(-1))`` is the error of
+the LFT at both ends (the same matrix at +1 and -1); the reported
+non-linearity is ``||R||_2 / max(||dP+||_2, ||dP-||_2)``, zero to rounding for a
+parameter the model is affine in.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from robustlv.data.paths import get_values, parse, replace_values
+from robustlv.errors import RobustlvError
+from robustlv.uncertainty.axes import COUPLED, LATERAL, PITCH, entry_axes, signal_axes
+from robustlv.uncertainty.lft import upper_lft
+from robustlv.uncertainty.named import named_ss, same_signals, stacked
+
+REPEATED = "repeated"
+INDEPENDENT = "independent"
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
+class ParameterUncertainty:
+    """One uncertain parameter as IFL wires.
+
+    Attributes
+    ----------
+    name, field, unit : str
+        Parameter name, dotted dataset path, unit of the field.
+    nominal : tuple of (str, float)
+        Every value the path reaches (several with ``[*]``) and its nominal value.
+    plus, minus : tuple of float
+        Upward and downward variation sizes of each value, in ``unit``.
+    skew : float
+        ``b`` of the bilinear map (0 for a symmetric variation).
+    singular_values : tuple of float
+        Kept singular values, one per wire, in wire order.
+    dropped : tuple of float
+        Singular values dropped by the tolerance (largest first).
+    wire_axes : tuple of str
+        ``"pitch"``, ``"lateral"`` or ``"coupled"`` for each wire.
+    nonlinearity : float
+        ``||R||_2 / max ||dP+-||_2`` (see the module docstring).
+    change_norm : float
+        ``max(||dP+||_2, ||dP-||_2)``.
+    columns : ndarray, shape (n + p, rank)
+        ``[Mx; My]``: wire columns into the state derivatives and outputs.
+    rows : ndarray, shape (rank, n + m)
+        ``[Nx Nu]``: wire rows from the states and inputs.
+    """
+
+    name: str
+    field: str
+    unit: str
+    nominal: tuple
+    plus: tuple
+    minus: tuple
+    skew: float
+    singular_values: tuple
+    dropped: tuple
+    wire_axes: tuple
+    nonlinearity: float
+    change_norm: float
+    columns: np.ndarray
+    rows: np.ndarray
+
+    @property
+    def rank(self):
+        """Number of wires."""
+        return len(self.singular_values)
+
+    @property
+    def wire_inputs(self):
+        """Input names ``wp_<name>[k]``, k = 1..rank."""
+        return tuple(f"wp_{self.name}[{k}]" for k in range(1, self.rank + 1))
+
+    @property
+    def wire_outputs(self):
+        """Output names ``zp_<name>[k]``, k = 1..rank."""
+        return tuple(f"zp_{self.name}[{k}]" for k in range(1, self.rank + 1))
+
+    def values_at(self, delta):
+        """Physical values ``nominal + a delta / (1 - b delta)`` of every field the path reaches."""
+        t = delta / (1.0 - self.skew * delta)
+        out = []
+        for (_, nominal), up, down in zip(self.nominal, self.plus, self.minus):
+            a = 2.0 * up * down / (up + down)
+            out.append(nominal + a * t)
+        return tuple(out)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class DeltaBlock:
+    """One real scalar block of Delta: ``delta * I`` on ``wire_inputs`` / ``wire_outputs``."""
+
+    parameter: str
+    wire_inputs: tuple
+    wire_outputs: tuple
+
+    @property
+    def size(self):
+        return len(self.wire_inputs)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
+class IflModel:
+    """A nominal vehicle model, its uncertain parameters, and the augmented plant.
+
+    ``plant`` is the nominal model with inputs ``wp_<param>[k]`` and outputs
+    ``zp_<param>[k]`` appended; closing ``wp = delta zp`` (one real delta per
+    parameter, ``|delta| <= 1``) gives the model of the perturbed vehicle.
+    ``convention`` says how :meth:`delta_blocks` groups the wires:
+    ``"repeated"`` (one repeated real scalar per parameter, exact for affine
+    dependence) or ``"independent"`` (one real scalar per wire, the reference
+    tool's convention; a conservative cover).
+    """
+
+    nominal: object
+    plant: object
+    parameters: tuple
+    convention: str
+    svd_tolerance: float
+
+    def parameter(self, name):
+        """The :class:`ParameterUncertainty` called ``name``."""
+        for parameter in self.parameters:
+            if parameter.name == name:
+                return parameter
+        raise RobustlvError(f"IFL model: found no uncertain parameter '{name}'; expected one of "
+                            f"{', '.join(p.name for p in self.parameters)}.")
+
+    def delta_blocks(self, axis=None):
+        """Blocks of Delta for ``axis`` ("pitch" or "lateral": its own and the coupled wires; None: all)."""
+        blocks = []
+        for parameter in self.parameters:
+            keep = [k for k, wire_axis in enumerate(parameter.wire_axes)
+                    if axis is None or wire_axis in (axis, COUPLED)]
+            if not keep:
+                continue
+            ins = [parameter.wire_inputs[k] for k in keep]
+            outs = [parameter.wire_outputs[k] for k in keep]
+            if self.convention == REPEATED:
+                blocks.append(DeltaBlock(parameter=parameter.name, wire_inputs=tuple(ins),
+                                         wire_outputs=tuple(outs)))
+            else:
+                blocks.extend(DeltaBlock(parameter=parameter.name, wire_inputs=(i,), wire_outputs=(o,))
+                              for i, o in zip(ins, outs))
+        return tuple(blocks)
+
+
+def field_unit(dataset, path):
+    """Unit of the dataset field at ``path``, from the record schema."""
+    tokens = parse(path)
+    last = max(k for k, (kind, _) in enumerate(tokens) if kind == "attr")
+    name = tokens[last][1]
+    owner = dataset
+    if last:
+        prefix = "".join(f".{v}" if kind == "attr" else f"[{v}]" for kind, v in tokens[:last]).lstrip(".")
+        owner = get_values(dataset, prefix)[0][1]
+    for f in dataclasses.fields(owner):
+        if f.name == name:
+            return f.metadata.get("unit", "")
+    return ""
+
+
+def _sizes(parameter, values):
+    plus, minus = [], []
+    for _, value in values:
+        up, down = parameter.plus_minus(value)
+        plus.append(float(up))
+        minus.append(float(down))
+    return tuple(plus), tuple(minus)
+
+
+def _skew(name, plus, minus):
+    skews = [(u - d) / (u + d) for u, d in zip(plus, minus)]
+    if not np.allclose(skews, skews[0], rtol=0, atol=1e-12):
+        raise RobustlvError(f"uncertain parameter '{name}': found values whose up/down variation ratios differ "
+                            f"({skews}); expected one ratio for every value one delta moves.")
+    return skews[0]
+
+
+def dataset_at(dataset, parameters, deltas):
+    """The dataset with each parameter moved to its value at the given normalised delta.
+
+    Parameters
+    ----------
+    dataset : SliceDataset
+    parameters : sequence of ParameterUncertainty
+    deltas : mapping of str to float
+        Normalised delta by parameter name (missing: 0, the nominal value).
+    """
+    for parameter in parameters:
+        delta = float(deltas.get(parameter.name, 0.0))
+        if delta == 0.0:
+            continue
+        values = iter(parameter.values_at(delta))
+        dataset = replace_values(dataset, parameter.field, lambda old, v=values: next(v))
+    return dataset
+
+
+def _wires(w, axes_of_entries, tolerance):
+    """Wire columns, rows, singular values, axes of ``w`` split by entry axis; and dropped values."""
+    top = np.linalg.norm(w, 2)
+    columns, rows, kept, wire_axes, dropped = [], [], [], [], []
+    if top == 0.0:
+        return np.zeros((w.shape[0], 0)), np.zeros((0, w.shape[1])), (), (), ()
+    for axis in (PITCH, LATERAL, COUPLED):
+        part = np.where(axes_of_entries == axis, w, 0.0)
+        if not part.any():
+            continue
+        u, s, vt = np.linalg.svd(part, full_matrices=False)
+        for k, sigma in enumerate(s):
+            if sigma > tolerance * top:
+                columns.append(u[:, k] * np.sqrt(sigma))
+                rows.append(vt[k] * np.sqrt(sigma))
+                kept.append(float(sigma))
+                wire_axes.append(axis)
+            elif sigma > 0:
+                dropped.append(float(sigma))
+    return (np.array(columns).T.reshape(w.shape[0], len(kept)), np.array(rows).reshape(len(kept), w.shape[1]),
+            tuple(kept), tuple(wire_axes), tuple(sorted(dropped, reverse=True)))
+
+
+def extract_ifl(dataset, uncertainty_set=None, *, build=None, convention=REPEATED, **build_options):
+    """Pull the uncertain parameters of ``dataset`` out of its vehicle model as normalised IFL wires.
+
+    Builds the nominal model and, for each parameter, the models at the
+    upper and lower ends of its range (``1 + 2 n`` builds), then forms the
+    wires as the module docstring states.
+
+    Parameters
+    ----------
+    dataset : SliceDataset
+    uncertainty_set : UncertaintySet, optional
+        Default: the set the dataset names (``dataset.uncertainty_set``).
+    build : callable, optional
+        ``build(dataset, **build_options) -> control.StateSpace``; default
+        :func:`robustlv.vehicle.build_model`.
+    convention : {"repeated", "independent"}
+        Block grouping of :meth:`IflModel.delta_blocks`.
+    **build_options
+        Passed to ``build`` (``slosh``, ``flex``, ``twd``, ``n_modes``).
+
+    Returns
+    -------
+    IflModel
+    """
+    if build is None:
+        from robustlv.vehicle import build_model as build
+    if convention not in (REPEATED, INDEPENDENT):
+        raise RobustlvError(f"extract_ifl: found convention '{convention}'; expected '{REPEATED}' (one repeated "
+                            f"real scalar per parameter) or '{INDEPENDENT}' (one real scalar per wire).")
+    uncertainty_set = uncertainty_set or dataset.uncertainty_set
+    if uncertainty_set is None or not uncertainty_set.parameters:
+        raise RobustlvError(f"slice {dataset.name}: found no uncertain parameters; expected an uncertainty set "
+                            "(the dataset's 'uncertainty' file, or one passed in) with at least one parameter.")
+    nominal = build(dataset, **build_options)
+    p0 = stacked(nominal)
+    axes_of_entries = entry_axes(*signal_axes(nominal))
+    parameters = []
+    for spec_ in uncertainty_set.parameters:
+        values = get_values(dataset, spec_.field)
+        plus, minus = _sizes(spec_, values)
+        skew = _skew(spec_.name, plus, minus)
+        probe = ParameterUncertainty(name=spec_.name, field=spec_.field, unit="", nominal=tuple(
+            (path, float(v)) for path, v in values), plus=plus, minus=minus, skew=skew, singular_values=(),
+            dropped=(), wire_axes=(), nonlinearity=0.0, change_norm=0.0, columns=None, rows=None)
+        changes = []
+        for delta in (1.0, -1.0):
+            model = build(dataset_at(dataset, [probe], {spec_.name: delta}), **build_options)
+            same_signals(nominal, model, f"slice {dataset.name}, parameter '{spec_.name}' at delta {delta:+g}")
+            changes.append(stacked(model) - p0)
+        t_plus, t_minus = 1.0 / (1.0 - skew), -1.0 / (1.0 + skew)
+        w = (changes[0] - changes[1]) / (t_plus - t_minus)
+        residual = (t_plus * changes[1] - t_minus * changes[0]) / (t_plus - t_minus)
+        change_norm = max(np.linalg.norm(changes[0], 2), np.linalg.norm(changes[1], 2))
+        columns, rows, kept, wire_axes, dropped = _wires(w, axes_of_entries, uncertainty_set.svd_tolerance)
+        parameters.append(dataclasses.replace(
+            probe, unit=field_unit(dataset, spec_.field), singular_values=kept, dropped=dropped,
+            wire_axes=wire_axes, nonlinearity=float(np.linalg.norm(residual, 2) / change_norm) if change_norm else 0.0,
+            change_norm=float(change_norm), columns=columns, rows=rows))
+    return IflModel(nominal=nominal, plant=augmented_plant(nominal, parameters), parameters=tuple(parameters),
+                    convention=convention, svd_tolerance=uncertainty_set.svd_tolerance)
+
+
+def augmented_plant(nominal, parameters):
+    """The nominal model with the wires of ``parameters`` as extra inputs and outputs.
+
+    ``x' = A x + B u + Mx wp``, ``y = C x + D u + My wp``,
+    ``zp = Nx x + Nu u + b wp`` (``b`` the skew of each parameter on its own wires).
+    """
+    n = nominal.nstates
+    columns = np.hstack([p.columns for p in parameters]) if parameters else np.zeros((n + nominal.noutputs, 0))
+    rows = np.vstack([p.rows for p in parameters]) if parameters else np.zeros((0, n + nominal.ninputs))
+    feedthrough = np.diag(np.concatenate([np.full(p.rank, p.skew) for p in parameters]))
+    mx, my = columns[:n], columns[n:]
+    nx, nu = rows[:, :n], rows[:, n:]
+    wp = [name for p in parameters for name in p.wire_inputs]
+    zp = [name for p in parameters for name in p.wire_outputs]
+    return named_ss(nominal.A, np.hstack([nominal.B, mx]), np.vstack([nominal.C, nx]),
+                    np.block([[nominal.D, my], [nu, feedthrough]]), states=nominal.state_labels,
+                    inputs=list(nominal.input_labels) + wp, outputs=list(nominal.output_labels) + zp)
+
+
+def perturbed_model(ifl, deltas, plant=None):
+    """The LFT closed with the given deltas: ``F_u(plant, Delta)`` (names kept).
+
+    ``deltas`` maps parameter names to a normalised delta (every wire of the
+    parameter) or to one delta per wire (the independent convention);
+    missing parameters are at 0. ``plant`` defaults to ``ifl.plant`` and may
+    be any system carrying the same wires (a closed loop, for instance).
+    """
+    plant = ifl.plant if plant is None else plant
+    unknown = sorted(set(deltas) - {p.name for p in ifl.parameters})
+    if unknown:
+        raise RobustlvError(f"perturbed_model: found deltas for {unknown}; expected parameter names among "
+                            f"{', '.join(p.name for p in ifl.parameters)}.")
+    diagonal = []
+    for p in ifl.parameters:
+        value = np.broadcast_to(np.asarray(deltas.get(p.name, 0.0), float), (p.rank,)) if p.rank else ()
+        diagonal.extend(value)
+    wp = [name for p in ifl.parameters for name in p.wire_inputs]
+    zp = [name for p in ifl.parameters for name in p.wire_outputs]
+    return upper_lft(plant, np.diag(np.asarray(diagonal, float)).reshape(len(wp), len(zp)), wp, zp)
