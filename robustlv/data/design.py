@@ -42,13 +42,25 @@ class AxisDesign:
 class FcsSettings:
     """Analysis-phase flight control system settings."""
 
-    roll_pd: tuple[float, float] = spec("-", "roll proportional and derivative gains [Kp, Kd]",
+    roll_pd: tuple[float, float] = spec("-", "roll proportional and derivative gains [Kp, Kd] on the roll "
+                                        "attitude error (rad) and rate (rad/s), giving the roll demand (rad/s^2)",
                                         default=(0.0, 0.0))
-    lowpass_bandwidth_rad_s: float = spec("rad/s", "bandwidth of the rate/attitude low-pass filters",
+    lowpass_bandwidth_rad_s: float = spec("rad/s", "bandwidth of the second-order low-pass filter in each "
+                                          "control loop (on the acceleration demand)",
                                           default=30.0, low=0, low_open=True)
+    lowpass_damping: float = spec("-", "damping ratio of the low-pass filters", default=0.7, low=0, low_open=True,
+                                  high=2)
+    estimator_bandwidth_rad_s: float = spec("rad/s", "bandwidth of the alpha and beta estimators",
+                                            default=5.0, low=0, low_open=True)
     notch_frequency_rad_s: float = spec("rad/s", "slosh notch in the alpha/beta estimators (0: none)",
                                         default=0.0, low=0)
-    notch_damping: float = spec("-", "notch zero/pole damping ratios", default=0.3, low=0, high=1)
+    notch_damping: float = spec("-", "damping ratio of the notch poles", default=0.3, low=0, high=1)
+    notch_zero_damping: float = spec("-", "damping ratio of the notch zeros (depth = zero / pole damping)",
+                                     default=0.03, low=0, high=1)
+    gust_velocity_ft_s: float = spec("ft/s", "gust that the sensitivity analysis scales its input by",
+                                     default=25.0, low=0, low_open=True)
+    gust_dispersion_rad: float = spec("rad", "allowed alpha and beta dispersion that the gust sensitivity "
+                                      "divides its outputs by", default=0.068, low=0, low_open=True)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)

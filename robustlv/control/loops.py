@@ -1,0 +1,133 @@
+"""Closed loops and broken loops of plant and flight control system, joined by signal names.
+
+A loop is broken at an acceleration demand (``roll``, ``pitch`` or ``yaw``)
+where it enters the mixing logic, the other two loops closed. The broken loop
+is returned as the loop transfer ``L = -(FCS demand) / (injected demand)`` so
+that closing it with unit negative feedback, ``1 / (1 + L)``, gives the
+closed loop back; margins are those of L.
+"""
+
+import control
+
+from robustlv.control.analysis_law import analysis_law
+from robustlv.control.errors import ControlError
+from robustlv.control.fcs import DEMANDS, flight_control_system
+from robustlv.control.filters import gain_block
+from robustlv.control.plant import actuator_system, assemble_plant, mixing_system, rigid_vehicle
+from robustlv.control.signals import plain, renamed
+
+COMMANDS = ("phi_cmd", "theta_cmd", "psi_cmd")
+CLOSED_LOOP_OUTPUTS = ("phi", "theta", "psi", "p", "q", "r", "alpha", "beta")
+
+
+def _scaled_fcs(fcs, loop_gains):
+    """FCS with each demand multiplied by ``loop_gains[demand]`` (for margin checks)."""
+    if not loop_gains:
+        return fcs
+    unknown = [d for d in loop_gains if d not in fcs.output_labels]
+    if unknown:
+        raise ControlError("loop gains", f"demands {unknown}", f"FCS demands {list(fcs.output_labels)}")
+    raw = renamed(fcs, outputs={d: f"{d}_unscaled" for d in loop_gains})
+    scale = gain_block([[loop_gains[d] if d == e else 0.0 for e in loop_gains] for d in loop_gains],
+                       [f"{d}_unscaled" for d in loop_gains], list(loop_gains), "loop_gains")
+    system = control.interconnect([raw, scale], inputs=list(raw.input_labels), outputs=list(fcs.output_labels),
+                                  check_unused=False)
+    return plain(system, name="fcs")
+
+
+def _components(vehicle, dataset, law):
+    rigid = rigid_vehicle(dataset)
+    law = analysis_law(dataset, rigid=rigid) if law is None else law
+    plant = assemble_plant(vehicle, mixing_system(dataset), actuator_system(dataset))
+    return plant, flight_control_system(law)
+
+
+def _check_signals(names, available, what):
+    missing = [n for n in names if n not in available]
+    if missing:
+        raise ControlError(what, f"no signals {missing}", f"signals among {sorted(available)}")
+
+
+def join(plant, fcs, *, inputs, outputs, loop_gains=None, name="closed_loop"):
+    """Plant and FCS connected by names: every FCS input is the plant output of that name, and back.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        From :func:`robustlv.control.plant.assemble_plant`.
+    fcs : control.StateSpace
+        From :func:`robustlv.control.fcs.flight_control_system`.
+    inputs, outputs : sequence of str
+        External signals of the result: FCS commands and plant inputs; any plant, FCS or demand signal.
+    loop_gains : dict, optional
+        Multiplier on each named demand (1 if absent).
+    """
+    fcs = _scaled_fcs(fcs, loop_gains)
+    _check_signals(inputs, set(plant.input_labels) | set(fcs.input_labels) - set(plant.output_labels),
+                   "closed-loop inputs")
+    _check_signals(outputs, set(plant.output_labels) | set(fcs.output_labels) | set(plant.input_labels),
+                   "closed-loop outputs")
+    missing = [u for u in fcs.input_labels if u not in plant.output_labels and u not in inputs]
+    if missing:
+        raise ControlError("flight control system", f"inputs {missing} that the plant does not output",
+                           f"FCS inputs among the plant outputs {list(plant.output_labels)} or the commands")
+    system = control.interconnect([renamed(plant, name="plant"), renamed(fcs, name="fcs")], inputs=list(inputs),
+                                  outputs=list(outputs), check_unused=False)
+    return plain(system, name=name)
+
+
+def close_loop(vehicle, dataset, *, extra_inputs=(), extra_outputs=(), outputs=None, law=None, loop_gains=None):
+    """The closed loop of a vehicle model with the slice's actuators, mixing logic and FCS.
+
+    Parameters
+    ----------
+    vehicle : control.StateSpace
+        Vehicle model (:func:`robustlv.vehicle.build_model`), possibly with extra
+        inputs and outputs such as uncertainty wires ``wp_<param>[k]``, ``zp_<param>[k]``.
+    dataset : SliceDataset
+        The slice: its actuators, mixing logic and control design.
+    extra_inputs, extra_outputs : sequence of str
+        Vehicle inputs and outputs passed through to the closed loop, after the standard ones.
+    outputs : sequence of str, optional
+        Outputs before the extra ones; default the rigid states, the gimbal
+        angles and the demands.
+    law : FlightControlLaw, optional
+        Instead of :func:`robustlv.control.analysis_law.analysis_law` of ``dataset``.
+    loop_gains : dict, optional
+        Multiplier on the ``roll``, ``pitch``, ``yaw`` demands.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``phi_cmd``, ``theta_cmd``, ``psi_cmd``, ``gust`` then ``extra_inputs``.
+    """
+    plant, fcs = _components(vehicle, dataset, law)
+    if outputs is None:
+        gimbals = [y for y in plant.output_labels if y not in vehicle.output_labels]
+        outputs = list(CLOSED_LOOP_OUTPUTS) + gimbals + [d for d in DEMANDS if d in fcs.output_labels]
+    inputs = [c for c in COMMANDS if c in fcs.input_labels] + ["gust"]
+    return join(plant, fcs, inputs=inputs + list(extra_inputs), outputs=list(outputs) + list(extra_outputs),
+                loop_gains=loop_gains)
+
+
+def break_loop(plant, fcs, demand, *, name=None):
+    """The loop transfer L at ``demand`` (the other loops closed) from plant and FCS systems."""
+    if demand not in fcs.output_labels:
+        raise ControlError("broken loop", f'the demand "{demand}"', f"one of {list(fcs.output_labels)}")
+    opened = renamed(fcs, outputs={demand: f"{demand}_fcs"})
+    negate = gain_block([[-1.0]], [f"{demand}_fcs"], [f"{demand}_loop"], "negate")
+    system = control.interconnect([renamed(plant, name="plant"), renamed(opened, name="fcs"), negate],
+                                  inputs=[demand], outputs=[f"{demand}_loop"], check_unused=False)
+    return plain(system, name=name or f"{demand}_loop")
+
+
+def open_loop(vehicle, dataset, demand, *, law=None):
+    """The loop transfer of a vehicle model with the slice's FCS, broken at ``demand``.
+
+    Returns
+    -------
+    control.StateSpace
+        SISO: input ``<demand>``, output ``<demand>_loop`` (negative-feedback convention).
+    """
+    plant, fcs = _components(vehicle, dataset, law)
+    return break_loop(plant, fcs, demand)

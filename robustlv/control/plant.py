@@ -1,0 +1,90 @@
+"""The plant the flight control system sees: vehicle, gimbal actuators and mixing logic, joined by signal names.
+
+The mixing logic turns the acceleration demands ``roll``, ``pitch``, ``yaw``
+(rad/s^2) into effector commands; the actuators turn the gimbal commands
+``d<y|z>_<i>_cmd`` into the gimbal angles ``d<y|z>_<i>`` that the vehicle takes.
+RCS and throttle commands go to the vehicle directly.
+"""
+
+import control
+
+from robustlv import vehicle as vehicle_models
+from robustlv.control.errors import ControlError
+from robustlv.control.signals import plain, renamed
+
+DEMANDS = ("roll", "pitch", "yaw")
+
+
+def rigid_vehicle(dataset):
+    """The rigid vehicle of the slice (no slosh, no flex), as :func:`robustlv.vehicle.build_model` builds it."""
+    return vehicle_models.build_model(dataset, slosh=False, flex=False)
+
+
+def mixing_system(dataset):
+    """The slice's mixing logic as a static StateSpace from the demands to the effector commands."""
+    return vehicle_models.mixing_matrix(dataset)
+
+
+def actuator_system(dataset):
+    """The bank of gimbal actuators of the slice (inputs ``<gimbal>_cmd``, outputs ``<gimbal>``)."""
+    return vehicle_models.actuator_bank(dataset)
+
+
+def _commanding(mixing, targets, *, suffix):
+    """The mixing logic with its outputs named for the inputs they drive (``dy_1`` or ``dy_1_cmd``)."""
+    mapping = {}
+    for name in mixing.output_labels:
+        base = name[: -len("_cmd")] if name.endswith("_cmd") else name
+        mapping[name] = base + suffix if base + suffix in targets else name
+    return renamed(mixing, outputs=mapping, name="mixing")
+
+
+def demand_model(dataset, *, rigid=None, mixing=None):
+    """The rigid vehicle with the mixing logic at its input: inputs the demands, outputs the vehicle's.
+
+    This is the plant of the LQR design (reference document section 2.1: the
+    "vehicle design model with TVC"); actuator dynamics are left out.
+    """
+    rigid = rigid_vehicle(dataset) if rigid is None else rigid
+    mixing = mixing_system(dataset) if mixing is None else mixing
+    mixing = _commanding(mixing, set(rigid.input_labels), suffix="")
+    demands = [d for d in DEMANDS if d in mixing.input_labels]
+    system = control.interconnect([renamed(rigid, name="vehicle"), mixing], inputs=demands,
+                                  outputs=list(rigid.output_labels), check_unused=False)
+    return plain(system, name=f"{dataset.name}_design")
+
+
+def assemble_plant(vehicle, mixing, actuators):
+    """Vehicle, actuators and mixing logic joined by names.
+
+    Parameters
+    ----------
+    vehicle : control.StateSpace
+        Vehicle model; its inputs not driven by the mixing logic or the
+        actuators (``gust``, uncertainty wires, throttles) stay inputs.
+    mixing : control.StateSpace
+        Static mixing logic from ``roll``, ``pitch``, ``yaw`` to effector commands.
+    actuators : control.StateSpace
+        Actuator bank from ``<gimbal>_cmd`` to ``<gimbal>``.
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs: the demands, then the vehicle's undriven inputs. Outputs: the
+        vehicle's outputs, then the gimbal angles.
+    """
+    driven = set(actuators.output_labels)
+    mixing = _commanding(mixing, set(actuators.input_labels), suffix="_cmd")
+    driven |= set(mixing.output_labels)
+    unknown = [name for name in mixing.output_labels
+               if name not in actuators.input_labels and name not in vehicle.input_labels]
+    if unknown:
+        raise ControlError("plant assembly", f"mixing outputs {unknown} that drive nothing",
+                           f"vehicle inputs {list(vehicle.input_labels)} or actuator inputs "
+                           f"{list(actuators.input_labels)}")
+    demands = [d for d in DEMANDS if d in mixing.input_labels]
+    inputs = demands + [u for u in vehicle.input_labels if u not in driven]
+    outputs = list(vehicle.output_labels) + [y for y in actuators.output_labels if y not in vehicle.output_labels]
+    system = control.interconnect([renamed(vehicle, name="vehicle"), renamed(actuators, name="actuators"), mixing],
+                                  inputs=inputs, outputs=outputs, check_unused=False)
+    return plain(system, name="plant")
