@@ -8,8 +8,12 @@ gimbal actuators; :func:`mixing_matrix` the effector combination logic over
 and :mod:`robustlv.vehicle.effectors`.
 """
 
+from robustlv.vehicle.actuator import actuator_bank, actuator_model
+from robustlv.vehicle.axes import split_axes, subsystem
 from robustlv.vehicle.effectors import EffectorLoad, effector_partials
+from robustlv.vehicle.mixing import MixingLogic, mixing_loop_gains, mixing_matrix
 from robustlv.vehicle.model import RIGID_STATES, build_model, model_modes, signal_names, slosh_frequency_at
 
-__all__ = ["EffectorLoad", "RIGID_STATES", "build_model", "effector_partials", "model_modes", "signal_names",
-           "slosh_frequency_at"]
+__all__ = ["EffectorLoad", "MixingLogic", "RIGID_STATES", "actuator_bank", "actuator_model", "build_model",
+           "effector_partials", "mixing_loop_gains", "mixing_matrix", "model_modes", "signal_names",
+           "slosh_frequency_at", "split_axes", "subsystem"]

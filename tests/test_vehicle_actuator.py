@@ -1,0 +1,58 @@
+"""Linear gimbal actuator against its analytic transfer functions (reference section 6.3 structure)."""
+
+import pathlib
+
+import numpy as np
+import pytest
+
+import robustlv
+from robustlv.errors import DatasetError
+from robustlv.vehicle.actuator import actuator_bank, actuator_model
+
+MINI = pathlib.Path(__file__).parent / "fixtures" / "mini_lv"
+
+
+@pytest.fixture(scope="module")
+def t10():
+    return robustlv.load_case(MINI).slice("T10")
+
+
+def test_combined_stiffness_is_the_series_spring(t10):
+    """Three springs in series: 1/K = 1/4e6 + 1/6e6 + 1/8e6 ft lbf/rad, K = 24e6/13 (hand arithmetic)."""
+    assert t10.actuator.combined_stiffness() == pytest.approx(24e6 / 13, rel=1e-12)
+
+
+def test_actuator_transfer_functions(t10):
+    """x' = k (R u - x), I delta'' = K_T (x/R - delta) + T_load give
+    delta/u = k/(s+k) * w_n^2/(s^2 + w_n^2) and delta/T_load = 1/(I (s^2 + w_n^2)), w_n^2 = K_T / I;
+    delta''/u = s^2 delta/u, x/u = k R/(s+k)."""
+    act, eng = t10.actuator, t10.tvc_engines[0]
+    sys = actuator_model(act, eng, 1, "y")
+    assert sys.input_labels == ["dy_1_cmd", "torque_y_1"] and sys.output_labels == ["dy_1", "ddy_1", "xy_1"]
+    k, arm, kt, inertia = act.loop_gain_per_s, act.moment_arm_ft, act.combined_stiffness(), eng.nozzle_inertia_slug_ft2
+    wn2 = kt / inertia
+    for w in (0.0, 3.0, 30.0, 300.0):
+        s = 1j * w
+        g = sys(s)
+        cmd = k / (s + k) * wn2 / (s ** 2 + wn2)
+        np.testing.assert_allclose(g[:, 0], [cmd, s ** 2 * cmd, k * arm / (s + k)], rtol=1e-10, atol=1e-12 * wn2)
+        load = 1 / (inertia * (s ** 2 + wn2))
+        np.testing.assert_allclose(g[:, 1], [load, s ** 2 * load, 0.0], rtol=1e-10, atol=1e-15)
+
+
+def test_bank_is_every_plane_of_every_tvc_engine(t10):
+    """The bank is block-diagonal: each plane's response equals actuator_model's, with no cross terms."""
+    bank = actuator_bank(t10)
+    assert bank.input_labels[:4] == ["dy_1_cmd", "dz_1_cmd", "dy_2_cmd", "dz_2_cmd"]
+    one = actuator_model(t10.actuator, t10.tvc_engines[1], 2, "z")
+    g = bank[["dz_2", "ddz_2", "xz_2", "dy_1"], ["dz_2_cmd", "torque_z_2"]](3j)
+    np.testing.assert_allclose(g[:3], one(3j), rtol=1e-12)
+    np.testing.assert_allclose(g[3], 0.0, atol=0)
+
+
+def test_engine_without_inertia_refused(t10):
+    import dataclasses
+    engine = dataclasses.replace(t10.tvc_engines[0], nozzle_inertia_slug_ft2=0.0)
+    d = dataclasses.replace(t10, engines=(engine,) + t10.engines[1:])
+    with pytest.raises(DatasetError, match=r"engines\[E1\]\.nozzle_inertia_slug_ft2: found 0; expected the positive"):
+        actuator_bank(d)
