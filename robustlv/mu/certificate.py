@@ -53,7 +53,7 @@ def lmi_beta(m, d, g):
 
 
 def certify(m, d, g, beta, rtol):
-    """Smallest ``beta' >= beta`` (close to it) that passes the eigenvalue check.
+    """A ``beta' >= beta (1 + rtol)`` (close to it) that passes the eigenvalue check.
 
     The check is ``lambda_max(M^H D M + j (G M - M^H G) - beta'^2 D) <=
     rtol * scale``, with ``scale`` the size of the terms (:func:`lmi_scale`).
@@ -80,7 +80,9 @@ def certify(m, d, g, beta, rtol):
     MuError
         If the check cannot be passed (``D`` not positive definite).
     """
-    beta = np.array(beta, dtype=float)
+    # The relative margin keeps a bound that is tight in exact arithmetic above
+    # a lower bound that rounding puts on the other side.
+    beta = np.array(beta, dtype=float) * (1 + rtol)
     d_min = np.linalg.eigvalsh(_herm(d))[..., 0]
     if np.any(d_min <= 0):
         raise MuError("D scaling: found a matrix that is not positive definite; expected D > 0.")

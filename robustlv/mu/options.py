@@ -52,7 +52,7 @@ class MuOptions:
     lower_iterations: int = 60
     real_search_max: int = 8
     seed: int = 0
-    peak_rtol: float = 1e-6
+    peak_rtol: float = 1e-5
     peak_candidates: int = 4
 
     def __post_init__(self):

@@ -153,7 +153,7 @@ def _descent_diagonal(structure, m, t0, g0, iterations):
     for tau in stages:
         temperature = tau * ref0
         f, grad, lam = evaluate(everyone, x, temperature)
-        active = np.ones(k, dtype=bool)
+        active = lam[:, -1] >= 0
         for _ in range(per_stage):
             idx = np.flatnonzero(active)
             if idx.size == 0:
@@ -191,7 +191,8 @@ def _descent_diagonal(structure, m, t0, g0, iterations):
             new_h = (h - rho[:, None, None] * (hy[:, :, None] * s_vec[:, None, :] + s_vec[:, :, None] * hy[:, None, :])
                      + (rho**2 * yhy + rho)[:, None, None] * s_vec[:, :, None] * s_vec[:, None, :])
             h_inv[idx] = np.where(update[:, None, None], new_h, h)
-            stalled = (~accepted) | (f[idx] - f_new <= 1e-10 * np.abs(f[idx]))
+            # lambda_max < 0 certifies beta = 0 (real mu of a matrix with no real eigen-direction).
+            stalled = (~accepted) | (f[idx] - f_new <= 1e-10 * np.abs(f[idx])) | (lam_new[:, -1] < 0)
             active[idx[stalled]] = False
             x[idx], f[idx], grad[idx], lam[idx] = x_new, f_new, grad_new, lam_new
     t = t0 * np.exp(x[:, :n])

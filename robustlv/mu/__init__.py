@@ -1,0 +1,17 @@
+"""Structured singular value (mu): block structures, certified bounds, sweeps.
+
+Pure numerics on matrices and frequency responses; imports nothing else of
+robustlv.
+"""
+
+from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealScalar
+from robustlv.mu.bounds import MuBounds, mu
+from robustlv.mu.errors import MuError
+from robustlv.mu.frequency_response import frequency_response
+from robustlv.mu.options import MuOptions
+from robustlv.mu.sweep import MuSweep, mu_sweep
+
+__all__ = [
+    "BlockStructure", "ComplexFull", "ComplexScalar", "RealScalar",
+    "MuBounds", "mu", "MuError", "frequency_response", "MuOptions", "MuSweep", "mu_sweep",
+]

@@ -1,0 +1,163 @@
+"""Upper and lower bounds of mu for one matrix or a stack, each certified."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealScalar
+from robustlv.mu.certificate import certify
+from robustlv.mu.errors import MuError
+from robustlv.mu.lower import lower_bound
+from robustlv.mu.lower_real import real_search
+from robustlv.mu.options import MuOptions
+from robustlv.mu.upper_fast import upper_bound_fast
+from robustlv.mu.upper_lmi import upper_bound_lmi
+
+
+@dataclass(frozen=True)
+class MuBounds:
+    """Certified bounds ``lower <= mu(M) <= upper`` with their certificates.
+
+    Scalar fields for one matrix, arrays with a leading axis k for a stack.
+
+    Attributes
+    ----------
+    upper : float or ndarray (k,)
+        Upper bound: ``M^H D_left M + j (G M - M^H G^H) - upper^2 D_right <= 0``
+        holds for the scalings below (checked by eigenvalues).
+    lower : float or ndarray (k,)
+        Lower bound: ``det(I - M delta) = 0`` and ``||delta|| = 1 / lower``.
+    d_left : ndarray (.., n, n)
+        ``D`` on the rows of ``M`` (``sum cols`` of Delta); equal to
+        ``d_right`` when all blocks are square.
+    d_right : ndarray (.., m, m)
+        ``D`` on the columns of ``M`` (``sum rows`` of Delta).
+    g : ndarray (.., m, n)
+        ``G``: Hermitian blocks on the real scalars, zero elsewhere.
+    delta : ndarray (.., m, n)
+        Block-structured perturbation attaining ``lower`` (zero if lower is 0).
+    structure : BlockStructure
+    """
+
+    upper: object
+    lower: object
+    d_left: np.ndarray
+    d_right: np.ndarray
+    g: np.ndarray
+    delta: np.ndarray
+    structure: BlockStructure
+
+
+def as_structure(blocks):
+    """A :class:`BlockStructure` from a structure, a list of blocks or a mussv matrix."""
+    if isinstance(blocks, BlockStructure):
+        return blocks
+    if not isinstance(blocks, np.ndarray):
+        items = list(blocks)
+        if items and all(isinstance(b, (RealScalar, ComplexScalar, ComplexFull)) for b in items):
+            return BlockStructure.from_blocks(items)
+    return BlockStructure.from_mussv(blocks)
+
+
+def _real_search_starts(structure, delta, upper, rng, count):
+    params = [np.real(np.diagonal(delta)[np.cumsum([0] + [b.size for b in structure.blocks])[:-1]])]
+    params = [p for p in params if np.any(p != 0)]
+    scale = 1.0 / max(upper, 1e-300)
+    params += [scale * rng.uniform(-1, 1, len(structure.blocks)) for _ in range(count)]
+    return params
+
+
+def stack_bounds(structure, m, options, warm=None, floor=0.0):
+    """Bounds for a stack (k, n, m) of original-size matrices; see :func:`mu`.
+
+    ``warm`` is a warm start of the fast upper bound. The real-parameter
+    search and the exact LMI run only where the gap exceeds
+    ``options.gap_rtol`` and the fast upper bound exceeds ``floor`` (in a
+    sweep, the best lower bound so far: elsewhere the peak cannot be).
+    Returns the bounds, padded ``D``, ``G``, the perturbations and the warm
+    start reached.
+    """
+    mp = structure.pad(m)
+    iterations = options.upper_iterations * (1 if structure.diagonal_scalings else 10)
+    beta, d, g, reached = upper_bound_fast(structure, mp, iterations, warm)
+    upper = certify(mp, d, g, beta, options.lmi_rtol)
+    lower, delta = lower_bound(structure, m, upper, options)
+    gap = (upper - lower > options.gap_rtol * upper) & (upper > floor)
+    if structure.is_real and len(structure.blocks) <= options.real_search_max:
+        rng = np.random.default_rng(options.seed)
+        for i in np.flatnonzero(gap):
+            starts = _real_search_starts(structure, delta[i], upper[i], rng, 2 * len(structure.blocks))
+            value, attaining, _ = real_search(structure, lambda _omega, i=i: m[i], starts)
+            if value > lower[i]:
+                lower[i], delta[i] = value, attaining
+        gap = (upper - lower > options.gap_rtol * upper) & (upper > floor)
+    if options.sdp != "never":
+        want = gap if options.sdp == "gap" else np.ones(len(upper), dtype=bool)
+        order = np.flatnonzero(want)
+        order = order[np.argsort(-upper[order])][:options.max_sdp]
+        for i in order:
+            exact, d_i, g_i = upper_bound_lmi(structure, mp[i], lower[i], upper[i], options.sdp_rtol)
+            if d_i is None:
+                continue
+            checked = certify(mp[i][None], d_i[None], g_i[None], [exact], options.lmi_rtol)[0]
+            if checked < upper[i]:
+                upper[i], d[i], g[i] = checked, d_i, g_i
+    return upper, lower, d, g, delta, reached
+
+
+def mu(matrix, blocks, *, options=MuOptions()):
+    """Bounds of the structured singular value of ``M`` for a block structure.
+
+    ``mu(M) = 1 / min { ||Delta|| : Delta in the structure, det(I - M Delta) = 0 }``
+    with ``||Delta||`` the largest ``sigma_max`` of the blocks.
+
+    The upper bound is the mixed D,G-scaling bound (Fan, Tits & Doyle 1991):
+    the smallest ``beta`` with ``D > 0`` commuting with Delta and Hermitian
+    ``G`` on the real blocks such that
+
+        M^H D M + j (G M - M^H G) - beta^2 D <= 0,
+
+    found by a fast first-order optimisation and, where the fast bound is not
+    within ``options.gap_rtol`` of the lower bound, by the exact LMI (cvxpy +
+    Clarabel, at most ``options.max_sdp`` matrices of a stack, largest bounds
+    first). The returned ``D``, ``G`` pass an eigenvalue check of the LMI at
+    the returned ``upper``. The lower bound is a mixed power iteration with
+    restarts (plus, for purely real structures, a local search over the real
+    parameters); its perturbation is verified.
+
+    Parameters
+    ----------
+    matrix : array_like (n, m) or (k, n, m)
+        ``M``, of shape ``(sum cols, sum rows)`` of Delta.
+    blocks : BlockStructure, sequence of blocks, or mussv matrix
+    options : MuOptions
+
+    Returns
+    -------
+    MuBounds
+
+    Raises
+    ------
+    MuError
+        If the shape of ``M`` does not match the structure.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from robustlv.mu import mu, ComplexFull
+    >>> m = np.array([[1.0, 2.0], [0.0, 1.0]])
+    >>> round(mu(m, [ComplexFull(2, 2)]).upper, 6)   # sigma_max(M)
+    2.414214
+    """
+    structure = as_structure(blocks)
+    array = structure.check_matrix(matrix)
+    single = array.ndim == 2
+    stack = array[None] if single else array
+    if stack.shape[0] == 0:
+        raise MuError("M: found an empty stack (k = 0); expected at least one matrix.")
+    upper, lower, d, g, delta, _ = stack_bounds(structure, stack, options)
+    d_left, d_right, g_orig = structure.unpad_scalings(d, g)
+    if single:
+        return MuBounds(float(upper[0]), float(lower[0]), d_left[0], d_right[0], g_orig[0],
+                        delta[0], structure)
+    return MuBounds(upper, lower, d_left, d_right, g_orig, delta, structure)
