@@ -1,0 +1,178 @@
+"""Point-mass ascent of a two-stage vehicle: vertical rise, pitch-over kick, gravity turn.
+
+The vehicle is a point of mass m over a spherical non-rotating Earth, flying
+in a vertical plane with speed V, flight-path angle gamma and altitude h:
+
+    dV/dt     = (T cos(alpha) - D) / m - g sin(gamma)
+    dgamma/dt = T sin(alpha) / (m V) - (g / V - V / (r0 + h)) cos(gamma)
+    dh/dt     = V sin(gamma),      dm/dt = -mdot
+
+with T = n (F_vac - p(h) A_e), D = qbar S CA(Mach), qbar = rho V^2 / 2 of the
+1976 standard atmosphere and g(h) inverse-square. Stage 1 rises vertically
+until the kick, turns gamma down at a constant rate for the kick duration, then
+flies a zero-alpha gravity turn to burnout, where stage 2 separates and ignites.
+Stage 2 flies at zero alpha until its lofting program ramps alpha up; the
+fairing is jettisoned at its separation time (a step in mass).
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from robustlv.casegen.aero import axial_coefficient
+from robustlv.casegen.atmosphere import EARTH_RADIUS_FT, G0_FT_S2, gravity_ft_s2, standard_atmosphere
+from robustlv.casegen.mass_properties import dry_mass_slug, mass_state, vehicle_items
+
+
+@dataclasses.dataclass(frozen=True)
+class TrajectoryPoint:
+    """The state and derived quantities at one time."""
+
+    time_s: float
+    altitude_ft: float
+    velocity_ft_s: float
+    mach: float
+    qbar_psf: float
+    gamma_deg: float
+    alpha_deg: float
+    mass_slug: float
+    thrust_lbf: float
+    drag_lbf: float
+    axial_accel_ft_s2: float
+    gravity_ft_s2: float
+    density_slug_ft3: float
+    speed_of_sound_ft_s: float
+    stage: int
+    fairing_on: bool
+
+
+def engine_thrust_lbf(cluster, pressure_psf):
+    """Thrust of one engine at ambient pressure: F = F_vac - p A_e (lbf)."""
+    return cluster.vacuum_thrust_lbf - pressure_psf * cluster.exit_area_ft2
+
+
+def mass_flow_slug_s(cluster):
+    """Propellant flow of the whole cluster: n F_vac / (Isp_vac g0) (slug/s)."""
+    return cluster.count * cluster.vacuum_thrust_lbf / (cluster.isp_vacuum_s * G0_FT_S2)
+
+
+def burn_time_s(description, stage_number):
+    """Time to burn the usable propellant of a stage at full flow."""
+    stage = description.stage(stage_number)
+    usable = stage.propellant_mass_slug * (1.0 - stage.residual_fraction)
+    return usable / mass_flow_slug_s(stage.engines)
+
+
+def _ref_area(description):
+    return math.pi * (0.5 * description.diameter_ft) ** 2
+
+
+def _alpha_rad(description, stage_number, time_s):
+    launch = description.launch
+    if stage_number == 1:
+        return 0.0
+    ramp = min(max((time_s - launch.stage2_pitch_up_start_s) / launch.stage2_pitch_up_ramp_s, 0.0), 1.0)
+    return math.radians(launch.stage2_pitch_up_deg) * ramp
+
+
+def _point(description, stage_number, fairing_on, time_s, state):
+    velocity, gamma, altitude, mass = state
+    air = standard_atmosphere(altitude)
+    cluster = description.stage(stage_number).engines
+    thrust = cluster.count * engine_thrust_lbf(cluster, air.pressure_psf)
+    mach = velocity / air.speed_of_sound_ft_s
+    qbar = 0.5 * air.density_slug_ft3 * velocity ** 2
+    drag = qbar * _ref_area(description) * axial_coefficient(description.aero, mach)
+    return TrajectoryPoint(time_s=time_s, altitude_ft=altitude, velocity_ft_s=velocity, mach=mach, qbar_psf=qbar,
+                           gamma_deg=math.degrees(gamma),
+                           alpha_deg=math.degrees(_alpha_rad(description, stage_number, time_s)),
+                           mass_slug=mass, thrust_lbf=thrust, drag_lbf=drag, axial_accel_ft_s2=(thrust - drag) / mass,
+                           gravity_ft_s2=gravity_ft_s2(altitude), density_slug_ft3=air.density_slug_ft3,
+                           speed_of_sound_ft_s=air.speed_of_sound_ft_s, stage=stage_number, fairing_on=fairing_on)
+
+
+def _rates(description, stage_number, phase):
+    launch = description.launch
+    mdot = mass_flow_slug_s(description.stage(stage_number).engines)
+
+    def rates(time_s, state):
+        p = _point(description, stage_number, True, time_s, state)
+        velocity, gamma, altitude = state[0], state[1], state[2]
+        alpha = math.radians(p.alpha_deg)
+        g = p.gravity_ft_s2
+        dv = (p.thrust_lbf * math.cos(alpha) - p.drag_lbf) / p.mass_slug - g * math.sin(gamma)
+        if phase == "vertical":
+            dgamma = 0.0
+        elif phase == "kick":
+            dgamma = -math.radians(launch.kick_angle_deg) / launch.kick_duration_s
+        else:
+            dgamma = (p.thrust_lbf * math.sin(alpha) / (p.mass_slug * velocity)
+                      - (g / velocity - velocity / (EARTH_RADIUS_FT + altitude)) * math.cos(gamma))
+        return [dv, dgamma, velocity * math.sin(gamma), -mdot]
+
+    return rates
+
+
+def _phases(description):
+    launch = description.launch
+    t1 = burn_time_s(description, 1)
+    t2 = t1 + burn_time_s(description, 2)
+    kick_end = launch.kick_start_s + launch.kick_duration_s
+    fairing = description.fairing.separation_s
+    return ((1, "vertical", 0.0, launch.kick_start_s), (1, "kick", launch.kick_start_s, kick_end),
+            (1, "turn", kick_end, t1), (2, "turn", t1, fairing), (2, "turn", fairing, t2))
+
+
+def simulate_ascent(description, step_s=1.0):
+    """Fly the ascent of a description and sample it every ``step_s`` seconds plus at every phase end.
+
+    Returns
+    -------
+    tuple of TrajectoryPoint
+        In time order; at stage separation and fairing jettison two points share
+        the time (before and after the step in mass).
+    """
+    state = [0.0, math.pi / 2, 0.0, mass_state(vehicle_items(description, 1, 1.0)).mass_slug]
+    points = []
+    fairing_time = description.fairing.separation_s
+    for stage_number, phase, start, end in _phases(description):
+        if stage_number == 2 and start < fairing_time:
+            state = [state[0], state[1], state[2], mass_state(vehicle_items(description, 2, 1.0)).mass_slug]
+        elif stage_number == 2:
+            state = [state[0], state[1], state[2], state[3] - description.fairing.mass_slug]
+        fairing_on = stage_number == 1 or start < fairing_time
+        times = np.concatenate([np.arange(math.ceil(start / step_s) * step_s, end, step_s), [end]])
+        times = times[times >= start]
+        solution = solve_ivp(_rates(description, stage_number, phase), (start, end), state, t_eval=times,
+                             method="DOP853", rtol=1e-10, atol=[1e-8, 1e-11, 1e-6, 1e-8])
+        for k, t in enumerate(solution.t):
+            point = _point(description, stage_number, fairing_on, float(t), solution.y[:, k])
+            if points and point.time_s == points[-1].time_s and point.stage == points[-1].stage \
+                    and point.fairing_on == points[-1].fairing_on:
+                points[-1] = point
+            else:
+                points.append(point)
+        state = list(solution.y[:, -1])
+    return tuple(points)
+
+
+def remaining_fraction(description, point):
+    """Fraction of the flying stage's usable propellant left at a trajectory point."""
+    stage = description.stage(point.stage)
+    empty = dry_mass_slug(description, point.stage, point.fairing_on)
+    usable = stage.propellant_mass_slug * (1.0 - stage.residual_fraction)
+    return min(max((point.mass_slug - empty) / usable, 0.0), 1.0)
+
+
+def point_at(points, time_s):
+    """The trajectory point at ``time_s`` (linear interpolation between samples of the same phase)."""
+    for a, b in zip(points, points[1:]):
+        if a.time_s <= time_s <= b.time_s and a.stage == b.stage and a.fairing_on == b.fairing_on:
+            w = 0.0 if b.time_s == a.time_s else (time_s - a.time_s) / (b.time_s - a.time_s)
+            values = {f.name: (getattr(a, f.name) + w * (getattr(b, f.name) - getattr(a, f.name))
+                               if isinstance(getattr(a, f.name), float) else getattr(a, f.name))
+                      for f in dataclasses.fields(a)}
+            return TrajectoryPoint(**values)
+    raise ValueError(f"time {time_s} s is outside the simulated ascent")
