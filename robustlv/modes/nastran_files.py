@@ -140,7 +140,7 @@ def read_modes(path, n_nodes):
         raise DatasetError(path, "", "no frame starting with MODE", "one frame per mode: a line "
                            "'MODE <number> <frequency> <damping> <generalized mass>', then one line per node")
     title = " ".join(line.strip() for _, line in lines[: starts[0]])
-    modes = []
+    modes, numbered = [], None
     for k, start in enumerate(starts):
         (number, frequency, damping, mass), first = _frame_header(path, lines, start)
         end = starts[k + 1] if k + 1 < len(starts) else len(lines)
@@ -155,13 +155,15 @@ def read_modes(path, n_nodes):
         for node, (line_number, line) in enumerate(body, start=1):
             tokens = _tokens(line)
             values = _numbers(tokens)
-            numbered = len(tokens) == len(values) == 7 and values[0] == node
-            if numbered:
-                values = values[1:]
-            if not (numbered or len(tokens) == len(values) == 6):
+            if numbered is None and len(tokens) in (6, 7):
+                numbered = len(tokens) == 7
+            width = 7 if numbered else 6
+            if not (len(tokens) == len(values) == width and (not numbered or values[0] == node)):
+                layout = f"the node number {node}, then six" if numbered else "six"
                 raise DatasetError(path, f"mode {number}, node {node} (line {line_number})", f'"{line.strip()}"',
-                                   "six numbers: translations x, y, z and rotations x, y, z "
-                                   f"(optionally after the node number {node})")
+                                   f"{layout} numbers: translations x, y, z and rotations x, y, z (every node "
+                                   "line of a file with or without the node number, as its first one)")
+            values = values[1:] if numbered else values
             shapes.append(tuple(values[:3]))
             slopes.append(tuple(values[3:]))
         modes.append(FeMode(number=number, frequency_rad_s=frequency, damping=damping, generalized_mass=mass,
