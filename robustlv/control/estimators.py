@@ -2,10 +2,8 @@
 
 import dataclasses
 
-import control
-
 from robustlv.control.filters import gain_block, integrator, notch
-from robustlv.control.signals import plain
+from robustlv.control.signals import connect
 
 
 @dataclasses.dataclass(frozen=True)
@@ -72,6 +70,4 @@ def estimator_system(estimator):
         driving = f"{x}_residual"
     blocks.append(gain_block([[gain]], [driving], [f"{x}_rate"], f"{x}_gain"))
     blocks.append(integrator(input=f"{x}_rate", output=est, name=f"{x}_estimator"))
-    system = control.interconnect(blocks, inputs=[estimator.accelerometer, *deflections], outputs=[est],
-                                  check_unused=False)
-    return plain(system, name=f"{x}_estimator")
+    return connect(blocks, [estimator.accelerometer, *deflections], [est], name=f"{x}_estimator")

@@ -17,13 +17,11 @@ and the gimbal angles. Outputs: ``roll``, ``pitch``, ``yaw`` (rad/s^2).
 
 import dataclasses
 
-import control
-
 from robustlv.control.design_model import integrand
 from robustlv.control.errors import ControlError
 from robustlv.control.estimators import IncidenceEstimator, estimator_system
 from robustlv.control.filters import gain_block, integrator, low_pass
-from robustlv.control.signals import plain
+from robustlv.control.signals import connect
 
 ATTITUDES = ("phi", "theta", "psi")
 RATES = {"p": "p_imu", "q": "q_imu", "r": "r_imu"}
@@ -115,6 +113,4 @@ def flight_control_system(law):
         blocks.append(low_pass(law.lowpass_bandwidth_rad_s, damping=law.lowpass_damping,
                                input=f"{loop.demand}_raw", output=loop.demand, name=f"{loop.demand}_lowpass"))
     inputs = list(dict.fromkeys(inputs))
-    system = control.interconnect(blocks, inputs=inputs, outputs=[loop.demand for loop in law.loops],
-                                  check_unused=False)
-    return plain(system, name="fcs")
+    return connect(blocks, inputs, [loop.demand for loop in law.loops], name="fcs")

@@ -7,14 +7,12 @@ that closing it with unit negative feedback, ``1 / (1 + L)``, gives the
 closed loop back; margins are those of L.
 """
 
-import control
-
 from robustlv.control.analysis_law import analysis_law
 from robustlv.control.errors import ControlError
 from robustlv.control.fcs import DEMANDS, flight_control_system
 from robustlv.control.filters import gain_block
 from robustlv.control.plant import actuator_system, assemble_plant, mixing_system, rigid_vehicle
-from robustlv.control.signals import plain, renamed
+from robustlv.control.signals import connect, renamed
 
 COMMANDS = ("phi_cmd", "theta_cmd", "psi_cmd")
 CLOSED_LOOP_OUTPUTS = ("phi", "theta", "psi", "p", "q", "r", "alpha", "beta")
@@ -30,9 +28,7 @@ def _scaled_fcs(fcs, loop_gains):
     raw = renamed(fcs, outputs={d: f"{d}_unscaled" for d in loop_gains})
     scale = gain_block([[loop_gains[d] if d == e else 0.0 for e in loop_gains] for d in loop_gains],
                        [f"{d}_unscaled" for d in loop_gains], list(loop_gains), "loop_gains")
-    system = control.interconnect([raw, scale], inputs=list(raw.input_labels), outputs=list(fcs.output_labels),
-                                  check_unused=False)
-    return plain(system, name="fcs")
+    return connect([raw, scale], list(raw.input_labels), list(fcs.output_labels), name="fcs")
 
 
 def _components(vehicle, dataset, law):
@@ -71,9 +67,7 @@ def join(plant, fcs, *, inputs, outputs, loop_gains=None, name="closed_loop"):
     if missing:
         raise ControlError("flight control system", f"inputs {missing} that the plant does not output",
                            f"FCS inputs among the plant outputs {list(plant.output_labels)} or the commands")
-    system = control.interconnect([renamed(plant, name="plant"), renamed(fcs, name="fcs")], inputs=list(inputs),
-                                  outputs=list(outputs), check_unused=False)
-    return plain(system, name=name)
+    return connect([plant, fcs], list(inputs), list(outputs), name=name)
 
 
 def close_loop(vehicle, dataset, *, extra_inputs=(), extra_outputs=(), outputs=None, law=None, loop_gains=None):
@@ -116,9 +110,7 @@ def break_loop(plant, fcs, demand, *, name=None):
         raise ControlError("broken loop", f'the demand "{demand}"', f"one of {list(fcs.output_labels)}")
     opened = renamed(fcs, outputs={demand: f"{demand}_fcs"})
     negate = gain_block([[-1.0]], [f"{demand}_fcs"], [f"{demand}_loop"], "negate")
-    system = control.interconnect([renamed(plant, name="plant"), renamed(opened, name="fcs"), negate],
-                                  inputs=[demand], outputs=[f"{demand}_loop"], check_unused=False)
-    return plain(system, name=name or f"{demand}_loop")
+    return connect([plant, opened, negate], [demand], [f"{demand}_loop"], name=name or f"{demand}_loop")
 
 
 def open_loop(vehicle, dataset, demand, *, law=None):

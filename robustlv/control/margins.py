@@ -11,7 +11,12 @@ NICHOLS_ZONE_DEG = 40.0
 NICHOLS_ZONE_DB = 8.0
 
 
-def frequency_grid(low_rad_s=1e-3, high_rad_s=1e3, points=4000):
+POLYNOMIAL_STATES = 12
+# crossings below this frequency are the static gain of integrating loops, not margins
+STATIC_BELOW_RAD_S = 1e-4
+
+
+def frequency_grid(low_rad_s=1e-3, high_rad_s=1e3, points=1500):
     """Logarithmic frequency grid (rad/s) used for margins and plots."""
     return np.logspace(np.log10(low_rad_s), np.log10(high_rad_s), points)
 
@@ -59,9 +64,12 @@ def loop_response(loop, omega):
 def loop_margins(loop, omega=None):
     """Gain and phase margins of the broken loop ``loop`` by :func:`control.stability_margins`.
 
-    The margins are found on the frequency response (mag, phase, omega) of
-    ``loop`` evaluated from its state-space form on ``omega`` (default
-    :func:`frequency_grid`); python-control interpolates the crossings.
+    A loop of at most ``POLYNOMIAL_STATES`` states goes to python-control as
+    it is (exact polynomial crossings); a larger one as its frequency
+    response (mag, phase, omega), evaluated from the state-space form on
+    ``omega`` (default :func:`frequency_grid`), whose crossings python-control
+    interpolates, because the transfer-function form of a loop with many
+    lightly damped modes is numerically unreliable.
     Every -180 deg crossing is a gain margin: above 0 dB gain it is a
     gain-reduction margin (conditionally stable loop), below it the usual one.
 
@@ -76,10 +84,14 @@ def loop_margins(loop, omega=None):
     -------
     LoopMargins
     """
-    omega = frequency_grid() if omega is None else np.asarray(omega, float)
-    response = loop_response(loop, omega)
-    gm, pm, _, wpc, wgc, _ = control.stability_margins(
-        (np.abs(response), np.degrees(np.angle(response)), omega), returnall=True)
+    if loop.nstates <= POLYNOMIAL_STATES and omega is None:
+        loop_response(loop, [1.0])
+        data = loop
+    else:
+        omega = frequency_grid() if omega is None else np.asarray(omega, float)
+        response = loop_response(loop, omega)
+        data = (np.abs(response), np.degrees(np.angle(response)), omega)
+    gm, pm, _, wpc, wgc, _ = control.stability_margins(data, returnall=True, epsw=STATIC_BELOW_RAD_S)
     gm, pm, wpc, wgc = (np.atleast_1d(np.asarray(v, float)) for v in (gm, pm, wpc, wgc))
     gm_db = 20.0 * np.log10(gm)
     up, down = gm_db > 0, gm_db < 0

@@ -6,13 +6,21 @@ The mixing logic turns the acceleration demands ``roll``, ``pitch``, ``yaw``
 RCS and throttle commands go to the vehicle directly.
 """
 
-import control
-
 from robustlv import vehicle as vehicle_models
 from robustlv.control.errors import ControlError
-from robustlv.control.signals import plain, renamed
+from robustlv.control.signals import connect, renamed
+from robustlv.vehicle.actuator import actuator_bank
+from robustlv.vehicle.mixing import mixing_matrix
 
 DEMANDS = ("roll", "pitch", "yaw")
+
+
+def analysis_vehicle(dataset, *, slosh=True, flex=True):
+    """The vehicle of the stability analysis: slosh, flex and the tail-wags-dog load torques on the actuators.
+
+    With ``slosh=False, flex=False`` it is the rigid vehicle of the rigid-body margins.
+    """
+    return vehicle_models.build_model(dataset, slosh=slosh, flex=flex, twd=True)
 
 
 def rigid_vehicle(dataset):
@@ -22,12 +30,18 @@ def rigid_vehicle(dataset):
 
 def mixing_system(dataset):
     """The slice's mixing logic as a static StateSpace from the demands to the effector commands."""
-    return vehicle_models.mixing_matrix(dataset)
+    return mixing_matrix(dataset).as_system()
 
 
 def actuator_system(dataset):
-    """The bank of gimbal actuators of the slice (inputs ``<gimbal>_cmd``, outputs ``<gimbal>``)."""
-    return vehicle_models.actuator_bank(dataset)
+    """The bank of gimbal actuators of the slice.
+
+    Inputs ``<gimbal>_cmd`` and the load torques ``torque_<a>_<i>``; outputs
+    ``<gimbal>`` and the gimbal accelerations ``dd<a>_<i>`` (see
+    :mod:`robustlv.vehicle.actuator`); with a vehicle built with ``twd=True``
+    the two are joined by name.
+    """
+    return actuator_bank(dataset)
 
 
 def _commanding(mixing, targets, *, suffix):
@@ -49,9 +63,7 @@ def demand_model(dataset, *, rigid=None, mixing=None):
     mixing = mixing_system(dataset) if mixing is None else mixing
     mixing = _commanding(mixing, set(rigid.input_labels), suffix="")
     demands = [d for d in DEMANDS if d in mixing.input_labels]
-    system = control.interconnect([renamed(rigid, name="vehicle"), mixing], inputs=demands,
-                                  outputs=list(rigid.output_labels), check_unused=False)
-    return plain(system, name=f"{dataset.name}_design")
+    return connect([rigid, mixing], demands, list(rigid.output_labels), name=f"{dataset.name}_design")
 
 
 def assemble_plant(vehicle, mixing, actuators):
@@ -85,6 +97,4 @@ def assemble_plant(vehicle, mixing, actuators):
     demands = [d for d in DEMANDS if d in mixing.input_labels]
     inputs = demands + [u for u in vehicle.input_labels if u not in driven]
     outputs = list(vehicle.output_labels) + [y for y in actuators.output_labels if y not in vehicle.output_labels]
-    system = control.interconnect([renamed(vehicle, name="vehicle"), renamed(actuators, name="actuators"), mixing],
-                                  inputs=inputs, outputs=outputs, check_unused=False)
-    return plain(system, name="plant")
+    return connect([vehicle, actuators, mixing], inputs, outputs, name="plant")
