@@ -16,8 +16,10 @@ from robustlv.static.mixing import ControlAuthority, control_authority, full_par
 from robustlv.static.performance import COLUMNS, Dispersions, StaticPerformance, performance_at, static_performance
 from robustlv.static.stability import (cn_beta_about_cg, cn_beta_dynamic, incidence_partials,
                                        lateral_control_departure, time_to_double)
+from robustlv.static.output import StaticAnalysis, max_q_time, write_static_analysis
 from robustlv.static.trim import (TrimHistory, TrimSolution, disturbance_accelerations, load_trim, trim_along,
                                   trim_slice)
+from robustlv.static.vectors import Vector, VectorDiagram, vector_diagrams
 
 __all__ = [
     "COLUMNS", "DEMANDS", "AeroPoint", "ControlAuthority", "Dispersions", "StageData", "StaticEffectors",
@@ -25,5 +27,6 @@ __all__ = [
     "cn_beta_dynamic", "control_authority", "disturbance_accelerations", "full_participation_mixing",
     "incidence_partials", "lateral_control_departure", "load_trim", "mass_at", "nearby_machs", "performance_at",
     "slice_at", "stage_data", "static_effectors", "static_performance", "time_to_double", "trim_along",
-    "trim_slice",
+    "trim_slice", "StaticAnalysis", "Vector", "VectorDiagram", "max_q_time", "vector_diagrams",
+    "write_static_analysis",
 ]
