@@ -4,6 +4,7 @@ import numpy as np
 
 from robustlv.data.vehicle import FlexMode, FlexModeSet, ModePoint
 from robustlv.errors import RobustlvError
+from robustlv.modes.scaling import VEHICLE
 
 
 def _by_strength(numbers, strengths):
@@ -54,7 +55,7 @@ def flex_mode_set(modal, numbers, locations, *, title, notes):
     Each :class:`FlexMode` keeps its finite-element mode number and carries, for
     every location, the shape and slope of the node the location maps to.
     """
-    if modal.units != "vehicle":
+    if modal.units != VEHICLE:
         raise RobustlvError(f"{modal.source}: modal data in {modal.units} units; scale them to vehicle units "
                             "(robustlv.modes.scale_modes) before writing a flex-mode set")
     modes = []
