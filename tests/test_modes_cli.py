@@ -109,3 +109,12 @@ def test_unknown_map_node_exits_2(tmp_path, capsys):
     bad.write_text((FIXTURES / "beam5_map.toml").read_text().replace("gust = 1", "gust = 9"))
     assert cli.main(["modes", "strength", *MODAL, "--map", str(bad)]) == 2
     assert "locations.gust: found node 9" in capsys.readouterr().err
+
+
+def test_out_folder_inside_the_case_only(mini_case, capsys, tmp_path):
+    assert cli.main(["modes", "select", str(mini_case), "T10", *MODAL, *MAP, "--strongest", "2", "--write",
+                     "--out", str(tmp_path / "elsewhere")]) == 2
+    assert "outside the case folder" in capsys.readouterr().err
+    assert cli.main(["modes", "select", str(mini_case), "T10", *MODAL, *MAP, "--strongest", "2", "--write",
+                     "--out", str(mini_case / "flex")]) == 0
+    assert load_case(mini_case).slice("T10").flex.modes_file == "../flex/T10_modes.toml"
