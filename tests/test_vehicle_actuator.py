@@ -22,22 +22,28 @@ def test_combined_stiffness_is_the_series_spring(t10):
     assert t10.actuator.combined_stiffness() == pytest.approx(24e6 / 13, rel=1e-12)
 
 
-def test_actuator_transfer_functions(t10):
-    """x' = k (R u - x), I delta'' = K_T (x/R - delta) + T_load give
-    delta/u = k/(s+k) * w_n^2/(s^2 + w_n^2) and delta/T_load = 1/(I (s^2 + w_n^2)), w_n^2 = K_T / I;
-    delta''/u = s^2 delta/u, x/u = k R/(s+k)."""
+@pytest.mark.parametrize("zeta", [0.0, 0.1])
+def test_actuator_transfer_functions(t10, zeta):
+    """x' = k (R u - x), I delta'' = (K_T + c s)(x/R - delta) + T_load (c = 2 zeta sqrt(K_T I)) give
+    delta/u = k/(s+k) (K_T + c s)/(I s^2 + c s + K_T), delta/T_load = 1/(I s^2 + c s + K_T),
+    delta''/u = s^2 delta/u, x/u = k R/(s+k); the rocking poles are those of s^2 + 2 zeta w s + w^2,
+    w^2 = K_T / I."""
     act, eng = t10.actuator, t10.tvc_engines[0]
-    sys = actuator_model(act, eng, 1, "y")
+    sys = actuator_model(act, eng, 1, "y", rocking_damping=zeta)
     assert sys.input_labels == ["dy_1_cmd", "torque_y_1"] and sys.output_labels == ["dy_1", "ddy_1", "xy_1"]
     k, arm, kt, inertia = act.loop_gain_per_s, act.moment_arm_ft, act.combined_stiffness(), eng.nozzle_inertia_slug_ft2
-    wn2 = kt / inertia
+    c = 2 * zeta * np.sqrt(kt * inertia)
     for w in (0.0, 3.0, 30.0, 300.0):
         s = 1j * w
         g = sys(s)
-        cmd = k / (s + k) * wn2 / (s ** 2 + wn2)
-        np.testing.assert_allclose(g[:, 0], [cmd, s ** 2 * cmd, k * arm / (s + k)], rtol=1e-10, atol=1e-12 * wn2)
-        load = 1 / (inertia * (s ** 2 + wn2))
-        np.testing.assert_allclose(g[:, 1], [load, s ** 2 * load, 0.0], rtol=1e-10, atol=1e-15)
+        rock = inertia * s ** 2 + c * s + kt
+        cmd = k / (s + k) * (kt + c * s) / rock
+        np.testing.assert_allclose(g[:, 0], [cmd, s ** 2 * cmd, k * arm / (s + k)], rtol=1e-10, atol=1e-12 * kt)
+        np.testing.assert_allclose(g[:, 1], [1 / rock, s ** 2 / rock, 0.0], rtol=1e-10, atol=1e-15)
+    wn = np.sqrt(kt / inertia)
+    expected = np.sort_complex(np.array([-k, -zeta * wn + 1j * wn * np.sqrt(1 - zeta ** 2),
+                                         -zeta * wn - 1j * wn * np.sqrt(1 - zeta ** 2)]))
+    np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(sys.A)), expected, rtol=1e-10)
 
 
 def test_bank_is_every_plane_of_every_tvc_engine(t10):

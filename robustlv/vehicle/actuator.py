@@ -9,14 +9,16 @@ Per engine and gimbal plane ``a`` (``y`` pitch, ``z`` yaw) of TVC engine ``i``:
   structure, nozzle), combined into ``K_T`` (ft lbf/rad at the gimbal,
   :meth:`robustlv.data.Actuator.combined_stiffness`): control torque
   ``T_c = K_T (x / R - delta)``;
-* nozzle: ``I_e delta'' = T_c + T_load`` with ``I_e`` the engine inertia about the gimbal
-  and ``T_load`` the vehicle's ``torque_<a>_<i>`` output (tail-wags-dog model).
+* nozzle: ``I_e delta'' = T_c + c (x'/R - delta') + T_load`` with ``I_e`` the engine inertia
+  about the gimbal, ``T_load`` the vehicle's ``torque_<a>_<i>`` output (tail-wags-dog model)
+  and ``c = 2 zeta sqrt(K_T I_e)`` the damping across the series springs for a rocking-mode
+  damping ratio ``zeta`` (``rocking_damping``; the dataset schema has no such field yet, so the
+  default 0 leaves the rocking mode ``sqrt(K_T / I_e)`` undamped until the vehicle couples it).
 
 Signals: input ``d<a>_<i>_cmd`` (rad) and ``torque_<a>_<i>`` (ft lbf); states
 ``x<a>_<i>`` (ft), ``d<a>_<i>`` (rad), ``d<a>_<i>_rate`` (rad/s); outputs
 ``d<a>_<i>`` (rad), ``dd<a>_<i>`` (rad/s^2, the vehicle's tail-wags-dog input) and
-``x<a>_<i>`` (ft). The structure carries no damping of its own: the nozzle's rocking
-mode ``sqrt(K_T / I_e)`` is undamped until the vehicle's load torque couples it.
+``x<a>_<i>`` (ft).
 """
 
 import control
@@ -26,13 +28,16 @@ from robustlv.errors import DatasetError
 from robustlv.vehicle.effectors import gimbal_planes
 
 
-def actuator_matrices(actuator, engine):
+def actuator_matrices(actuator, engine, rocking_damping=0.0):
     """(A, B, C, D) of one gimbal plane; states (x, delta, delta_rate), inputs (delta_cmd, T_load),
     outputs (delta, delta'', x)."""
     k, arm, kt, inertia = (actuator.loop_gain_per_s, actuator.moment_arm_ft, actuator.combined_stiffness(),
                            engine.nozzle_inertia_slug_ft2)
-    a = np.array([[-k, 0.0, 0.0], [0.0, 0.0, 1.0], [kt / (arm * inertia), -kt / inertia, 0.0]])
-    b = np.array([[k * arm, 0.0], [0.0, 0.0], [0.0, 1.0 / inertia]])
+    c = 2.0 * rocking_damping * np.sqrt(kt * inertia)
+    # x'/R = k (u - x/R) enters through the damper
+    a = np.array([[-k, 0.0, 0.0], [0.0, 0.0, 1.0],
+                  [(kt - c * k) / (arm * inertia), -kt / inertia, -c / inertia]])
+    b = np.array([[k * arm, 0.0], [0.0, 0.0], [c * k / inertia, 1.0 / inertia]])
     c = np.array([[0.0, 1.0, 0.0], a[2], [1.0, 0.0, 0.0]])
     d = np.array([[0.0, 0.0], b[2], [0.0, 0.0]])
     return a, b, c, d
@@ -45,7 +50,7 @@ def _require_inertia(engine, source):
                            "the positive inertia of the gimballing engine about its gimbal (the actuator moves it)")
 
 
-def actuator_model(actuator, engine, index, plane, *, source=""):
+def actuator_model(actuator, engine, index, plane, *, rocking_damping=0.0, source=""):
     """The linear actuator of one gimbal plane of TVC engine ``index`` (1-based, ``dataset.tvc_engines`` order).
 
     Parameters
@@ -57,6 +62,8 @@ def actuator_model(actuator, engine, index, plane, *, source=""):
         Engine number ``i`` in the signal names.
     plane : {"y", "z"}
         Pitch (``dy``) or yaw (``dz``) gimbal.
+    rocking_damping : float
+        Damping ratio of the nozzle rocking mode (see the module docstring).
     source : str
         Dataset file, for error messages.
 
@@ -67,18 +74,19 @@ def actuator_model(actuator, engine, index, plane, *, source=""):
         ``dd<plane>_<i>``, ``x<plane>_<i>``; the equations are in the module docstring.
     """
     _require_inertia(engine, source)
-    a, b, c, d = actuator_matrices(actuator, engine)
+    a, b, c, d = actuator_matrices(actuator, engine, rocking_damping)
     g = f"d{plane}_{index}"
     return control.ss(a, b, c, d, states=[f"x{plane}_{index}", g, f"{g}_rate"],
                       inputs=[f"{g}_cmd", f"torque_{plane}_{index}"], outputs=[g, f"d{g}", f"x{plane}_{index}"],
                       name=f"actuator_{g}")
 
 
-def actuator_bank(dataset):
+def actuator_bank(dataset, *, rocking_damping=0.0):
     """All gimbal actuators of the slice's TVC engines in parallel (both planes where the engine gimbals).
 
     Block-diagonal assembly of :func:`actuator_model` for every plane of every engine in
-    ``dataset.tvc_engines`` order, using ``dataset.actuator``.
+    ``dataset.tvc_engines`` order, using ``dataset.actuator`` and the rocking-mode damping ratio
+    ``rocking_damping`` for all.
 
     Returns
     -------
@@ -98,7 +106,7 @@ def actuator_bank(dataset):
     for i, engine in enumerate(dataset.tvc_engines, start=1):
         _require_inertia(engine, dataset.source)
         for plane, _ in gimbal_planes(engine):
-            blocks.append(actuator_matrices(dataset.actuator, engine))
+            blocks.append(actuator_matrices(dataset.actuator, engine, rocking_damping))
             names.append((i, plane))
     n = len(blocks)
     a = np.zeros((3 * n, 3 * n))
