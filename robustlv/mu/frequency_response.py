@@ -63,7 +63,7 @@ def frequency_response(system, omega):
         return np.broadcast_to(d.astype(complex), (omega.size,) + d.shape).copy()
     eigenvalues, vectors = np.linalg.eig(a)
     if np.linalg.cond(vectors) > MODAL_CONDITION_MAX:
-        response = np.moveaxis(np.asarray(system.frequency_response(omega).complex), -1, 0)
+        response = np.moveaxis(np.asarray(system.frequency_response(omega, squeeze=False).complex), -1, 0)
         response = response.reshape((omega.size,) + d.shape)
     else:
         with np.errstate(divide="ignore", invalid="ignore"):

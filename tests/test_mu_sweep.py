@@ -1,0 +1,55 @@
+"""Frequency sweeps: input checks, progress, data input, consistency with pointwise mu."""
+
+import control
+import numpy as np
+import pytest
+
+from robustlv.mu import (ComplexFull, ComplexScalar, MuError, MuOptions, RealScalar,
+                         frequency_response, mu, mu_sweep)
+
+
+def _stable_system(seed, states=6, outputs=3, inputs=3):
+    rng = np.random.default_rng(seed)
+    a = rng.standard_normal((states, states))
+    a -= (np.abs(np.linalg.eigvals(a).real).max() + 0.5) * np.eye(states)
+    return control.ss(a, rng.standard_normal((states, inputs)), rng.standard_normal((outputs, states)),
+                      rng.standard_normal((outputs, inputs)))
+
+
+def test_unstable_system_is_refused_with_its_poles():
+    system = control.ss([[0.5, 0.0], [0.0, -1.0]], np.eye(2), np.eye(2), np.zeros((2, 2)))
+    with pytest.raises(MuError, match=r"0\.5\+0j"):
+        mu_sweep(system, [ComplexScalar(1), ComplexScalar(1)], np.logspace(-1, 1, 5))
+
+
+def test_bad_grid_is_refused():
+    with pytest.raises(MuError, match="strictly increasing"):
+        mu_sweep(_stable_system(0), [ComplexFull(3, 3)], [1.0, 0.5])
+
+
+def test_sweep_matches_pointwise_bounds_and_reports_progress():
+    # Independent path: mu() on python-control's own frequency response at each grid point.
+    system = _stable_system(1)
+    blocks = [RealScalar(1), ComplexScalar(1), ComplexScalar(1)]
+    omega = np.logspace(-1, 1, 20)
+    calls = []
+    sweep = mu_sweep(system, blocks, omega, options=MuOptions(sdp="never"),
+                     progress=lambda done, total: calls.append((done, total)))
+    assert calls[-1] == (20, 20)
+    reference = np.moveaxis(system.frequency_response(omega).complex, -1, 0)
+    pointwise = mu(reference, blocks, options=MuOptions(sdp="never"))
+    assert np.allclose(sweep.upper, pointwise.upper, rtol=2e-3)
+    assert np.all(sweep.lower <= sweep.upper)
+    assert sweep.peak_upper >= sweep.upper.max() * (1 - 1e-12)
+    assert sweep.peak_lower >= sweep.lower.max()
+
+
+def test_frequency_response_data_gives_grid_peak():
+    system = _stable_system(2)
+    omega = np.logspace(-1, 1, 15)
+    data = frequency_response(system, omega)
+    sweep = mu_sweep(data, [ComplexFull(3, 3)], omega)
+    sigma = np.linalg.norm(data, 2, axis=(1, 2))
+    # One full block: mu = sigma_max at every frequency (Packard & Doyle 1993).
+    assert np.allclose(sweep.upper, sigma, rtol=1e-6)
+    assert sweep.peak_omega == omega[np.argmax(sigma)]
