@@ -5,7 +5,9 @@
     <node number> <node ID> <description ...> <x> <y> <z>
 
 node numbers 1, 2, ... in order, the node ID being the node's number in the
-finite-element model and x, y, z its location (for reference only).
+finite-element model, the description optionally in double quotes, and x, y, z
+its location (for reference only). This is what
+:mod:`robustlv.casegen.modal_files` writes.
 
 ``.mod``, the modal data: title lines, then one frame per mode::
 
@@ -38,7 +40,7 @@ def _tokens(line):
     return re.split(r"[\s=,:;]+", line.strip().replace("#", " "))
 
 
-def _lines(path, what):
+def _text(path, what):
     path = pathlib.Path(path)
     try:
         text = path.read_text(encoding="utf-8", errors="strict")
@@ -47,8 +49,19 @@ def _lines(path, what):
     except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
         raise DatasetError(path, "", f"a file that cannot be read ({exc.__class__.__name__})",
                            f"a readable text {what}") from None
-    return [(i, line) for i, line in enumerate(text.splitlines(), start=1)
+    return text
+
+
+def _lines(path, what):
+    return [(i, line) for i, line in enumerate(_text(path, what).splitlines(), start=1)
             if line.strip() and not line.lstrip().startswith("#")]
+
+
+def _first_comment(path):
+    for line in _text(path, "text file").splitlines():
+        if line.lstrip().startswith("#") and line.strip("# \t"):
+            return line.strip("# \t")
+    return ""
 
 
 def _is_int(token):
@@ -87,7 +100,7 @@ def read_node_map(path):
                                "(nodes numbered 1, 2, ... in order)")
         if node_id in [n.node_id for n in nodes]:
             raise DatasetError(path, where, f"node ID {node_id} a second time", "a distinct ID for every node")
-        nodes.append(Node(number=node_number, node_id=node_id, description=" ".join(tokens[2:-3]),
+        nodes.append(Node(number=node_number, node_id=node_id, description=" ".join(tokens[2:-3]).strip('"'),
                           location=tuple(_numbers(tokens[-3:]))))
     if not nodes:
         raise DatasetError(path, "", "no node lines", "at least one line: node number, node ID, description, x, y, z")
@@ -123,7 +136,7 @@ def read_modes(path, n_nodes):
     Returns
     -------
     title : str
-        The title lines, joined.
+        The title lines, joined (without any: the first comment line).
     modes : tuple of :class:`FeMode`
         The modes in file order, in the file's units.
 
@@ -139,7 +152,7 @@ def read_modes(path, n_nodes):
     if not starts:
         raise DatasetError(path, "", "no frame starting with MODE", "one frame per mode: a line "
                            "'MODE <number> <frequency> <damping> <generalized mass>', then one line per node")
-    title = " ".join(line.strip() for _, line in lines[: starts[0]])
+    title = " ".join(line.strip() for _, line in lines[: starts[0]]) or _first_comment(path)
     modes, numbered = [], None
     for k, start in enumerate(starts):
         (number, frequency, damping, mass), first = _frame_header(path, lines, start)
