@@ -6,6 +6,7 @@ import math
 from robustlv.data import load_case
 from robustlv.errors import RobustlvError
 from robustlv.static import Dispersions, load_trim, stage_data, write_static_analysis
+from robustlv.static.condition import DEFAULT_THROTTLE_ROOM
 
 
 def add_parser(sub):
@@ -23,6 +24,9 @@ def add_parser(sub):
     parser.add_argument("--trim-init", help="a trim_stage<N>.json of an earlier run to start the trim from")
     parser.add_argument("--alpha-max", type=float, default=4.0, help="alpha dispersion, deg (default 4)")
     parser.add_argument("--beta-max", type=float, default=4.0, help="beta dispersion, deg (default 4)")
+    parser.add_argument("--throttle-room", type=float, default=DEFAULT_THROTTLE_ROOM,
+                        help="throttle range +-fraction for the trim, for engines whose data give none "
+                             f"(default {DEFAULT_THROTTLE_ROOM:g})")
     parser.add_argument("--gust", type=float, default=30.0, help="wind-gust speed, ft/s (default 30)")
     parser.set_defaults(run=run)
 
@@ -47,7 +51,7 @@ def _summary(result):
 
 def run(args):
     case = load_case(args.case)
-    data = stage_data(case, args.stage)
+    data = stage_data(case, args.stage, throttle_room=args.throttle_room)
     traj = data.trajectory
     if args.time is not None and not traj.time_s[0] <= args.time <= traj.time_s[-1]:
         raise RobustlvError(f"--time {args.time:g} s is outside the stage-{args.stage} trajectory; expected a "

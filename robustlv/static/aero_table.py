@@ -76,6 +76,23 @@ def aero_point(table: AeroTable, mach, alpha_rad):
     return AeroPoint(mach=mach, alpha_rad=alpha, **values, **slopes)
 
 
+def aero_curves(table: AeroTable, mach, alpha_rad):
+    """Coefficients and alpha-slopes at one Mach along an array of incidences (clamped to the grid).
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        Keys ``ca``, ``cz``, ``cm`` and ``ca_alpha_per_rad``, ``cz_alpha_per_rad``, ``cm_alpha_per_rad``.
+    """
+    mach = float(np.clip(mach, table.mach[0], table.mach[-1]))
+    alpha = np.clip(np.asarray(alpha_rad, float), np.radians(table.alpha_deg[0]), np.radians(table.alpha_deg[-1]))
+    curves = {}
+    for name, spline in _splines(table).items():
+        curves[name] = spline.ev(np.full_like(alpha, mach), alpha)
+        curves[f"{name}_alpha_per_rad"] = spline.ev(np.full_like(alpha, mach), alpha, dy=1)
+    return curves
+
+
 def cmq_at(table: AeroTable, mach):
     """Pitch damping derivative Cmq (1/rad) at ``mach``, linear in Mach; 0 when the table has none."""
     if not table.cmq_per_rad:

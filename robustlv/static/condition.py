@@ -8,7 +8,10 @@ coefficients from the aero table at the trajectory's Mach and alpha, and the
 engines, RCS jets, geometry and sensors from a slice of the stage (its
 ``template``). The engine thrusts are scaled together so that their sum equals
 the trajectory's thrust; throttling then only has to make up the difference
-between the trajectory's drag and the aero table's.
+between the trajectory's drag and the aero table's. As in the reference
+document's static analysis, engines whose data give no throttle range may
+throttle by a small ``throttle_room`` for the trim only (the dynamic models
+ignore it).
 """
 
 import dataclasses
@@ -18,8 +21,12 @@ import numpy as np
 from robustlv.data.slice import SliceDataset
 from robustlv.data.tables import AeroTable, MassTable, Trajectory
 from robustlv.data.vehicle import Aerodynamics, FlightCondition, MassProperties
-from robustlv.errors import DatasetError
+from robustlv.errors import DatasetError, RobustlvError
 from robustlv.static.aero_table import aero_point, cmq_at
+
+# Reference document section 1.1: the engine files allow "a little room for throttling" to
+# match the trajectory's axial acceleration in the trim; 5 % of thrust is that room here.
+DEFAULT_THROTTLE_ROOM = 0.05
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -34,6 +41,9 @@ class StageData:
     aero_table : AeroTable
     template : SliceDataset
         A slice of the stage giving engines, RCS jets, geometry and sensors.
+    throttle_room : float
+        Throttle range ``1 +- throttle_room`` (fraction of thrust) given to engines whose
+        ``throttle_range`` is a single point.
     source : str
         Where the tables came from (for messages).
     """
@@ -43,10 +53,11 @@ class StageData:
     mass_table: MassTable
     aero_table: AeroTable
     template: SliceDataset
+    throttle_room: float = DEFAULT_THROTTLE_ROOM
     source: str = ""
 
 
-def stage_data(case, stage):
+def stage_data(case, stage, throttle_room=DEFAULT_THROTTLE_ROOM):
     """Collect :class:`StageData` of stage ``stage`` from a loaded case.
 
     The template is the first slice of the stage in flight order. A missing table or a
@@ -62,8 +73,12 @@ def stage_data(case, stage):
     if not slices:
         raise DatasetError(where, "slices", f"no slice of stage {stage}",
                            f"at least one stage-{stage} slice to take the engines and geometry from")
+    if not 0.0 <= throttle_room < 1.0:
+        raise RobustlvError(f"throttle room {throttle_room:g} is not usable; expected a fraction of thrust "
+                            "from 0 (no throttling) to below 1.")
     return StageData(stage=stage, trajectory=tables.trajectory, mass_table=tables.mass_table,
-                     aero_table=tables.aero_table, template=slices[0], source=str(where))
+                     aero_table=tables.aero_table, template=slices[0], throttle_room=float(throttle_room),
+                     source=str(where))
 
 
 def aerodynamics_at(table: AeroTable, mach, alpha_rad, beta_rad=0.0):
@@ -90,6 +105,11 @@ def mass_at(table: MassTable, mass_slug):
                           izz_slug_ft2=table.at("izz_slug_ft2", mass_slug))
 
 
+def _throttle_range(engine, room):
+    low, high = engine.throttle_range
+    return (1.0 - room, 1.0 + room) if low == high else (low, high)
+
+
 def slice_at(data: StageData, time_s, *, alpha_deg=None, beta_deg=0.0):
     """The vehicle of ``data`` at trajectory time ``time_s`` as a :class:`SliceDataset`.
 
@@ -104,7 +124,8 @@ def slice_at(data: StageData, time_s, *, alpha_deg=None, beta_deg=0.0):
     Returns
     -------
     SliceDataset
-        Named ``t<time>``; engine thrusts scaled to sum to the trajectory's thrust.
+        Named ``t<time>``; engine thrusts scaled to sum to the trajectory's thrust, throttle
+        ranges widened by ``data.throttle_room`` where they are a point.
     """
     traj = data.trajectory
     t = float(np.clip(time_s, traj.time_s[0], traj.time_s[-1]))
@@ -119,7 +140,8 @@ def slice_at(data: StageData, time_s, *, alpha_deg=None, beta_deg=0.0):
     engines = data.template.engines
     nominal = sum(e.thrust_lbf for e in engines)
     scale = traj.at("thrust_lbf", t) / nominal
-    engines = tuple(dataclasses.replace(e, thrust_lbf=e.thrust_lbf * scale) for e in engines)
+    engines = tuple(dataclasses.replace(e, thrust_lbf=e.thrust_lbf * scale,
+                                        throttle_range=_throttle_range(e, data.throttle_room)) for e in engines)
     return dataclasses.replace(
         data.template, name=f"t{t:g}", title=f"stage {data.stage} at t = {t:g} s (static analysis)",
         flight=flight, mass=mass_at(data.mass_table, traj.at("mass_slug", t)),

@@ -2,9 +2,8 @@
 
 For trim and static performance all effectors participate: the gimbal angles
 ``dy_<i>``, ``dz_<i>`` (rad), a throttle ``throttle_<i>`` for every engine
-that may throttle (``throttle`` set, or a ``throttle_range`` wider than a
-point; the trim may use the range even where the dynamic models ignore the
-throttle) and the RCS jets ``rcs_<name>`` (lbf). The demands are the roll,
+whose ``throttle_range`` is wider than a point (the trim may use the range
+even where the dynamic models ignore the throttle) and the RCS jets ``rcs_<name>`` (lbf). The demands are the roll,
 pitch and yaw angular accelerations and the axial acceleration: 25 x 4 for a
 9-engine stage with 8 TVC engines, 7 x 4 for one TVC engine and 4 jets.
 The partials are those of :func:`robustlv.vehicle.effectors.effector_partials`.
@@ -49,15 +48,16 @@ class StaticEffectors:
         return 0.5 * (self.upper - self.lower)
 
 
-def _throttling(engine):
-    low, high = engine.throttle_range
-    return engine.throttle or high > low
+def with_trim_throttles(dataset: SliceDataset):
+    """``dataset`` with ``throttle`` set exactly on the engines whose ``throttle_range`` is wider than a point."""
+    engines = tuple(dataclasses.replace(e, throttle=e.throttle_range[1] > e.throttle_range[0])
+                    for e in dataset.engines)
+    return dataclasses.replace(dataset, engines=engines)
 
 
 def static_effectors(dataset: SliceDataset):
     """All effectors of ``dataset`` with their 4-DOF partials and limits (see the module docstring)."""
-    engines = tuple(dataclasses.replace(e, throttle=_throttling(e)) for e in dataset.engines)
-    full = dataclasses.replace(dataset, engines=engines)
+    full = with_trim_throttles(dataset)
     partials, _, names = effector_partials(full, gimbals=True, throttles=True, rcs=True, axial=True)
     force = {load.name: load.force for load in gimbal_loads(full) + throttle_loads(full) + rcs_loads(full)}
     lateral = np.array([force[name][1:] for name in names], float).reshape(-1, 2).T / dataset.mass.mass_slug

@@ -1,27 +1,32 @@
-"""Full-participation effector combination for static analysis, and what it can achieve.
-
-Replace :func:`full_participation_mixing` by the 4-DOF static variant of
-``robustlv.vehicle.mixing_matrix`` when the vehicle layer provides it; the
-rest of this module only needs a mixing matrix ``K`` with ``B K = I``.
-"""
+"""The static-analysis mixing logic (full participation of every effector) and what it can achieve."""
 
 import dataclasses
 
 import numpy as np
 
-from robustlv.static.effectors import DEMANDS, StaticEffectors
+from robustlv.static.effectors import DEMANDS, StaticEffectors, with_trim_throttles
+from robustlv.vehicle.mixing import mixing_matrix
 
 
-def full_participation_mixing(effectors: StaticEffectors):
-    """Weighted minimum-effort mixing matrix K (n x 4): u = K a_demanded.
+def static_mixing(dataset, effectors: StaticEffectors):
+    """Mixing matrix K (n_effectors x 4, columns roll, pitch, yaw, axial): u = K a_demanded.
 
-    Solves, for every demand vector a, ``min ||S^-1 u||`` subject to ``B u = a``,
-    with ``S = diag(half range)``: ``K = S pinv(B S)``. Every effector takes part
-    in proportion to its full-range authority, so ``B K = I`` on the demands the
-    effectors span.
+    The 4-DOF static-analysis form of :func:`robustlv.vehicle.mixing.mixing_matrix` over
+    every gimbal, throttle and RCS jet (weighted minimum-norm ``P K = I``). When no engine
+    may throttle the axial acceleration is not controlled: K is the 3-DOF matrix with a
+    zero axial column.
     """
-    scale = effectors.half_range
-    return scale[:, None] * np.linalg.pinv(effectors.partials * scale[None, :])
+    throttling = any(n.startswith("throttle_") for n in effectors.names)
+    logic = mixing_matrix(with_trim_throttles(dataset), gimbals=True, rcs=True, throttles=throttling,
+                          axial=throttling)
+    rows = {name: i for i, name in enumerate(logic.commands)}
+    columns = {name: k for k, name in enumerate(logic.demands)}
+    matrix = np.zeros((len(effectors.names), len(DEMANDS)))
+    for i, name in enumerate(effectors.names):
+        for k, demand in enumerate(DEMANDS):
+            if demand in columns:
+                matrix[i, k] = logic.matrix[rows[name], columns[demand]]
+    return matrix
 
 
 @dataclasses.dataclass(frozen=True)
@@ -53,8 +58,12 @@ def control_authority(effectors: StaticEffectors, mixing):
     for k in range(mixing.shape[1]):
         column = mixing[:, k]
         used = np.abs(column) > 1e-12 * max(np.abs(column).max(), 1e-300)
+        if not used.any():
+            positive.append(0.0)
+            negative.append(0.0)
+            continue
         up = np.where(column > 0, effectors.upper, effectors.lower)[used] / column[used]
         down = np.where(column > 0, -effectors.lower, -effectors.upper)[used] / column[used]
-        positive.append(achieved[k] * up.min() if used.any() else 0.0)
-        negative.append(-achieved[k] * down.min() if used.any() else 0.0)
+        positive.append(achieved[k] * up.min())
+        negative.append(-achieved[k] * down.min())
     return ControlAuthority(positive=np.array(positive), negative=np.array(negative))

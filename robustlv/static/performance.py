@@ -27,7 +27,7 @@ import numpy as np
 
 from robustlv.static.condition import StageData, slice_at
 from robustlv.static.effectors import static_effectors
-from robustlv.static.mixing import control_authority, full_participation_mixing
+from robustlv.static.mixing import control_authority, static_mixing
 from robustlv.static.stability import cn_beta_dynamic, incidence_partials, lateral_control_departure, time_to_double
 from robustlv.static.trim import disturbance_accelerations
 
@@ -92,7 +92,7 @@ def performance_at(data: StageData, time_s, dispersions=Dispersions()):
     flight = nominal.flight
     torque = data.trajectory.disturbance_torque_ft_lbf
     effectors = static_effectors(nominal)
-    mixing = full_participation_mixing(effectors)
+    mixing = static_mixing(nominal, effectors)
     authority = control_authority(effectors, mixing)
     per_alpha, per_beta, _, _ = incidence_partials(nominal)
     m_alpha, n_beta = float(per_alpha[1]), float(per_beta[2])

@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from robustlv.static.aero_table import aero_point, nearby_machs  # noqa: E402
+from robustlv.static.aero_table import aero_curves, nearby_machs  # noqa: E402
 
 TRAJECTORY_PANELS = (("altitude_ft", "altitude (ft)"), ("velocity_ft_s", "velocity (ft/s)"), ("mach", "Mach"),
                      ("qbar_psf", "Q-bar (psf)"), ("alpha_deg", "alpha (deg)"), ("gamma_deg", "gamma (deg)"),
@@ -47,8 +47,7 @@ def plot_aero_coefficients(table, mach, path, derivatives=False):
     fig, axes = _grid(len(panels))
     for ax, (name, sign, angle), label in zip(axes, panels, labels):
         for m in nearby_machs(table, mach):
-            values = [sign * getattr(aero_point(table, m, np.radians(a)), name + suffix) for a in alpha_deg]
-            ax.plot(alpha_deg, values, label=f"M {m:g}")
+            ax.plot(alpha_deg, sign * aero_curves(table, m, np.radians(alpha_deg))[name + suffix], label=f"M {m:g}")
         ax.set_xlabel(f"{angle} (deg)")
         ax.set_ylabel(f"{label}_{angle} (1/rad)" if derivatives else label)
         ax.grid(True)

@@ -19,7 +19,7 @@ import numpy as np
 
 from robustlv.static.condition import StageData, slice_at
 from robustlv.static.effectors import static_effectors
-from robustlv.static.mixing import control_authority, full_participation_mixing
+from robustlv.static.mixing import control_authority, static_mixing
 from robustlv.static.performance import Dispersions
 from robustlv.static.stability import incidence_partials
 
@@ -62,7 +62,7 @@ def vector_diagrams(data: StageData, time_s, dispersions=Dispersions()):
     """
     dataset = slice_at(data, time_s)
     effectors = static_effectors(dataset)
-    mixing = full_participation_mixing(effectors)
+    mixing = static_mixing(dataset, effectors)
     authority = control_authority(effectors, mixing)
     per_alpha, per_beta, z_alpha, y_beta = incidence_partials(dataset)
     j, m = dataset.mass.inertia_matrix(), dataset.mass.mass_slug
