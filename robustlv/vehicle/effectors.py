@@ -24,6 +24,11 @@ from robustlv.data.slice import SliceDataset
 E_X, E_Y, E_Z = np.eye(3)
 
 
+def cross3(a, b):
+    """a x b of two 3-vectors (numpy.cross costs tens of microseconds per call at this size)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 @dataclasses.dataclass(frozen=True)
 class EffectorLoad:
     """Load one unit of an effector command puts on the vehicle.
@@ -51,7 +56,7 @@ class EffectorLoad:
 
     def moment_about(self, cg_ft):
         """Moment about ``cg_ft``: M = (p - cg) x F + C (ft lbf per unit command)."""
-        return np.cross(self.position_ft - np.asarray(cg_ft, float), self.force) + self.couple
+        return cross3(self.position_ft - np.asarray(cg_ft, float), self.force) + self.couple
 
 
 def nozzle_axis(engine):
@@ -80,7 +85,7 @@ def gimbal_loads(dataset: SliceDataset):
         d0 = nozzle_axis(engine)
         for plane, axis in gimbal_planes(engine):
             loads.append(EffectorLoad(f"d{plane}_{i}", engine.name, np.asarray(engine.position_ft, float),
-                                      engine.thrust_lbf * np.cross(axis, d0), np.zeros(3)))
+                                      engine.thrust_lbf * cross3(axis, d0), np.zeros(3)))
     return loads
 
 
@@ -99,7 +104,7 @@ def tail_wags_dog_loads(dataset: SliceDataset):
         ml = engine.nozzle_mass_slug * engine.nozzle_cg_to_gimbal_ft
         for plane, axis in gimbal_planes(engine):
             loads.append(EffectorLoad(f"dd{plane}_{i}", engine.name, np.asarray(engine.position_ft, float),
-                                      ml * np.cross(axis, d0), -engine.nozzle_inertia_slug_ft2 * axis))
+                                      ml * cross3(axis, d0), -engine.nozzle_inertia_slug_ft2 * axis))
     return loads
 
 

@@ -67,8 +67,8 @@ import control
 
 from robustlv.data.slice import SliceDataset, mode_point
 from robustlv.errors import DatasetError
-from robustlv.vehicle.effectors import (E_X, E_Y, E_Z, gimbal_loads, gimbal_planes, nozzle_axis, rcs_loads,
-                                        tail_wags_dog_loads, throttle_loads)
+from robustlv.vehicle.effectors import (E_X, E_Y, E_Z, cross3, gimbal_loads, gimbal_planes, nozzle_axis,
+                                        rcs_loads, tail_wags_dog_loads, throttle_loads)
 from robustlv.vehicle.errors import check_model_inputs
 
 RIGID_STATES = ("phi", "p", "theta", "q", "alpha", "psi", "r", "beta")
@@ -162,11 +162,11 @@ def build_model(dataset: SliceDataset, *, slosh=True, flex=True, twd=False, n_mo
     flight, mass, aero = dataset.flight, dataset.mass, dataset.aero
     cg = np.asarray(mass.cg_ft, float)
     V, Q, ax, g = flight.velocity_ft_s, flight.qbar_psf, flight.axial_accel_ft_s2, flight.gravity_ft_s2
-    points = [{} for _ in modes]
-    for k, mode in enumerate(modes):
-        for name in mode.points:
-            points[k][name] = mode_point(mode, name)
     nm = len(modes)
+    # per location: (shapes, slopes), each n_modes x 3
+    names = set().union(*(m.points for m in modes)) if modes else set()
+    points = {name: tuple(np.array([mode_point(m, name)[j] for m in modes]).reshape(nm, 3) for j in (0, 1))
+              for name in names}
     force, moment, gen = np.zeros((3, n)), np.zeros((3, n)), np.zeros((nm, n))
 
     def unit(name):
@@ -175,12 +175,17 @@ def build_model(dataset: SliceDataset, *, slosh=True, flex=True, twd=False, n_mo
         return row
 
     def point_load(point, position, f, c, coeff):
-        """Add force f at ``position`` and couple c, both times the row ``coeff`` over states and inputs."""
-        force[:] += np.outer(f, coeff)
-        moment[:] += np.outer(np.cross(np.asarray(position, float) - cg, f) + c, coeff)
-        for k in range(nm):
-            shape, slope = points[k][point]
-            gen[k] += (shape @ f + slope @ c) * coeff
+        """Add force f at ``position`` and couple c, times ``coeff``: a column index, or a row over states and inputs."""
+        m = cross3(np.asarray(position, float) - cg, f) + c
+        q = points[point][0] @ f + points[point][1] @ c if nm else np.zeros(0)
+        if isinstance(coeff, int):
+            force[:, coeff] += f
+            moment[:, coeff] += m
+            gen[:, coeff] += q
+        else:
+            force[:] += np.outer(f, coeff)
+            moment[:] += np.outer(m, coeff)
+            gen[:] += np.outer(q, coeff)
 
     # aerodynamics, with the gust as the incidence it induces
     gust = dataset.gust.direction()
@@ -194,22 +199,22 @@ def build_model(dataset: SliceDataset, *, slosh=True, flex=True, twd=False, n_mo
     force += f_aero
     moment += m_mrc + _skew(np.asarray(aero.mrc_ft, float) - cg) @ f_aero
     f_gust = qs * np.array([0.0, aero.cy_beta_per_rad * -gust[1] / V, aero.cz_alpha_per_rad * -gust[2] / V])
-    for k in range(nm):
-        gen[k] += (points[k]["gust"][0] @ f_gust) * unit("gust")
+    if nm:
+        gen += np.outer(points["gust"][0] @ f_gust, unit("gust"))
 
     # effectors
     loads = gimbal_loads(dataset) + (tail_wags_dog_loads(dataset) if twd else [])
     loads += throttle_loads(dataset) + rcs_loads(dataset)
     for ld in loads:
-        point_load(ld.point, ld.position_ft, ld.force, ld.couple, unit(ld.name))
+        point_load(ld.point, ld.position_ft, ld.force, ld.couple, col[ld.name])
     # thrust following the structure at the gimbal
     for engine in dataset.engines:
         thrust = engine.thrust_lbf * nozzle_axis(engine)
         for k, mode in enumerate(modes):
-            shape, slope = points[k][engine.name]
-            eta = unit(f"eta_{mode.number}")
-            point_load(engine.name, engine.position_ft, np.cross(slope, thrust), np.zeros(3), eta)
-            moment[:] += np.outer(np.cross(shape, thrust), eta)
+            shape, slope = points[engine.name][0][k], points[engine.name][1][k]
+            eta = col[f"eta_{mode.number}"]
+            point_load(engine.name, engine.position_ft, cross3(slope, thrust), np.zeros(3), eta)
+            moment[:, eta] += cross3(shape, thrust)
 
     # slosh forces and couples on the tank
     slosh_rows = []
@@ -217,9 +222,9 @@ def build_model(dataset: SliceDataset, *, slosh=True, flex=True, twd=False, n_mo
         w = slosh_frequency_at(t, flight)
         for axis, e, couple in (("y", E_Y, E_Z), ("z", E_Z, -E_Y)):
             if external_slosh:
-                point_load(t.name, t.position_ft, e, np.zeros(3), unit(f"fslosh_{t.name}_{axis}"))
+                point_load(t.name, t.position_ft, e, np.zeros(3), col[f"fslosh_{t.name}_{axis}"])
                 point_load(t.name, t.position_ft, np.zeros(3), E_Y if axis == "y" else E_Z,
-                           unit(f"mslosh_{t.name}_{axis}"))
+                           col[f"mslosh_{t.name}_{axis}"])
             else:
                 pos, vel = unit(f"slosh_{t.name}_{axis}"), unit(f"slosh_{t.name}_{axis}dot")
                 spring = t.mass_slug * (w ** 2 * pos + 2 * t.damping * w * vel)
@@ -239,16 +244,11 @@ def build_model(dataset: SliceDataset, *, slosh=True, flex=True, twd=False, n_mo
     def specific_force(point, position):
         """Rows of the specific force at a point: F/m + w_dot x r + sum phi eta''."""
         f = force / rigid_mass - _skew(np.asarray(position, float) - cg) @ wdot
-        for k in range(nm):
-            f += np.outer(points[k][point][0], etadd[k])
-        return f
+        return f + points[point][0].T @ etadd if nm else f
 
     def local_rotation(point, rows):
         """Rows of the rotation (or its rate or acceleration) at a point from the mode slopes."""
-        out = np.zeros((3, n))
-        for k in range(nm):
-            out += np.outer(points[k][point][1], rows[k])
-        return out
+        return points[point][1].T @ rows if nm else np.zeros((3, n))
 
     alpha0, beta0 = np.radians(flight.alpha_deg), np.radians(flight.beta_deg)
     sth, cth = np.sin(np.radians(flight.theta_deg)), np.cos(np.radians(flight.theta_deg))
@@ -284,7 +284,7 @@ def build_model(dataset: SliceDataset, *, slosh=True, flex=True, twd=False, n_mo
             f_g = specific_force(engine.name, engine.position_ft)
             spin = wdot + local_rotation(engine.name, etadd)
             for plane, e in gimbal_planes(engine):
-                stiffness = ml * e @ np.cross(np.cross(e, d0), ax * E_X)
+                stiffness = ml * e @ cross3(cross3(e, d0), ax * E_X)
                 out[f"torque_{plane}_{i}"] = (-engine.nozzle_inertia_slug_ft2 * e @ spin
                                               + ml * e @ (_skew(d0) @ f_g) + stiffness * unit(f"d{plane}_{i}"))
 
