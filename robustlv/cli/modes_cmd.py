@@ -135,12 +135,12 @@ def run(args):
              f"slopes x{scaling.slope_factor:g}, shapes x{scaling.shape_factor:g}, axis signs "
              f"{list(scaling.axis_signs)}. Locations: "
              + ", ".join(f"{name} node {node}" for name, node in locations.items()) + ".")
-    title = args.title or f"{modal.title or 'Flex modes'} ({dataset.name})".strip()
+    title = args.title or f"{dataset.name}: {len(chosen)} of {len(numbers)} modes of {args.mod.name}"
     mode_set = flex_mode_set(modal, chosen, locations, title=title, notes=notes)
     print(_strength_table(modal, strengths, chosen))
     print(f"kept {len(chosen)} of {len(numbers)} modes ({rule}): {', '.join(str(n) for n in chosen)}")
     if args.chart:
-        print(f"chart: {strength_chart(numbers, strengths, chosen, args.chart, title)}")
+        print(f"chart: {strength_chart(numbers, strengths, chosen, args.chart, title, args.threshold)}")
     target = default_target(case, dataset.name, args.out)
     diff = write_selection(case, dataset.name, mode_set, target, dry_run=not args.write)
     sys.stdout.write(diff)
