@@ -106,3 +106,11 @@ def test_node_map_out_of_order_and_repeated_id(tmp_path):
         read_node_map(_write(tmp_path, "b.nod", text.replace("1090", "1020")))
     with pytest.raises(DatasetError, match="node number, node ID, description, x, y, z"):
         read_node_map(_write(tmp_path, "c.nod", text.replace("-720.0      0.0      0.0", "-720.0")))
+
+
+def test_frame_line_variants_and_a_title_starting_with_mode(tmp_path):
+    text = MOD.read_text().replace("MODE    2", "Mode # 2").replace("MODE    4", "mode no. 4")
+    path = _write(tmp_path, "variants.mod", "Mode shapes of the test beam\n" + text)
+    title, modes = read_modes(path, 4)
+    assert title.startswith("Mode shapes of the test beam")
+    assert [m.number for m in modes] == [1, 2, 3, 4, 5]

@@ -14,7 +14,8 @@ its location (for reference only). This is what
     MODE <number> ... <frequency rad/s> ... <damping> ... <generalized mass>
     <node> <x> <y> <z> <rx> <ry> <rz>        one line per node of the map
 
-The frame line starts with the word ``MODE``; its numbers are, in order, the
+The frame line starts with the word ``MODE`` and the mode number (``MODE 3``,
+``MODE # 3``, ``MODE NO. 3``); its numbers are, in order, the
 mode number, the frequency, the damping ratio and the generalized mass, with
 any words between them (``FREQUENCY (RAD/SEC) =``) ignored; the last three may
 instead stand alone on the next line. A node line holds the three translations
@@ -29,6 +30,7 @@ import re
 from robustlv.errors import DatasetError
 from robustlv.modes.modal_data import FeMode, ModalData, Node
 
+_FRAME = re.compile(r"^\s*MODE\s*(#|NO\.?|NUMBER)?\s*[:=]?\s*\d+(\s|$)", re.IGNORECASE)
 _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eEdD][+-]?\d+)?$")
 
 
@@ -148,7 +150,7 @@ def read_modes(path, n_nodes):
         lines, a repeated mode number or a file without frames.
     """
     lines = _lines(path, ".mod modal data file")
-    starts = [k for k, (_, line) in enumerate(lines) if line.split()[0].upper().startswith("MODE")]
+    starts = [k for k, (_, line) in enumerate(lines) if _FRAME.match(line)]
     if not starts:
         raise DatasetError(path, "", "no frame starting with MODE", "one frame per mode: a line "
                            "'MODE <number> <frequency> <damping> <generalized mass>', then one line per node")
