@@ -195,6 +195,8 @@ class Actuator:
     mount_stiffness_ft_lbf_rad: float = spec("ft lbf/rad", "backup-structure stiffness", low=0, low_open=True)
     nozzle_stiffness_ft_lbf_rad: float = spec("ft lbf/rad", "nozzle/bell stiffness", low=0, low_open=True)
     moment_arm_ft: float = spec("ft", "actuator moment arm about the gimbal", low=0, low_open=True)
+    rocking_damping: float = spec("-", "damping ratio of the nozzle rocking mode (viscous term across the "
+                                  "springs, c = 2 zeta sqrt(K I_e))", default=0.0, low=0, high=1, high_open=True)
     rate_limit_deg_s: float = spec("deg/s", "gimbal rate limit", default=20.0, low=0, low_open=True)
     static_friction_ft_lbf: float = spec("ft lbf", "Coulomb breakaway friction at the gimbal", default=0.0, low=0)
     dynamic_friction_ft_lbf: float = spec("ft lbf", "Coulomb sliding friction at the gimbal", default=0.0, low=0)
