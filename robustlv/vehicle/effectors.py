@@ -108,14 +108,15 @@ def tail_wags_dog_loads(dataset: SliceDataset):
     return loads
 
 
-def throttle_loads(dataset: SliceDataset):
-    """Loads of ``throttle_<i>`` (i = 1.. position in ``dataset.engines``) for engines with ``throttle``.
+def throttle_loads(dataset: SliceDataset, every_engine=False):
+    """Loads of ``throttle_<i>`` (i = 1.. position in ``dataset.engines``) for engines with ``throttle``
+    (or for every engine, the static-analysis set, with ``every_engine``).
 
     dF/d throttle = T d0: the command is the change of thrust as a fraction of the slice's thrust.
     """
     return [EffectorLoad(f"throttle_{i}", e.name, np.asarray(e.position_ft, float),
                          e.thrust_lbf * nozzle_axis(e), np.zeros(3))
-            for i, e in enumerate(dataset.engines, start=1) if e.throttle]
+            for i, e in enumerate(dataset.engines, start=1) if e.throttle or every_engine]
 
 
 def rcs_loads(dataset: SliceDataset):
@@ -134,9 +135,10 @@ def effector_partials(dataset: SliceDataset, *, gimbals=True, throttles=False, r
     Parameters
     ----------
     dataset : SliceDataset
-    gimbals, throttles, rcs : bool
-        Which effectors are columns: gimbal angles (rad), throttles (fraction of thrust),
-        RCS jets (lbf).
+    gimbals, rcs : bool
+        Whether the gimbal angles (rad) and the RCS jets (lbf) are columns.
+    throttles : bool or "all"
+        Throttles (fraction of thrust) of the engines with ``throttle`` set, or of every engine.
     axial : bool
         Add the axial-acceleration row (ft/s^2 per unit).
 
@@ -152,7 +154,7 @@ def effector_partials(dataset: SliceDataset, *, gimbals=True, throttles=False, r
     if gimbals:
         loads += gimbal_loads(dataset)
     if throttles:
-        loads += throttle_loads(dataset)
+        loads += throttle_loads(dataset, every_engine=throttles == "all")
     if rcs:
         loads += rcs_loads(dataset)
     cg = dataset.mass.cg_ft

@@ -65,14 +65,17 @@ def mixing_matrix(dataset, *, gimbals=True, rcs=True, throttles=False, axial=Fal
     Parameters
     ----------
     dataset : SliceDataset
-    gimbals, rcs, throttles : bool
-        Effectors to mix: TVC gimbals ``dy_<i>``/``dz_<i>``, RCS jets, engine throttles.
-        Stage 1 flight: gimbals (3 demands to 8 + 8 gimbals); stage 2: gimbals and RCS.
+    gimbals, rcs : bool
+        Mix the TVC gimbals ``dy_<i>``/``dz_<i>`` and the RCS jets. Stage 1 flight: gimbals
+        (3 demands to 8 + 8 gimbals); stage 2: gimbals and RCS (3 to 2 + 4).
+    throttles : bool or "all"
+        Mix the throttles of the engines with ``throttle`` set, or of every engine.
     axial : bool
-        Static-analysis form with the axial-acceleration demand ``axial`` (4 DOF; use with
-        ``throttles=True``: stage 1 gives 25 commands x 4, stage 2 7 x 4).
+        Static-analysis form with the axial-acceleration demand ``axial`` (4 DOF; with
+        ``throttles="all"``: stage 1 gives 25 commands x 4, stage 2 7 x 4).
     weights : mapping of str to float, optional
-        ``W`` diagonal per command name (squared command scale); default the squared limits.
+        ``W`` diagonal per command name (squared command scale); default the squared limits
+        (a throttle's limit is the width of its ``throttle_range``).
 
     Returns
     -------
@@ -89,8 +92,10 @@ def mixing_matrix(dataset, *, gimbals=True, rcs=True, throttles=False, axial=Fal
     w = (np.array([weights[c] for c in commands]) if weights is not None else _limits(dataset, commands) ** 2)
     pwp = partials * w @ partials.T
     if not commands or np.linalg.cond(pwp) > 1e12:
-        raise DatasetError(dataset.source, "engines", f"effectors {list(commands)} whose partials span "
-                           f"{np.linalg.matrix_rank(partials * w) if commands else 0} of the {len(demands)} axes",
+        idle = [c for c, wc in zip(commands, w) if wc == 0]
+        raise DatasetError(dataset.source, "engines", f"effectors {list(commands)} whose weighted partials span "
+                           f"{np.linalg.matrix_rank(partials * w) if commands else 0} of the {len(demands)} axes"
+                           + (f" (zero weight or limit: {idle})" if idle else ""),
                            f"effectors that can accelerate every axis of {list(demands)}")
     matrix = (w[:, None] * partials.T) @ np.linalg.inv(pwp)
     return MixingLogic(matrix, demands, commands)
@@ -108,12 +113,12 @@ def mixing_loop_gains(fixed, dataset):
     dict
         Demand name to gain (1/unit of the fixed matrix's effectiveness).
     """
-    partials, demands, commands = effector_partials(dataset, gimbals=any(c.startswith("d") for c in fixed.commands),
-                                                    throttles=any(c.startswith("throttle") for c in fixed.commands),
-                                                    rcs=any(c.startswith("rcs") for c in fixed.commands),
+    partials, demands, commands = effector_partials(dataset, gimbals=True, throttles="all", rcs=True,
                                                     axial="axial" in fixed.demands)
-    if tuple(commands) != tuple(fixed.commands):
-        raise DatasetError(dataset.source, "engines", f"effectors {list(commands)}",
+    missing = [c for c in fixed.commands if c not in commands]
+    if missing:
+        raise DatasetError(dataset.source, "engines", f"no effectors {missing}",
                            f"the effectors of the fixed mixing matrix {list(fixed.commands)}")
-    effectiveness = np.diag(partials @ fixed.matrix)
+    columns = [commands.index(c) for c in fixed.commands]
+    effectiveness = np.diag(partials[:, columns] @ fixed.matrix)
     return dict(zip(fixed.demands, 1.0 / effectiveness))
