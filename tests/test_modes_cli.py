@@ -118,3 +118,22 @@ def test_out_folder_inside_the_case_only(mini_case, capsys, tmp_path):
     assert cli.main(["modes", "select", str(mini_case), "T10", *MODAL, *MAP, "--strongest", "2", "--write",
                      "--out", str(mini_case / "flex")]) == 0
     assert load_case(mini_case).slice("T10").flex.modes_file == "../flex/T10_modes.toml"
+
+
+@pytest.mark.parametrize("rule, message", [
+    (["--threshold", "2"], "threshold 2: expected a fraction"),
+    (["--modes", "1,x"], '--modes "1,x": expected integers'),
+    (["--modes", "1,9"], "modes [9], not in the data"),
+    (["--strongest", "0"], "0 strongest modes"),
+])
+def test_bad_selection_rules_exit_2(mini_case, capsys, rule, message):
+    assert cli.main(["modes", "select", str(mini_case), "T10", *MODAL, *MAP, *rule]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err
+
+
+def test_missing_map_and_unknown_slice_exit_2(mini_case, capsys, tmp_path):
+    assert cli.main(["modes", "strength", *MODAL, "--map", str(tmp_path / "none.toml")]) == 2
+    assert "none.toml: found no such file" in capsys.readouterr().err
+    assert cli.main(["modes", "select", str(mini_case), "T11", *MODAL, *MAP, "--strongest", "1"]) == 2
+    assert "did you mean 'T10'" in capsys.readouterr().err
