@@ -66,6 +66,8 @@ def test_hand_value_first_bending_mode():
 
 def test_bad_points_and_damping_refused():
     modal = scale_modes(read_modal_data(FIXTURES / "beam5.mod", FIXTURES / "beam5.nod"))
+    with pytest.raises(RobustlvError, match="scale them to vehicle units"):
+        mode_strength(read_modal_data(FIXTURES / "beam5.mod", FIXTURES / "beam5.nod"), GIMBAL_IN, IMU_OUT)
     with pytest.raises(RobustlvError, match="expected force or torque"):
         mode_strength(modal, IMU_OUT, IMU_OUT)
     with pytest.raises(RobustlvError, match="at least one excitation point"):

@@ -11,6 +11,7 @@ import numpy as np
 
 from robustlv.data.schema import spec
 from robustlv.errors import RobustlvError
+from robustlv.modes.scaling import VEHICLE
 
 AXES = {"x": 0, "y": 1, "z": 2, "roll": 0, "pitch": 1, "yaw": 2}
 EXCITATION_KINDS = ("force", "torque")
@@ -139,6 +140,9 @@ def mode_strength(modal, excitations, sensors, measure="displacement"):
         One strength per mode, in file order; units of sensed quantity per
         unit force or torque.
     """
+    if modal.units != VEHICLE:
+        raise RobustlvError(f"{modal.source}: modal data in {modal.units} units; scale them to vehicle units "
+                            "(robustlv.modes.scale_modes) first, so translations and rotations compare in ft")
     if not excitations or not sensors:
         raise RobustlvError("mode strength needs at least one excitation point and one sensing point")
     strengths = []
