@@ -1,5 +1,6 @@
 """Linear gimbal actuator against its analytic transfer functions (reference section 6.3 structure)."""
 
+import dataclasses
 import pathlib
 
 import numpy as np
@@ -28,8 +29,9 @@ def test_actuator_transfer_functions(t10, zeta):
     delta/u = k/(s+k) (K_T + c s)/(I s^2 + c s + K_T), delta/T_load = 1/(I s^2 + c s + K_T),
     delta''/u = s^2 delta/u, x/u = k R/(s+k); the rocking poles are those of s^2 + 2 zeta w s + w^2,
     w^2 = K_T / I."""
-    act, eng = t10.actuator, t10.tvc_engines[0]
-    sys = actuator_model(act, eng, 1, "y", rocking_damping=zeta)
+    act, eng = dataclasses.replace(t10.actuator, rocking_damping=zeta), t10.tvc_engines[0]
+    sys = actuator_model(act, eng, 1, "y")
+    assert np.allclose(actuator_model(t10.actuator, eng, 1, "y", rocking_damping=zeta).A, sys.A, rtol=0, atol=0)
     assert sys.input_labels == ["dy_1_cmd", "torque_y_1"] and sys.output_labels == ["dy_1", "ddy_1", "xy_1"]
     k, arm, kt, inertia = act.loop_gain_per_s, act.moment_arm_ft, act.combined_stiffness(), eng.nozzle_inertia_slug_ft2
     c = 2 * zeta * np.sqrt(kt * inertia)
@@ -57,7 +59,6 @@ def test_bank_is_every_plane_of_every_tvc_engine(t10):
 
 
 def test_engine_without_inertia_refused(t10):
-    import dataclasses
     engine = dataclasses.replace(t10.tvc_engines[0], nozzle_inertia_slug_ft2=0.0)
     d = dataclasses.replace(t10, engines=(engine,) + t10.engines[1:])
     with pytest.raises(DatasetError, match=r"engines\[E1\]\.nozzle_inertia_slug_ft2: found 0; expected the positive"):

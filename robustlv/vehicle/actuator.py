@@ -11,9 +11,9 @@ Per engine and gimbal plane ``a`` (``y`` pitch, ``z`` yaw) of TVC engine ``i``:
   ``T_c = K_T (x / R - delta)``;
 * nozzle: ``I_e delta'' = T_c + c (x'/R - delta') + T_load`` with ``I_e`` the engine inertia
   about the gimbal, ``T_load`` the vehicle's ``torque_<a>_<i>`` output (tail-wags-dog model)
-  and ``c = 2 zeta sqrt(K_T I_e)`` the damping across the series springs for a rocking-mode
-  damping ratio ``zeta`` (``rocking_damping``; the dataset schema has no such field yet, so the
-  default 0 leaves the rocking mode ``sqrt(K_T / I_e)`` undamped until the vehicle couples it).
+  and ``c = 2 zeta sqrt(K_T I_e)`` the damping across the series springs for the rocking-mode
+  damping ratio ``zeta`` (:attr:`robustlv.data.Actuator.rocking_damping`); the rocking mode is
+  ``s^2 + 2 zeta w s + w^2`` with ``w = sqrt(K_T / I_e)``.
 
 Signals: input ``d<a>_<i>_cmd`` (rad) and ``torque_<a>_<i>`` (ft lbf); states
 ``x<a>_<i>`` (ft), ``d<a>_<i>`` (rad), ``d<a>_<i>_rate`` (rad/s); outputs
@@ -28,12 +28,13 @@ from robustlv.errors import DatasetError
 from robustlv.vehicle.effectors import gimbal_planes
 
 
-def actuator_matrices(actuator, engine, rocking_damping=0.0):
+def actuator_matrices(actuator, engine, rocking_damping=None):
     """(A, B, C, D) of one gimbal plane; states (x, delta, delta_rate), inputs (delta_cmd, T_load),
-    outputs (delta, delta'', x)."""
+    outputs (delta, delta'', x); ``rocking_damping`` None takes the actuator's."""
     k, arm, kt, inertia = (actuator.loop_gain_per_s, actuator.moment_arm_ft, actuator.combined_stiffness(),
                            engine.nozzle_inertia_slug_ft2)
-    c = 2.0 * rocking_damping * np.sqrt(kt * inertia)
+    zeta = actuator.rocking_damping if rocking_damping is None else rocking_damping
+    c = 2.0 * zeta * np.sqrt(kt * inertia)
     # x'/R = k (u - x/R) enters through the damper
     a = np.array([[-k, 0.0, 0.0], [0.0, 0.0, 1.0],
                   [(kt - c * k) / (arm * inertia), -kt / inertia, -c / inertia]])
@@ -50,7 +51,7 @@ def _require_inertia(engine, source):
                            "the positive inertia of the gimballing engine about its gimbal (the actuator moves it)")
 
 
-def actuator_model(actuator, engine, index, plane, *, rocking_damping=0.0, source=""):
+def actuator_model(actuator, engine, index, plane, *, rocking_damping=None, source=""):
     """The linear actuator of one gimbal plane of TVC engine ``index`` (1-based, ``dataset.tvc_engines`` order).
 
     Parameters
@@ -62,8 +63,8 @@ def actuator_model(actuator, engine, index, plane, *, rocking_damping=0.0, sourc
         Engine number ``i`` in the signal names.
     plane : {"y", "z"}
         Pitch (``dy``) or yaw (``dz``) gimbal.
-    rocking_damping : float
-        Damping ratio of the nozzle rocking mode (see the module docstring).
+    rocking_damping : float, optional
+        Damping ratio of the nozzle rocking mode; default ``actuator.rocking_damping``.
     source : str
         Dataset file, for error messages.
 
@@ -81,12 +82,12 @@ def actuator_model(actuator, engine, index, plane, *, rocking_damping=0.0, sourc
                       name=f"actuator_{g}")
 
 
-def actuator_bank(dataset, *, rocking_damping=0.0):
+def actuator_bank(dataset, *, rocking_damping=None):
     """All gimbal actuators of the slice's TVC engines in parallel (both planes where the engine gimbals).
 
     Block-diagonal assembly of :func:`actuator_model` for every plane of every engine in
-    ``dataset.tvc_engines`` order, using ``dataset.actuator`` and the rocking-mode damping ratio
-    ``rocking_damping`` for all.
+    ``dataset.tvc_engines`` order, using ``dataset.actuator`` (and ``rocking_damping`` instead of
+    its rocking-mode damping ratio when given).
 
     Returns
     -------

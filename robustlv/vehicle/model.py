@@ -4,7 +4,9 @@ Frame: body axes x forward along the roll axis, y right, z down; locations in
 the vehicle frame (ft, origin at the nose tip, x negative aft); ``r_P`` is the
 vector from the CG to point P. The model is a perturbation about the slice's
 flight condition, frozen in time (constant airspeed V, dynamic pressure Q,
-thrust and axial acceleration A_x).
+thrust and axial acceleration A_x; no speed state, so no ``alpha V'/V`` term).
+Trim force and moment coefficients (``cz0``...) only set the trim and do not
+enter the perturbation equations.
 
 Equations (all in body axes, linear):
 
@@ -140,7 +142,8 @@ def build_model(dataset: SliceDataset, *, slosh=True, flex=True, twd=False, n_mo
     n_modes : int, optional
         Use only the first ``n_modes`` of the used flex modes.
     external_slosh : bool
-        No slosh states; slosh force/couple inputs and tank-acceleration outputs instead.
+        No slosh states; slosh force/couple inputs and tank-acceleration outputs instead
+        (whatever ``slosh`` says).
 
     Returns
     -------
