@@ -1,0 +1,80 @@
+"""``robustlv check CASE``: a CI gate per slice, axis and criterion on certified mu bounds.
+
+Exit 0 when every check passes (each pass is proven by a certified upper
+bound below the limit), 1 when any fails (proven by an attained lower bound,
+or not proven either way when the bounds straddle the limit), 2 on bad input.
+"""
+
+import argparse
+
+from robustlv.cli.report_cmd import positive_float, slice_list
+from robustlv.data import load_case, write_atomic
+from robustlv.errors import RobustlvError
+from robustlv.report.run import run_slices
+from robustlv.report.verdict import Check, junit_xml
+from robustlv.report.write import select_slices
+
+AXES, CRITERIA = ("pitch", "lateral"), ("np", "rs", "rp")
+
+
+def add_parser(sub):
+    parser = sub.add_parser("check", help="fail (exit 1) when an axis loses robust performance",
+                            description=__doc__,
+                            epilog="Examples:\n  robustlv check cases/classic_lv\n"
+                                   "  robustlv check cases/classic_lv --slices T80 --criteria rs,rp "
+                                   "--scale-uncertainty 2 --junit mu.xml",
+                            formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("case", help="case folder")
+    parser.add_argument("--slices", type=slice_list, default=None, help="comma-separated slice names (default all)")
+    parser.add_argument("--axes", type=choice_list(AXES), default=list(AXES), help="pitch,lateral (default both)")
+    parser.add_argument("--criteria", type=choice_list(CRITERIA), default=list(CRITERIA),
+                        help="np,rs,rp (default all)")
+    parser.add_argument("--max", type=positive_float, default=1.0, dest="limit", help="limit on the peaks (default 1)")
+    parser.add_argument("--scale-uncertainty", type=positive_float, default=1.0, metavar="K",
+                        help="multiply every variation of the uncertainty sets by K")
+    parser.add_argument("--junit", metavar="FILE", help="also write JUnit XML to FILE")
+    parser.add_argument("--jobs", type=int, default=None, help="parallel processes (default: the CPU count)")
+    parser.set_defaults(run=run)
+
+
+def choice_list(allowed):
+    def parse(text):
+        names = [n.strip() for n in text.split(",") if n.strip()]
+        wrong = [n for n in names if n not in allowed]
+        if wrong or not names:
+            raise argparse.ArgumentTypeError(f"expected names among {','.join(allowed)}, found {text!r}")
+        return names
+    return parse
+
+
+def run(args):
+    case = load_case(args.case)
+    names = select_slices(case, args.slices)
+    checks, lines = [], []
+    for name, summary, slice_checks, _ in run_slices(case.root, names, scale_uncertainty=args.scale_uncertainty,
+                                                     with_pages=False, workers=args.jobs):
+        if summary["error"]:
+            for axis in args.axes:
+                for criterion in args.criteria:
+                    c = Check(slice=name, axis=axis, criterion=criterion, upper=float("inf"),
+                              lower=float("inf"), freq_rad_s=float("nan"), limit=args.limit)
+                    checks.append(c)
+            lines.append(f"{name:<6} not analysed: {summary['error']}  FAIL")
+            continue
+        for c in slice_checks:
+            if c.axis in args.axes and c.criterion in args.criteria:
+                c = Check(slice=c.slice, axis=c.axis, criterion=c.criterion, upper=c.upper, lower=c.lower,
+                          freq_rad_s=c.freq_rad_s, limit=args.limit)
+                checks.append(c)
+                lines.append(c.line())
+    print("\n".join(lines))
+    failed = [c for c in checks if not c.passed]
+    if args.junit:
+        try:
+            write_atomic(args.junit, junit_xml(case.name, checks))
+        except OSError as exc:
+            raise RobustlvError(f"{args.junit}: found a file that cannot be written ({exc.strerror}); "
+                                "expected a writable path for --junit.") from None
+    axes = sorted({f"{c.slice} {c.axis}" for c in failed})
+    print(f"{len(checks) - len(failed)} passed, {len(failed)} failed" + (f" ({', '.join(axes)})" if axes else ""))
+    return 1 if failed else 0

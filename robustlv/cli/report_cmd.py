@@ -1,0 +1,48 @@
+"""``robustlv report CASE``: the robustness report of a case, as HTML pages and a JSON summary."""
+
+import argparse
+import sys
+
+from robustlv.report.write import write_report
+
+
+def add_parser(sub):
+    parser = sub.add_parser(
+        "report", help="robustness report per time slice (HTML + summary.json)",
+        description="Analyse nominal performance, robust stability and robust performance per slice and axis, "
+                    "and write DIR/index.html, DIR/<slice>.html and DIR/summary.json.",
+        epilog="Example: robustlv report cases/classic_lv --slices T80,T100 --out report",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("case", help="case folder (holding case.toml)")
+    parser.add_argument("--slices", type=slice_list, default=None, help="comma-separated slice names (default all)")
+    parser.add_argument("--out", default="report", help="output folder (default: report)")
+    parser.add_argument("--scale-uncertainty", type=positive_float, default=1.0, metavar="K",
+                        help="multiply every variation of the uncertainty sets by K")
+    parser.add_argument("--jobs", type=int, default=None, help="parallel processes (default: the CPU count)")
+    parser.set_defaults(run=run)
+
+
+def slice_list(text):
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError("expected slice names separated by commas, e.g. T80,T100")
+    return names
+
+
+def positive_float(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, found {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, found {text}")
+    return value
+
+
+def run(args):
+    summary = write_report(args.case, args.out, slices=args.slices, scale_uncertainty=args.scale_uncertainty,
+                           workers=args.jobs)
+    failed = [name for name, s in summary["slices"].items() if not s["robust"]]
+    print(f"wrote {args.out}/index.html ({len(summary['slices'])} slices; "
+          f"{len(failed)} not robust{': ' + ', '.join(failed) if failed else ''})", file=sys.stderr)
+    return 0

@@ -1,0 +1,63 @@
+"""Everything a report shows about one slice, computed once: robustness, loop margins and plots.
+
+The numbers come from :mod:`robustlv.analysis` (NP, RS, RP, worst cases) and
+:mod:`robustlv.control` (margins, mode peaks, loop plots); this module only
+gathers them. A slice that cannot be analysed (no design, an unstable nominal
+loop) becomes an outcome with an ``error`` instead of stopping the report.
+"""
+
+import dataclasses
+import pathlib
+import tempfile
+
+from robustlv.analysis import analyse_slice
+from robustlv.control.slice_analysis import analyze_slice, slice_loops, write_slice_plots
+from robustlv.errors import RobustlvError
+from robustlv.vehicle import build_model
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SliceOutcome:
+    """Results of one slice for the report.
+
+    Attributes
+    ----------
+    dataset : SliceDataset
+    robustness : SliceRobustness or None
+    loops : SliceAnalysis or None
+        Margins, mode peaks, closed-loop stability and gust sensitivity of the design.
+    loop_plots : dict
+        Plot name (``pitch_nichols``, ``gust_sensitivity``, ...) to PNG bytes.
+    model_size : dict
+        States, inputs and outputs of the vehicle model.
+    error : str or None
+        Why the slice could not be analysed.
+    """
+
+    dataset: object
+    robustness: object
+    loops: object
+    loop_plots: dict
+    model_size: dict
+    error: str | None
+
+
+def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True):
+    """Analyse one slice for the report (see :class:`SliceOutcome`)."""
+    model = build_model(dataset)
+    size = {"states": model.nstates, "inputs": model.ninputs, "outputs": model.noutputs}
+    loops, loop_plots = None, {}
+    try:
+        built = slice_loops(dataset)
+        loops = analyze_slice(dataset, loops=built)
+        if plots:
+            with tempfile.TemporaryDirectory() as folder:
+                for path in write_slice_plots(dataset, folder, loops=built):
+                    path = pathlib.Path(path)
+                    loop_plots[path.stem.removeprefix(f"{dataset.name}_")] = path.read_bytes()
+        robustness = analyse_slice(dataset, scale_uncertainty=scale_uncertainty)
+    except RobustlvError as exc:
+        return SliceOutcome(dataset=dataset, robustness=None, loops=loops, loop_plots=loop_plots,
+                            model_size=size, error=str(exc))
+    return SliceOutcome(dataset=dataset, robustness=robustness, loops=loops, loop_plots=loop_plots,
+                        model_size=size, error=None)

@@ -1,0 +1,45 @@
+"""The summary page of a report: one row per slice and axis, and the peaks versus flight time."""
+
+from robustlv.report.figures import peaks_versus_time
+from robustlv.report.html import figure, fmt, link_table, page, paragraph
+
+HEADERS = ("slice", "axis", "time (s)", "Q-bar (psf)", "NP peak", "NP at (rad/s)", "RS upper", "RS lower",
+           "RS at (rad/s)", "RP upper", "RP lower", "RP at (rad/s)", "gain margin (dB)", "phase margin (deg)",
+           "crossover (rad/s)", "verdict")
+
+
+def index_page(case_name, summaries, version):
+    """HTML text of ``index.html`` from the per-slice summaries (``summary.json``'s ``slices``)."""
+    rows, classes, links = [], [], []
+    for name, s in summaries.items():
+        if s["error"]:
+            rows.append((name, "-", fmt(s["time_s"], 4), fmt(s["qbar_psf"], 4), *["-"] * 11, "NOT ANALYSED"))
+            classes.append([None] * 15 + ["fail"])
+            links.append(f"{name}.html")
+            continue
+        for axis, a in s["axes"].items():
+            m = a["margins"] or {}
+            verdict = "PASS" if a["robust"] else "FAIL"
+            rows.append((name, axis, fmt(s["time_s"], 4), fmt(s["qbar_psf"], 4), fmt(a["np"]["peak"], 3),
+                         fmt(a["np"]["freq_rad_s"], 3), fmt(a["rs"]["upper"], 3), fmt(a["rs"]["lower"], 3),
+                         fmt(a["rs"]["freq_rad_s"], 3), fmt(a["rp"]["upper"], 3), fmt(a["rp"]["lower"], 3),
+                         fmt(a["rp"]["freq_rad_s"], 3), fmt(m.get("gain_db"), 3), fmt(m.get("phase_deg"), 3),
+                         fmt(m.get("crossover_rad_s"), 3), verdict))
+            classes.append([None] * 15 + ["pass" if a["robust"] else "fail"])
+            links.append(f"{name}.html")
+    times = [s["time_s"] for s in summaries.values()]
+    series = {}
+    for axis in ("pitch", "lateral"):
+        for key, label in (("np", "NP"), ("rs", "RS"), ("rp", "RP")):
+            field = "peak" if key == "np" else "upper"
+            series[f"{axis} {label}"] = [s["axes"].get(axis, {}).get(key, {}).get(field) if s["axes"] else None
+                                         for s in summaries.values()]
+    body = [paragraph(f"robustlv {version}. One row per slice and axis: nominal performance (NP, sigma_max of "
+                      "the scaled gust response), robust stability (RS) and robust performance (RP) mu peaks, "
+                      "upper bounds certified by D,G-scaling LMIs and lower bounds attained by a perturbation; "
+                      "rigid-body margins of the weakest loop of the axis. PASS: every certified upper bound "
+                      "below 1."),
+            link_table(HEADERS, rows, links, classes=classes),
+            figure(peaks_versus_time(times, series, f"{case_name}: peak NP sigma and mu upper bounds"),
+                   "peaks versus flight time (s); 1 is the limit")]
+    return page(f"{case_name}: robustness report", "\n".join(body))

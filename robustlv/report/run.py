@@ -1,0 +1,56 @@
+"""Running the slices of a case in parallel processes, with a progress bar on a terminal."""
+
+import concurrent.futures
+import os
+import sys
+
+from robustlv.data import load_case
+from robustlv.report.evaluate import evaluate_slice
+from robustlv.report.slice_page import checks_of, slice_page
+from robustlv.report.summary import slice_summary
+
+
+def slice_job(case_root, name, scale_uncertainty, with_page):
+    """Evaluate one slice in a worker: ``(name, summary, checks, page_html_or_None)``."""
+    case = load_case(case_root)
+    outcome = evaluate_slice(case.slice(name), scale_uncertainty=scale_uncertainty, plots=with_page)
+    summary = slice_summary(outcome.dataset, outcome.robustness, outcome.loops, outcome.error)
+    checks = checks_of(name, outcome.robustness) if outcome.robustness is not None else []
+    html = slice_page(outcome, case.name) if with_page else None
+    return name, summary, checks, html
+
+
+class Progress:
+    """``[#####.....] 5/13 slices`` on stderr when it is a terminal; silent otherwise."""
+
+    def __init__(self, total, stream=None):
+        self.total, self.done = total, 0
+        self.stream = sys.stderr if stream is None else stream
+        self.active = self.stream.isatty()
+
+    def step(self, label):
+        self.done += 1
+        if self.active:
+            filled = int(30 * self.done / self.total)
+            self.stream.write(f"\r[{'#' * filled}{'.' * (30 - filled)}] {self.done}/{self.total} slices ({label})   ")
+            if self.done == self.total:
+                self.stream.write("\n")
+            self.stream.flush()
+
+
+def run_slices(case_root, names, *, scale_uncertainty=1.0, with_pages=True, workers=None):
+    """Evaluate ``names`` of the case in parallel; results in the order of ``names``."""
+    workers = min(len(names), workers or os.cpu_count() or 1)
+    progress = Progress(len(names))
+    results = {}
+    if workers <= 1:
+        for name in names:
+            results[name] = slice_job(case_root, name, scale_uncertainty, with_pages)
+            progress.step(name)
+    else:
+        with concurrent.futures.ProcessPoolExecutor(max_workers=workers) as pool:
+            futures = {pool.submit(slice_job, case_root, name, scale_uncertainty, with_pages): name for name in names}
+            for future in concurrent.futures.as_completed(futures):
+                results[futures[future]] = future.result()
+                progress.step(futures[future])
+    return [results[name] for name in names]

@@ -1,0 +1,65 @@
+"""Pass/fail verdicts from certified bounds, and JUnit XML for CI systems.
+
+A pass needs the certified upper bound below the limit (then the pass is a
+proof); a fail is proven when the attained lower bound reaches the limit; when
+the bounds straddle the limit the check fails, saying it is not proven either way.
+"""
+
+import dataclasses
+from xml.sax.saxutils import escape, quoteattr
+
+PASS, FAIL, STRADDLE = "PASS", "FAIL", "FAIL (bounds straddle the limit)"
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Check:
+    """One slice/axis/criterion check."""
+
+    slice: str
+    axis: str
+    criterion: str
+    upper: float
+    lower: float
+    freq_rad_s: float
+    limit: float
+
+    @property
+    def status(self):
+        if self.upper < self.limit:
+            return PASS
+        if self.lower >= self.limit:
+            return FAIL
+        return STRADDLE
+
+    @property
+    def passed(self):
+        return self.status == PASS
+
+    def line(self):
+        """One human line: value, bounds, frequency and the verdict with its reason."""
+        if self.status == PASS:
+            why = f"certified upper bound {self.upper:.4f} < {self.limit:g}"
+        elif self.status == FAIL:
+            why = f"attained lower bound {self.lower:.4f} >= {self.limit:g} (a perturbation inside the set breaks it)"
+        else:
+            why = f"lower {self.lower:.4f} < {self.limit:g} <= upper {self.upper:.4f}: neither proven"
+        return (f"{self.slice:<6} {self.axis:<8} {self.criterion.upper():<3} {self.upper:8.4f} "
+                f"[{self.lower:.4f}, {self.upper:.4f}] at {self.freq_rad_s:8.3f} rad/s  {self.status}: {why}")
+
+
+def junit_xml(case_name, checks):
+    """JUnit XML text: one test case per check, a failure element for each check that did not pass."""
+    failures = sum(not c.passed for c in checks)
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
+             f"<testsuites><testsuite name={quoteattr('robustlv check ' + case_name)} tests=\"{len(checks)}\" "
+             f"failures=\"{failures}\" errors=\"0\">"]
+    for c in checks:
+        name = quoteattr(f"{c.slice}.{c.axis}.{c.criterion}")
+        classname = quoteattr(f"robustlv.{case_name}.{c.slice}")
+        if c.passed:
+            lines.append(f"<testcase classname={classname} name={name}/>")
+        else:
+            lines.append(f"<testcase classname={classname} name={name}><failure message={quoteattr(c.status)}>"
+                         f"{escape(c.line())}</failure></testcase>")
+    lines.append("</testsuite></testsuites>")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,49 @@
+"""Writing a report folder: ``index.html``, one ``<slice>.html`` per slice and ``summary.json``."""
+
+import json
+import pathlib
+
+from robustlv import __version__
+from robustlv.data import load_case, write_atomic
+from robustlv.errors import RobustlvError
+from robustlv.report.index_page import index_page
+from robustlv.report.run import run_slices
+
+
+def select_slices(case, names):
+    """The slices to run: ``names`` (validated against the case, with a did-you-mean) or all of them."""
+    if not names:
+        return case.slice_names
+    for name in names:
+        case.slice(name)
+    return [n for n in case.slice_names if n in names]
+
+
+def prepare_folder(out):
+    """Create the output folder (and parents) and make sure it can be written, before any work is done."""
+    out = pathlib.Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".robustlv-write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise RobustlvError(f"{out}: found a folder that cannot be written ({exc.strerror or exc}); expected a "
+                            "writable output folder (--out DIR).") from None
+    return out
+
+
+def write_report(case_path, out, *, slices=None, scale_uncertainty=1.0, workers=None):
+    """Analyse the case's slices and write the report into folder ``out``; return the summary dict."""
+    case = load_case(case_path)
+    names = select_slices(case, slices)
+    out = prepare_folder(out)
+    results = run_slices(case.root, names, scale_uncertainty=scale_uncertainty, workers=workers)
+    summaries = {}
+    for name, summary, _, html in results:
+        summaries[name] = summary
+        write_atomic(out / f"{name}.html", html)
+    summary = {"case": case.name, "robustlv_version": __version__, "slices": summaries}
+    write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    write_atomic(out / "index.html", index_page(case.name, summaries, __version__))
+    return summary
