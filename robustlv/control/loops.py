@@ -15,7 +15,7 @@ from robustlv.control.plant import actuator_system, assemble_plant, mixing_syste
 from robustlv.control.signals import connect, renamed
 
 COMMANDS = ("phi_cmd", "theta_cmd", "psi_cmd")
-CLOSED_LOOP_OUTPUTS = ("phi", "theta", "psi", "p", "q", "r", "alpha", "beta")
+CLOSED_LOOP_OUTPUTS = ("phi", "theta", "psi", "p", "q", "r", "alpha", "beta", "qalpha", "qbeta")
 
 
 def _scaled_fcs(fcs, loop_gains):

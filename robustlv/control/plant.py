@@ -41,7 +41,7 @@ def actuator_system(dataset):
     :mod:`robustlv.vehicle.actuator`); with a vehicle built with ``twd=True``
     the two are joined by name.
     """
-    return actuator_bank(dataset)
+    return actuator_bank(dataset, rocking_damping=dataset.actuator.rocking_damping if dataset.actuator else 0.0)
 
 
 def _commanding(mixing, targets, *, suffix):

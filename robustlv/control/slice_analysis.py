@@ -40,7 +40,8 @@ class SliceLoops:
         plant = self.rigid_plant if rigid else self.plant
         if outputs is None:
             gimbals = [y for y in plant.output_labels if y.startswith(("dy_", "dz_"))]
-            outputs = ["phi", "theta", "psi", "p", "q", "r", "alpha", "beta", *gimbals, "roll", "pitch", "yaw"]
+            outputs = ["phi", "theta", "psi", "p", "q", "r", "alpha", "beta", "qalpha", "qbeta", *gimbals, "roll", "pitch",
+                       "yaw"]
         inputs = [c for c in COMMANDS if c in self.fcs.input_labels] + ["gust"]
         return join(plant, self.fcs, inputs=inputs, outputs=outputs)
 
@@ -74,7 +75,7 @@ class SliceAnalysis:
         Demand name to :class:`~robustlv.control.modes.ModePeak` tuple.
     slosh : tuple of SloshDamping
     gust_peak : float
-        Peak over frequency of the scaled gust sensitivity (1: the allowed dispersion).
+        Peak over frequency of the scaled gust sensitivity (1: the allowed dispersion); 0 without aerodynamics.
     """
 
     rigid_margins: dict
@@ -91,7 +92,7 @@ def analyze_slice(dataset, *, loops=None):
     demands = [d for d in ("roll", "pitch", "yaw") if d in loops.fcs.output_labels]
     closed = loops.closed_loop()
     broken = {d: loops.broken_loop(d) for d in demands}
-    _, sigma = gust_sensitivity(closed, dataset.control_design.fcs)
+    _, sigma = gust_sensitivity(closed, dataset) if dataset.flight.qbar_psf > 0 else (None, [0.0])
     return SliceAnalysis(
         rigid_margins={d: loop_margins(loops.broken_loop(d, rigid=True)) for d in demands},
         margins={d: loop_margins(broken[d]) for d in demands},
@@ -119,9 +120,10 @@ def write_slice_plots(dataset, folder, *, loops=None):
         files.append(plot_nichols(loop, folder / f"{name}_{demand}_nichols.png", title=f"{name} {demand} loop"))
         files.append(plot_nyquist(loop, folder / f"{name}_{demand}_nyquist.png", title=f"{name} {demand} loop"))
     closed = loops.closed_loop()
-    omega, sigma = gust_sensitivity(closed, dataset.control_design.fcs)
-    files.append(plot_gust_sensitivity(omega, sigma, folder / f"{name}_gust_sensitivity.png",
-                                       title=f"{name} gust sensitivity"))
+    if dataset.flight.qbar_psf > 0:
+        omega, sigma = gust_sensitivity(closed, dataset)
+        files.append(plot_gust_sensitivity(omega, sigma, folder / f"{name}_gust_sensitivity.png",
+                                           title=f"{name} gust sensitivity"))
     gimbals = tuple(y for y in closed.output_labels if y in ("dy_1", "dz_1"))
     angles = ("phi", "theta", "psi", "alpha", "beta") + gimbals
     step = attitude_step_response(closed)
