@@ -21,8 +21,9 @@ TRAJECTORY_PANELS = (("altitude_ft", "altitude (ft)"), ("velocity_ft_s", "veloci
 
 
 def _save(fig, path):
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    # Fixed margins: tight_layout costs more than drawing these small figures.
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.08, top=0.9, wspace=0.35, hspace=0.45)
+    fig.savefig(path, dpi=80)
     plt.close(fig)
     return path
 
