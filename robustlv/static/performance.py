@@ -10,7 +10,8 @@ At every trajectory time, with the dispersions ``alpha_max``, ``beta_max``
   ``Q-alpha = Qbar (|alpha_0| + alpha_max)``, ``Q-beta = Qbar (|beta_0| + beta_max)``,
   the combined value ``Qbar eta`` with the total incidence ``eta = arccos(cos a cos b)``
   of those two, and the combined value with the gust incidence ``atan(v_g / V)`` added to
-  both planes;
+  both planes (the reference document's 450 psf-deg at max-Q does not follow from its own
+  530 psf x 4 deg, about 2,100, and is not used);
 - control authority needed: the acceleration the effectors must supply to balance the
   aerodynamic and external moments at ``alpha_0 +- alpha_max`` (pitch),
   ``beta_0 +- beta_max`` (yaw) and nominal (roll), divided by the largest acceleration
@@ -22,6 +23,7 @@ At every trajectory time, with the dispersions ``alpha_max``, ``beta_max``
 
 import dataclasses
 import math
+import types
 
 import numpy as np
 
@@ -60,7 +62,7 @@ COLUMNS = {
 class StaticPerformance:
     """Static performance along a trajectory: one array per column of :data:`COLUMNS` (units there).
 
-    ``authority_*`` are fractions of the maximum (1 = all of it); ``t2_*`` are infinite
+    ``columns`` is a read-only mapping of read-only arrays. ``authority_*`` are fractions of the maximum (1 = all of it); ``t2_*`` are infinite
     where the vehicle is statically stable.
     """
 
@@ -143,5 +145,8 @@ def static_performance(data: StageData, dispersions=Dispersions(), times_s=None)
     """
     times = data.trajectory.time_s if times_s is None else times_s
     rows = [performance_at(data, t, dispersions) for t in times]
-    columns = {name: np.array([row[name] for row in rows], float) for name in COLUMNS}
-    return StaticPerformance(stage=data.stage, dispersions=dispersions, columns=columns)
+    columns = {}
+    for name in COLUMNS:
+        columns[name] = np.array([row[name] for row in rows], float)
+        columns[name].setflags(write=False)
+    return StaticPerformance(stage=data.stage, dispersions=dispersions, columns=types.MappingProxyType(columns))

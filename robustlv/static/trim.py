@@ -120,7 +120,7 @@ def trim_slice(dataset, external_torque_ft_lbf=(0.0, 0.0, 0.0), initial=None):
 
 @dataclasses.dataclass(frozen=True)
 class TrimHistory:
-    """Trim along the trajectory.
+    """Trim along the trajectory (arrays read-only).
 
     Attributes
     ----------
@@ -145,6 +145,10 @@ class TrimHistory:
     residual_moment_ft_lbf: np.ndarray
     residual_axial_ft_s2: np.ndarray
     trimmed: np.ndarray
+
+    def __post_init__(self):
+        for name in ("time_s", "command", "residual_moment_ft_lbf", "residual_axial_ft_s2", "trimmed"):
+            getattr(self, name).setflags(write=False)
 
     def initial_at(self, time_s, names):
         """Commands at ``time_s`` (linear in time) in the order ``names``; unknown names start at 0."""
@@ -194,7 +198,7 @@ def trim_along(data: StageData, times_s=None, previous: TrimHistory | None = Non
     -------
     TrimHistory
     """
-    times = np.asarray(data.trajectory.time_s if times_s is None else times_s, float)
+    times = np.array(data.trajectory.time_s if times_s is None else times_s, float)
     torque = data.trajectory.disturbance_torque_ft_lbf
     names = static_effectors(slice_at(data, times[0])).names
     solutions = [trim_slice(slice_at(data, t), torque,
