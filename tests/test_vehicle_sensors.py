@@ -79,3 +79,25 @@ def test_thrust_follows_the_local_slope(vacuum):
         d.mass.mass_slug * d.flight.velocity_ft_s)
     a = sys.A[sys.state_labels.index("alpha"), sys.state_labels.index("eta_1")]
     assert a == pytest.approx(expected, rel=1e-12)
+
+
+def test_load_torque_is_the_recoil_of_the_vehicle(vacuum):
+    """Nozzle about its gimbal (l aft of the CG), Q = 0, rigid: a gimbal acceleration ddy recoils the vehicle,
+    q' = -(I_e + m_e l_e l) ddy / I_yy and F_z = -m_e l_e ddy, so the torque the vehicle's motion puts on the
+    nozzle, -I_e q' - m_e l_e f_z(gimbal) with f_z = F_z / m + l q', is
+    [(I_e + m_e l_e l)^2 / I_yy + (m_e l_e)^2 / m] ddy (the reduced effective nozzle inertia). A gimbal angle
+    dy gives q' = -T l dy / I_yy, F_z = -T dy and, with the nozzle CG displaced under A_x, the torque
+    [I_e T l / I_yy + m_e l_e (T / m + T l^2 / I_yy - A_x)] dy. In yaw the engine's offset z_e from the
+    axis makes the recoil roll the vehicle too, adding (z_e m_e l_e)^2 / I_xx to the ddz torque."""
+    d = vacuum
+    e = d.tvc_engines[0]
+    lever, ml, ie = d.mass.cg_ft[0] - e.position_ft[0], e.nozzle_mass_slug * e.nozzle_cg_to_gimbal_ft, \
+        e.nozzle_inertia_slug_ft2
+    m, iyy, t, ax = d.mass.mass_slug, d.mass.iyy_slug_ft2, e.thrust_lbf, d.flight.axial_accel_ft_s2
+    sys = build_model(d, slosh=False, flex=False, twd=True)
+    assert _d(sys, "torque_y_1", "ddy_1") == pytest.approx((ie + ml * lever) ** 2 / iyy + ml ** 2 / m, rel=1e-12)
+    assert _d(sys, "torque_y_1", "dy_1") == pytest.approx(ie * t * lever / iyy + ml * (t / m + t * lever ** 2 / iyy
+                                                                                       - ax), rel=1e-12)
+    z_e = e.position_ft[2] - d.mass.cg_ft[2]
+    assert _d(sys, "torque_z_1", "ddz_1") == pytest.approx((ie + ml * lever) ** 2 / d.mass.izz_slug_ft2 + ml ** 2 / m
+                                                           + (z_e * ml) ** 2 / d.mass.ixx_slug_ft2, rel=1e-12)
