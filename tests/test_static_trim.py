@@ -3,6 +3,7 @@
 import dataclasses
 import json
 
+import cvxpy as cp
 import numpy as np
 import pytest
 
@@ -10,7 +11,7 @@ from robustlv import load_case
 from robustlv.data.vehicle import Aerodynamics, Engine, FlightCondition, MassProperties
 from robustlv.errors import DatasetError
 from robustlv.static import load_trim, slice_at, stage_data, static_effectors, trim_along, trim_slice
-from robustlv.static.trim import trim_history_from_json
+from robustlv.static.trim import REGULARISATION, disturbance_accelerations, trim_history_from_json
 
 from conftest import CLASSIC_CASE, MINI_CASE
 
@@ -138,3 +139,20 @@ def test_broken_trim_file_is_a_dataset_error(tmp_path):
     with pytest.raises(DatasetError, match="rows of 2 commands"):
         trim_history_from_json({"stage": 1, "time_s": [0, 1], "names": ["dy_1", "dz_1"], "command": [[0, 0]],
                                 "residual_moment_ft_lbf": [], "residual_axial_ft_s2": [], "trimmed": []})
+
+
+def test_bounded_trim_matches_a_cvxpy_solution_of_the_same_problem():
+    # Second implementation: the module docstring's bounded, weighted, regularised least squares solved by cvxpy
+    # (Clarabel) on a toy whose pitch and yaw needs exceed the gimbal limits while roll does not.
+    torque = (3000.0, 0.0, 2.5 * 2 * T * L_ARM * np.radians(6.0))
+    vehicle = toy_vehicle(cm0=1.2 * 2 * T * L_ARM * np.radians(6.0) / (QS * 10.0), cz0=0.0)
+    effectors = static_effectors(vehicle)
+    b, s = effectors.partials, effectors.half_range
+    d = disturbance_accelerations(vehicle, torque)
+    w = 1.0 / (np.abs(b) @ s)
+    u = cp.Variable(len(s))
+    objective = cp.sum_squares(cp.multiply(w, b @ u + d)) + REGULARISATION ** 2 * cp.sum_squares(cp.multiply(1 / s, u))
+    cp.Problem(cp.Minimize(objective), [u >= effectors.lower, u <= effectors.upper]).solve(solver=cp.CLARABEL)
+    solution = trim_slice(vehicle, torque)
+    assert not solution.trimmed
+    np.testing.assert_allclose(solution.command, u.value, atol=1e-6 * s.max())
