@@ -62,8 +62,8 @@ COLUMNS = {
 class StaticPerformance:
     """Static performance along a trajectory: one array per column of :data:`COLUMNS` (units there).
 
-    ``columns`` is a read-only mapping of read-only arrays. ``authority_*`` are fractions of the maximum (1 = all of it); ``t2_*`` are infinite
-    where the vehicle is statically stable.
+    ``columns`` is a read-only mapping of read-only arrays. ``authority_*`` are fractions of
+    the maximum (1 = all of it); ``t2_*`` are infinite where the vehicle is statically stable.
     """
 
     stage: int

@@ -68,6 +68,7 @@ def vector_diagrams(data: StageData, time_s, dispersions=Dispersions()):
     j, m = dataset.mass.inertia_matrix(), dataset.mass.mass_slug
     beta, alpha = np.radians(dispersions.beta_max_deg), np.radians(dispersions.alpha_max_deg)
     t = dataset.flight.time_s
+    gust = np.arctan2(dispersions.gust_ft_s, dataset.flight.velocity_ft_s)
 
     def column(k):
         return mixing[:, k], effectors.partials[:3] @ mixing[:, k], effectors.lateral @ mixing[:, k]
@@ -97,6 +98,8 @@ def vector_diagrams(data: StageData, time_s, dispersions=Dispersions()):
         vectors = [Vector(n, "control", _pair(v, i, k)) for d, dn in demands for n, v in control_accel(d, dn)]
         vectors += [Vector(f"{s}{label} disturbance", "disturbance", _pair(sign * amplitude * disturbance, i, k))
                     for s, sign in (("+", 1.0), ("-", -1.0))]
+        vectors.append(Vector(f"gust {dispersions.gust_ft_s:g} ft/s", "disturbance",
+                              _pair(gust * disturbance, i, k)))
         diagrams.append(VectorDiagram(name, f"{title}, t = {t:g} s", axes, tuple(vectors)))
 
     def partial_diagram(name, title, axes, demands, disturbance, label, i, k):
