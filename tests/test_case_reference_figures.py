@@ -152,3 +152,23 @@ def test_engine_rocking_mode_near_50_rad_s(case):
     # Slosh and flexibility: "engine mounting / rocking mode about 48.5-50 rad/s" (max-Q set)
     frequencies = [m.frequency_rad_s for m in case.slice("T80").flex_modes]
     assert any(48.0 <= w <= 50.5 for w in frequencies)
+
+
+def _lox_between_cg_and_centre_of_rotation(s):
+    # Centre of rotation for a lateral force at the gimbal: I / (m l) ahead of the CG (l: CG to gimbal).
+    cg = s.mass.cg_ft[0]
+    arm = cg - s.tvc_engines[0].position_ft[0]
+    centre = cg + s.mass.iyy_slug_ft2 / (s.mass.mass_slug * arm)
+    lox = {m.name: m for m in s.slosh}["LOX"].position_ft[0]
+    return cg < lox < centre
+
+
+@pytest.mark.parametrize("name", ["T30", "T280", "T350", "T420"])
+def test_lox_is_phase_unstable_where_the_reference_says(case, name):
+    # Slosh: "LOX phase-unstable when LOX mass lies between the centre of rotation and the CG (T30, T280, T350, T420)"
+    assert _lox_between_cg_and_centre_of_rotation(case.slice(name))
+
+
+def test_lox_is_phase_stable_at_the_end_of_stage2(case):
+    # Slosh: "T490: both phase-stable" (reference document section 3.2.5: the LOX mass is no longer in between)
+    assert not _lox_between_cg_and_centre_of_rotation(case.slice("T490"))

@@ -66,6 +66,7 @@ class Tank:
     name: str = spec("-", "propellant (LOX, LH2)")
     forward_x_ft: float = spec("ft", "forward end of the cylindrical tank")
     aft_x_ft: float = spec("ft", "aft end (bulkhead) of the tank")
+    radius_ft: float = spec("ft", "inner radius of the cylindrical tank", low=0, low_open=True)
     density_slug_ft3: float = spec("slug/ft^3", "propellant density", low=0, low_open=True)
 
 
@@ -100,6 +101,7 @@ class ActuatorData:
 class RcsRing:
     thrust_lbf: float = spec("lbf", "thrust of each bidirectional thruster", low=0, low_open=True)
     x_ft: float = spec("ft", "station of the thruster ring")
+    radius_ft: float = spec("ft", "radius of the thruster ring", low=0, low_open=True)
     disturbance_torque_ft_lbf: Vec3 = spec("ft lbf", "stage-2 disturbance torques (roll, pitch, yaw)")
 
 
@@ -136,7 +138,6 @@ class VehicleDescription:
 
     title: str = spec("-", "vehicle")
     diameter_ft: float = spec("ft", "body diameter", low=0, low_open=True)
-    tank_radius_ft: float = spec("ft", "inner radius of every tank", low=0, low_open=True)
     mixture_ratio: float = spec("-", "LOX / LH2 mass ratio", low=0, low_open=True)
     launch: Launch = spec("-", "trajectory knobs")
     aero: AeroShape = spec("-", "aerodynamic shape")

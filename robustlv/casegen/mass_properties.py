@@ -62,7 +62,7 @@ def tank_loads(description, stage_number, remaining_fraction):
 
 def liquid_height_ft(description, tank, mass_slug):
     """Height of ``mass_slug`` of propellant in a flat-bottomed cylindrical tank: h = m / (rho pi R^2)."""
-    return mass_slug / (tank.density_slug_ft3 * math.pi * description.tank_radius_ft ** 2)
+    return mass_slug / (tank.density_slug_ft3 * math.pi * tank.radius_ft ** 2)
 
 
 def stage_items(description, stage_number, remaining_fraction):
@@ -74,12 +74,11 @@ def stage_items(description, stage_number, remaining_fraction):
              _shell(f"stage{stage_number}_thrust_structure", stage.aft_structure_mass_slug,
                     stage.engines.gimbal_x_ft, stage.aft_x_ft, skin)]
     loads = tank_loads(description, stage_number, remaining_fraction)
-    radius = description.tank_radius_ft
     for tank in stage.tanks:
         mass = loads[tank.name]
         height = liquid_height_ft(description, tank, mass)
         items.append(MassItem(f"stage{stage_number}_{tank.name}", mass, tank.aft_x_ft + height, tank.aft_x_ft,
-                              0.5 * mass * radius ** 2, 0.25 * mass * radius ** 2))
+                              0.5 * mass * tank.radius_ft ** 2, 0.25 * mass * tank.radius_ft ** 2))
     engines = stage.engines
     ring = engines.engine_mass_slug * engines.tvc_count if engines.ring_radius_ft > 0 else 0.0
     fixed = engines.engine_mass_slug * engines.count - ring

@@ -51,13 +51,13 @@ def engine_positions(description, stage_number):
 
 
 def rcs_jets(description):
-    """The four bidirectional stage-2 roll thrusters at the tank radius (reference document section 3.1).
+    """The four bidirectional stage-2 roll thrusters on their ring (reference document section 3.1).
 
     The ``+`` nozzles of the left and right thrusters push along -z, those of
     the top and bottom thrusters along -y.
     """
     rcs = description.stage2.rcs
-    r = description.tank_radius_ft
+    r = rcs.radius_ft
     layout = (("RCS_top", (0.0, -r), (0.0, -1.0, 0.0)), ("RCS_right", (r, 0.0), (0.0, 0.0, -1.0)),
               ("RCS_bottom", (0.0, r), (0.0, -1.0, 0.0)), ("RCS_left", (-r, 0.0), (0.0, 0.0, -1.0)))
     return [{"name": name, "position_ft": [rcs.x_ft, y, z], "force_direction": list(direction),
@@ -137,7 +137,7 @@ def slice_dataset(description, points, spec, flex=None):
                     for name, _, _ in engine_positions(description, stage_number)],
         "slosh": [{"name": s.name, "mass_slug": s.mass_slug, "frequency_1g_rad_s": s.frequency_1g_rad_s,
                    "damping": spec.damping[s.name], "position_ft": [s.position_x_ft, 0.0, 0.0],
-                   "tank_radius_ft": description.tank_radius_ft} for s in slosh],
+                   "tank_radius_ft": s.tank_radius_ft} for s in slosh],
     }
     if flex is not None:
         data["flex"] = {"modes_file": flex[0], "n_modes": flex[1]}

@@ -33,6 +33,7 @@ class SloshMode:
     pendulum_length_ft: float
     hinge_x_ft: float
     liquid_mass_slug: float
+    tank_radius_ft: float
 
 
 def slosh_mass_fraction(height_ft, radius_ft):
@@ -51,7 +52,6 @@ def slosh_mass_height_ft(height_ft, radius_ft):
 def stage_slosh_modes(description, stage_number, remaining_fraction):
     """First slosh mode of each tank of a stage with ``remaining_fraction`` of its usable load left."""
     stage = description.stage(stage_number)
-    radius = description.tank_radius_ft
     loads = tank_loads(description, stage_number, remaining_fraction)
     omega = stage.slosh_frequency_1g_rad_s
     length = G0_FT_S2 / omega ** 2
@@ -59,8 +59,8 @@ def stage_slosh_modes(description, stage_number, remaining_fraction):
     for tank in stage.tanks:
         liquid = loads[tank.name]
         height = liquid_height_ft(description, tank, liquid)
-        x = tank.aft_x_ft + 0.5 * height + slosh_mass_height_ft(height, radius)
-        modes.append(SloshMode(name=tank.name, mass_slug=liquid * slosh_mass_fraction(height, radius),
+        x = tank.aft_x_ft + 0.5 * height + slosh_mass_height_ft(height, tank.radius_ft)
+        modes.append(SloshMode(name=tank.name, mass_slug=liquid * slosh_mass_fraction(height, tank.radius_ft),
                                position_x_ft=x, frequency_1g_rad_s=omega, pendulum_length_ft=length,
-                               hinge_x_ft=x + length, liquid_mass_slug=liquid))
+                               hinge_x_ft=x + length, liquid_mass_slug=liquid, tank_radius_ft=tank.radius_ft))
     return tuple(modes)
