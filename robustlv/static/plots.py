@@ -20,9 +20,9 @@ TRAJECTORY_PANELS = (("altitude_ft", "altitude (ft)"), ("velocity_ft_s", "veloci
                      ("axial_accel_ft_s2", "axial acceleration (ft/s^2)"))
 
 
-def _save(fig, path):
+def _save(fig, path, left=0.1, bottom=0.08):
     # Fixed margins: tight_layout costs more than drawing these small figures.
-    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.08, top=0.9, wspace=0.35, hspace=0.45)
+    fig.subplots_adjust(left=left, right=0.97, bottom=bottom, top=0.9, wspace=0.35, hspace=0.45)
     fig.savefig(path, dpi=80)
     plt.close(fig)
     return path
@@ -165,12 +165,14 @@ def plot_vector_diagram(diagram, path):
         x, y = v.components
         ax.annotate("", xy=(x, y), xytext=(0, 0),
                     arrowprops=dict(arrowstyle="->", color=COLOURS[v.kind], lw=2 if v.kind != "demand" else 1))
-        ax.text(x, y, v.name, fontsize=7, color=COLOURS[v.kind])
-    ax.set_xlim(-1.2 * extent[0], 1.2 * extent[0])
-    ax.set_ylim(-1.2 * extent[1], 1.2 * extent[1])
+        # Labels run back toward the origin so they stay inside the axes.
+        ax.text(x, y, v.name, fontsize=7, color=COLOURS[v.kind], ha="right" if x > 0 else "left",
+                va="bottom" if y >= 0 else "top")
+    ax.set_xlim(-1.4 * extent[0], 1.4 * extent[0])
+    ax.set_ylim(-1.4 * extent[1], 1.4 * extent[1])
     ax.axhline(0, color="0.6", lw=0.5)
     ax.axvline(0, color="0.6", lw=0.5)
     ax.set_xlabel(diagram.axes[0])
     ax.set_ylabel(diagram.axes[1])
     ax.set_title(diagram.title, fontsize=9)
-    return _save(fig, path)
+    return _save(fig, path, left=0.17, bottom=0.12)

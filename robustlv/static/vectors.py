@@ -6,7 +6,7 @@ and the pitch (pitch-normal) planes:
 - authority: the accelerations reached by a demand through the mixing at its
   limit, ``+-c_max B K e_k`` (:func:`robustlv.static.mixing.control_authority`), against the
   accelerations of the dispersions ``+-beta_max dw/dbeta`` and ``+-alpha_max dw/dalpha``;
-- partials: the moment and force per unit of control, ``J B K e_k / (K e_k)_l`` with ``l``
+- partials: the moment and force per unit of control, ``J B K e_k / |(K e_k)_l|`` with ``l``
   the effector the demand uses most (relative to its range: per radian of a gimbal, per
   lbf of a jet), against the moment and force per radian of beta or alpha;
 - mixing: the accelerations achieved for unit demands, the columns of ``B K``; they
@@ -84,7 +84,8 @@ def vector_diagrams(data: StageData, time_s, dispersions=Dispersions()):
         u, angular, linear = column(k)
         lead = int(np.argmax(np.abs(u) / effectors.half_range))
         unit = UNITS[effectors.names[lead].split("_")[0]]
-        return np.append(j @ angular, m * linear) / u[lead], f"per {unit} of {effectors.names[lead]}"
+        # Per unit of the lead effector's deflection in the sense the positive demand drives it.
+        return np.append(j @ angular, m * linear) / abs(u[lead]), f"per {unit} of {effectors.names[lead]}"
 
     accel_beta = np.append(per_beta, (y_beta, 0.0))
     accel_alpha = np.append(per_alpha, (0.0, z_alpha))
