@@ -12,7 +12,7 @@ import pathlib
 import robustlv
 from robustlv.casegen.description import read_description
 from robustlv.casegen.flex_sets import flex_outputs
-from robustlv.casegen.slices import slice_dataset, slice_state, stage_base
+from robustlv.casegen.slices import slice_dataset, stage_base
 from robustlv.casegen.stage_tables import aero_table, mass_table, slosh_table, trajectory_table
 from robustlv.casegen.toml_text import document
 from robustlv.casegen.trajectory import simulate_ascent
@@ -33,7 +33,6 @@ def case_files(description_path):
     description = read_description(description_path)
     points = simulate_ascent(description)
     files = {}
-    stage_of = {s.name: slice_state(description, points, s)[0].stage for s in description.slices}
     flex, structure = flex_outputs(description, points, _header, source)
     files.update(structure)
     for number in (1, 2):
@@ -56,8 +55,7 @@ def case_files(description_path):
                         "slosh_table": f"stage{n}/slosh.toml", "aero_table": f"stage{n}/aero.toml"}
                        for n in (1, 2)],
             "slices": [{"name": s.name, "file": f"slices/{s.name}.toml"} for s in description.slices]}
-    files["case.toml"] = document(case, _header(f"The {description.title} case (stages {sorted(set(stage_of.values()))}).",
-                                                source))
+    files["case.toml"] = document(case, _header(f"The {description.title} case.", source))
     return files
 
 

@@ -1,0 +1,64 @@
+"""casegen's slosh, mass-property and modal-file routines against independent results."""
+
+import math
+import pathlib
+
+import numpy as np
+import pytest
+
+import robustlv
+from robustlv.casegen.mass_properties import MassItem, mass_state
+from robustlv.casegen.modal_files import read_mod
+from robustlv.casegen.slosh import XI_1, slosh_mass_fraction, slosh_mass_height_ft
+
+CASE = pathlib.Path(__file__).parent.parent / "cases" / "classic_lv"
+
+
+def test_slosh_fraction_limits():
+    # Abramson (NASA SP-106, 1966), flat-bottomed cylinder: deep tanks m1/m -> 2 R / (xi (xi^2-1) h);
+    # the Bessel root xi_1 = 1.8412 is the first zero of J1'.
+    assert slosh_mass_fraction(50.0, 2.0) == pytest.approx(2.0 * 2.0 / (XI_1 * (XI_1 ** 2 - 1.0) * 50.0), rel=1e-9)
+    # Shallow tanks: tanh(x) ~ x gives m1/m -> 2 / (xi^2 - 1) = 0.8445
+    assert slosh_mass_fraction(1e-4, 6.0) == pytest.approx(2.0 / (XI_1 ** 2 - 1.0), rel=1e-6)
+    # Deep tanks: the sloshing mass sits 2R/xi below the free surface; shallow: at the bottom.
+    assert 0.5 * 60.0 - slosh_mass_height_ft(60.0, 3.0) == pytest.approx(2 * 3.0 / XI_1, rel=1e-9)
+    assert slosh_mass_height_ft(1e-3, 6.0) == pytest.approx(-0.5e-3, rel=1e-6)
+
+
+def test_mass_state_against_brute_force_discretisation():
+    # Parallel-axis sums against 20,000 point masses per item (with the items' own radial inertia added).
+    items = [MassItem("a", 10.0, -2.0, -12.0, 40.0, 20.0), MassItem("b", 3.0, -30.0, -30.0, 0.0, 0.0),
+             MassItem("c", 7.0, -5.0, -9.0, 14.0, 7.0)]
+    state = mass_state(items)
+    xs, ms = [], []
+    for item in items:
+        n = 20000
+        edges = np.linspace(item.x_aft_ft, item.x_forward_ft, n + 1)
+        xs.append(0.5 * (edges[1:] + edges[:-1]))
+        ms.append(np.full(n, item.mass_slug / n))
+    x, m = np.concatenate(xs), np.concatenate(ms)
+    cg = np.sum(m * x) / np.sum(m)
+    iyy = np.sum(m * (x - cg) ** 2) + sum(i.it_slug_ft2 for i in items)
+    assert state.mass_slug == pytest.approx(20.0)
+    assert state.cg_x_ft == pytest.approx(cg, rel=1e-12)
+    assert state.iyy_slug_ft2 == pytest.approx(iyy, rel=1e-7)
+    assert state.ixx_slug_ft2 == pytest.approx(54.0)
+
+
+def test_selected_flex_set_is_the_modal_file_in_vehicle_units():
+    # modes/T180.toml against structure/stage2_T180_*.mod and .nod: generalized mass x 12 (lb-s^2/in -> slug),
+    # rotations x 12 (rad/in -> rad/ft), translations unchanged; the IMU reads the IMU node.
+    s = robustlv.load_case(CASE).slice("T180")
+    mod = sorted((CASE / "structure").glob("stage2_T180_*.mod"))[0]
+    frames = {f.number: f for f in read_mod(mod.read_text(encoding="utf-8"))}
+    nodes = [line for line in mod.with_suffix(".nod").read_text(encoding="utf-8").splitlines()
+             if not line.startswith("#")]
+    imu = next(k for k, line in enumerate(nodes) if '"IMU"' in line)
+    for mode in s.flex_modes:
+        frame = frames[mode.number]
+        assert mode.generalized_mass_slug == pytest.approx(12.0 * frame.generalized_mass_lb_s2_in, rel=1e-8)
+        assert mode.frequency_rad_s == pytest.approx(frame.frequency_rad_s, rel=1e-8)
+        np.testing.assert_allclose(mode.points["imu"].slope, 12.0 * np.array(frame.rotations_per_in[imu]),
+                                   rtol=1e-8, atol=1e-15)
+        np.testing.assert_allclose(mode.points["imu"].shape, frame.translations[imu], rtol=1e-8, atol=1e-15)
+    assert math.isclose(s.flex_modes[0].damping, 0.005)
