@@ -5,6 +5,7 @@ import json
 
 import pytest
 
+from robustlv import load_case
 from robustlv.cli import main as cli
 
 from conftest import CLASSIC_CASE
@@ -21,7 +22,8 @@ def test_static_stage2_writes_tables_and_plots(tmp_path, capsys):
     out = tmp_path / "s2"
     assert cli.main(["static", str(CLASSIC_CASE), "--stage", "2", "--out", str(out), "--time", "200"]) == 0
     summary = capsys.readouterr().out
-    assert "trimmed at 328 of 328 times" in summary
+    n_times = len(load_case(CLASSIC_CASE).stage(2).trajectory.time_s)
+    assert f"trimmed at {n_times} of {n_times} times" in summary
     names = {p.name for p in out.iterdir()}
     expected = {"static_stage2.csv", "static_stage2.json", "trim_stage2.json", "aero_coefficients.png",
                 "aero_derivatives.png", "trajectory.png", "trim_residuals.png", "trim_commands.png",
@@ -31,7 +33,7 @@ def test_static_stage2_writes_tables_and_plots(tmp_path, capsys):
     table = json.loads((out / "static_stage2.json").read_text())
     with open(out / "static_stage2.csv", newline="") as f:
         rows = list(csv.DictReader(f))
-    assert len(rows) == len(table["columns"]["time_s"]) == 328
+    assert len(rows) == len(table["columns"]["time_s"]) == n_times
     # The CSV and JSON hold the same numbers (8 significant digits in the CSV).
     assert float(rows[10]["t2_pitch_s [s]"]) == pytest.approx(table["columns"]["t2_pitch_s"][10], rel=1e-7)
     assert table["units"]["q_alpha_psf_deg"] == "psf deg"
