@@ -121,7 +121,7 @@ def test_cn_beta_dynamic_matches_its_definition_with_roll_coupling(classic):
 def test_stage1_reference_figures(stage1):
     # REFERENCE-FIGURES.md: unstable in pitch and yaw; min T2 = 0.5 s at max-Q (T2 inverse 2 1/s); Q-alpha
     # worst at max-Q; 32 % of the control authority needed at max-Q for +-4 deg alpha. The case (e0dd382)
-    # needs 48 %: its 8 gimbals reach 0.29 rad/s^2 in pitch at max-Q where 0.42 would give 32 % (reported
+    # needs 47 %: its 8 gimbals reach 0.32 rad/s^2 in pitch at max-Q where 0.47 would give 32 % (reported
     # to the case; .notes/static-needs.md), hence the wide tolerance on that figure alone.
     data, perf = stage1
     t_max_q = perf.worst("qbar_psf")[0]
@@ -145,8 +145,8 @@ def test_stage1_reference_figures(stage1):
 
 def test_stage2_reference_figures(stage2):
     # REFERENCE-FIGURES.md: T2 grows after separation; Q-alpha worst early in stage 2; LCDP = 1; Cn-beta-dynamic
-    # negative. (The case's T2 at separation is 2 s and its Q-alpha 17 psf-deg, against the reference's
-    # 4 s and 2 psf-deg: its Q-bar at separation is higher; see the static analysis notes.)
+    # negative. (The case's T2 at separation is 1.9 s and its Q-alpha 18 psf-deg, against the reference's
+    # 4 s and 2 psf-deg: its Q-bar at separation, 4.6 psf, is higher; .notes/static-needs.md.)
     _, perf = stage2
     early = perf["time_s"] <= perf["time_s"][0] + 30.0
     assert np.all(np.diff(perf["t2_pitch_s"][early]) > 0)
