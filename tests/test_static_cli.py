@@ -56,3 +56,8 @@ def test_unreadable_trim_file_exits_2(tmp_path, capsys):
     assert cli.main(["static", str(CLASSIC_CASE), "--stage", "1", "--out", str(tmp_path),
                      "--trim-init", str(bad)]) == 2
     assert "cannot be read as JSON" in capsys.readouterr().err
+
+
+def test_negative_dispersion_exits_2(tmp_path, capsys):
+    assert cli.main(["static", str(CLASSIC_CASE), "--stage", "1", "--out", str(tmp_path), "--alpha-max", "-4"]) == 2
+    assert "alpha_max_deg = -4 is not usable" in capsys.readouterr().err

@@ -57,6 +57,9 @@ def run(args):
         raise RobustlvError(f"--time {args.time:g} s is outside the stage-{args.stage} trajectory; expected a "
                             f"time from {traj.time_s[0]:g} to {traj.time_s[-1]:g} s.")
     initial = load_trim(args.trim_init) if args.trim_init else None
+    if initial is not None and initial.stage != args.stage:
+        raise RobustlvError(f"{args.trim_init}: found a stage-{initial.stage} trim; expected a trim of stage "
+                            f"{args.stage} to start the stage-{args.stage} trim from.")
     dispersions = Dispersions(alpha_max_deg=args.alpha_max, beta_max_deg=args.beta_max, gust_ft_s=args.gust)
     result = write_static_analysis(data, args.out or f"static_stage{args.stage}", time_s=args.time,
                                    dispersions=dispersions, initial_trim=initial)

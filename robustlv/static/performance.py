@@ -27,6 +27,7 @@ import types
 
 import numpy as np
 
+from robustlv.errors import RobustlvError
 from robustlv.static.condition import StageData, slice_at
 from robustlv.static.effectors import static_effectors
 from robustlv.static.mixing import control_authority, static_mixing
@@ -41,6 +42,13 @@ class Dispersions:
     alpha_max_deg: float = 4.0
     beta_max_deg: float = 4.0
     gust_ft_s: float = 30.0
+
+    def __post_init__(self):
+        for name, high in (("alpha_max_deg", 30.0), ("beta_max_deg", 30.0), ("gust_ft_s", math.inf)):
+            value = getattr(self, name)
+            if not 0.0 <= value < high:
+                raise RobustlvError(f"dispersion {name} = {value:g} is not usable; expected a value from 0 "
+                                    f"to below {high:g}.")
 
 
 COLUMNS = {
