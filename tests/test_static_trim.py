@@ -156,3 +156,16 @@ def test_bounded_trim_matches_a_cvxpy_solution_of_the_same_problem():
     solution = trim_slice(vehicle, torque)
     assert not solution.trimmed
     np.testing.assert_allclose(solution.command, u.value, atol=1e-6 * s.max())
+
+
+def test_offset_thrust_line_is_trimmed_by_hand():
+    # The throttling centre engine moved 0.5 ft off the axis (z = +0.5) puts T3 x 0.5 ft of nose-up pitch
+    # moment on the vehicle (M_y = z F_x); with no aero moment the gimbals balance it: 2 T l dy = 0.5 T3 plus
+    # the moment of the centre engine's throttle change, which the hand balance includes as
+    # 0.5 T3 (1 + tau) (tau from the axial balance, as in the first toy test).
+    base = toy_vehicle(cm0=0.0, cz0=0.0)
+    engines = base.engines[:2] + (dataclasses.replace(base.engines[2], position_ft=(-95.0, 0.0, 0.5)),)
+    u = by_name(trim_slice(dataclasses.replace(base, engines=engines)))
+    tau = (2200.0 * 60.0 - (2 * T + 40000.0 - QS * 0.3)) / 40000.0
+    assert u["throttle_3"] == pytest.approx(tau, rel=1e-6)
+    assert u["dy_1"] + u["dy_2"] == pytest.approx(0.5 * 40000.0 * (1 + tau) / (T * L_ARM), rel=1e-6)

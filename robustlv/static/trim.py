@@ -2,11 +2,13 @@
 
 At each trajectory time the disturbance accelerations about the CG are
 
-    d_rot = J^-1 (M_aero(alpha_0, beta_0) + M_ext)
+    d_rot = J^-1 (M_aero(alpha_0, beta_0) + M_thrust + M_ext)
     d_ax  = (sum_i T_i d0_x,i - Qbar S Ca) / m - A_x,trajectory
 
-(``M_aero`` the aero moment transferred from the MRC to the CG, ``M_ext`` the
-trajectory's disturbance torques) and the trim command ``u`` solves the bounded,
+(``M_aero`` the aero moment transferred from the MRC to the CG, ``M_thrust`` the
+moment of the undeflected engines ``sum_i (r_i - r_cg) x T_i d0_i``, zero for a
+symmetric cluster on a CG on the axis, ``M_ext`` the trajectory's disturbance
+torques) and the trim command ``u`` solves the bounded,
 weighted, regularised linear least-squares problem
 
     min_{lower <= u <= upper}  || W (B u + d) ||^2 + lam^2 || S^-1 (u - u_0) ||^2
@@ -28,7 +30,7 @@ from scipy.optimize import lsq_linear
 from robustlv.errors import DatasetError
 from robustlv.static.condition import StageData, slice_at
 from robustlv.static.effectors import static_effectors
-from robustlv.vehicle.effectors import nozzle_axis
+from robustlv.vehicle.effectors import throttle_loads
 
 REGULARISATION = 1e-6
 TRIM_TOLERANCE = 1e-6
@@ -53,9 +55,12 @@ def disturbance_accelerations(dataset, external_torque_ft_lbf=(0.0, 0.0, 0.0)):
     nominal thrust.
     """
     force, moment = aero_force_moment(dataset)
+    # One unit of every engine's throttle is its whole nominal thrust T d0 at its gimbal point.
+    thrust = throttle_loads(dataset, every_engine=True)
+    moment = moment + sum(load.moment_about(dataset.mass.cg_ft) for load in thrust)
     moment = moment + np.asarray(external_torque_ft_lbf, float)
     rotation = np.linalg.solve(dataset.mass.inertia_matrix(), moment)
-    thrust_x = sum(e.thrust_lbf * nozzle_axis(e)[0] for e in dataset.engines)
+    thrust_x = sum(load.force[0] for load in thrust)
     axial = (thrust_x + force[0]) / dataset.mass.mass_slug - dataset.flight.axial_accel_ft_s2
     return np.append(rotation, axial)
 
