@@ -10,7 +10,7 @@ time. :func:`write_static_analysis` writes the tables and PNG plots.
 """
 
 from robustlv.static.aero_table import AeroPoint, aero_point, nearby_machs
-from robustlv.static.condition import StageData, aerodynamics_at, mass_at, slice_at, stage_data
+from robustlv.static.condition import StageData, aerodynamics_at, at_incidence, mass_at, slice_at, stage_data
 from robustlv.static.effectors import DEMANDS, StaticEffectors, static_effectors, with_trim_throttles
 from robustlv.static.mixing import ControlAuthority, control_authority, static_mixing
 from robustlv.static.performance import COLUMNS, Dispersions, StaticPerformance, performance_at, static_performance
@@ -22,11 +22,11 @@ from robustlv.static.trim import (TrimHistory, TrimSolution, disturbance_acceler
 from robustlv.static.vectors import Vector, VectorDiagram, vector_diagrams
 
 __all__ = [
-    "COLUMNS", "DEMANDS", "AeroPoint", "ControlAuthority", "Dispersions", "StageData", "StaticEffectors",
-    "StaticPerformance", "TrimHistory", "TrimSolution", "aero_point", "aerodynamics_at", "cn_beta_about_cg",
-    "cn_beta_dynamic", "control_authority", "disturbance_accelerations", "static_mixing",
-    "incidence_partials", "lateral_control_departure", "load_trim", "mass_at", "nearby_machs", "performance_at",
-    "slice_at", "stage_data", "static_effectors", "static_performance", "with_trim_throttles", "time_to_double", "trim_along",
-    "trim_slice", "StaticAnalysis", "Vector", "VectorDiagram", "max_q_time", "vector_diagrams",
-    "write_static_analysis",
+    "AeroPoint", "COLUMNS", "ControlAuthority", "DEMANDS", "Dispersions", "StageData", "StaticAnalysis",
+    "StaticEffectors", "StaticPerformance", "TrimHistory", "TrimSolution", "Vector", "VectorDiagram",
+    "aero_point", "aerodynamics_at", "at_incidence", "cn_beta_about_cg", "cn_beta_dynamic", "control_authority",
+    "disturbance_accelerations", "incidence_partials", "lateral_control_departure", "load_trim", "mass_at",
+    "max_q_time", "nearby_machs", "performance_at", "slice_at", "stage_data", "static_effectors",
+    "static_mixing", "static_performance", "time_to_double", "trim_along", "trim_slice", "vector_diagrams",
+    "with_trim_throttles", "write_static_analysis",
 ]

@@ -105,6 +105,13 @@ def mass_at(table: MassTable, mass_slug):
                           izz_slug_ft2=table.at("izz_slug_ft2", mass_slug))
 
 
+def at_incidence(data: StageData, vehicle: SliceDataset, alpha_deg, beta_deg=0.0):
+    """``vehicle`` (from :func:`slice_at`) flown at another incidence: aerodynamics and flight alpha, beta."""
+    flight = dataclasses.replace(vehicle.flight, alpha_deg=float(alpha_deg), beta_deg=float(beta_deg))
+    aero = aerodynamics_at(data.aero_table, flight.mach, np.radians(alpha_deg), np.radians(beta_deg))
+    return dataclasses.replace(vehicle, flight=flight, aero=aero)
+
+
 def _throttle_range(engine, room):
     low, high = engine.throttle_range
     return (1.0 - room, 1.0 + room) if low == high else (low, high)

@@ -28,7 +28,7 @@ import types
 import numpy as np
 
 from robustlv.errors import RobustlvError
-from robustlv.static.condition import StageData, slice_at
+from robustlv.static.condition import StageData, at_incidence, slice_at
 from robustlv.static.effectors import static_effectors
 from robustlv.static.mixing import control_authority, static_mixing
 from robustlv.static.stability import cn_beta_dynamic, incidence_partials, lateral_control_departure, time_to_double
@@ -113,8 +113,8 @@ def performance_at(data: StageData, time_s, dispersions=Dispersions()):
     def total(a_deg, b_deg):
         return math.degrees(math.acos(math.cos(math.radians(a_deg)) * math.cos(math.radians(b_deg))))
 
-    def needed(axis, **incidence):
-        return -disturbance_accelerations(slice_at(data, time_s, **incidence), torque)[axis]
+    def needed(axis, alpha_deg=flight.alpha_deg, beta_deg=flight.beta_deg):
+        return -disturbance_accelerations(at_incidence(data, nominal, alpha_deg, beta_deg), torque)[axis]
 
     def fraction(axis, value):
         return _fraction(value, authority.positive[axis], authority.negative[axis])
