@@ -95,6 +95,7 @@ class ActuatorData:
     nozzle_stiffness_ft_lbf_rad: float = spec("ft lbf/rad", "nozzle stiffness", low=0, low_open=True)
     moment_arm_ft: float = spec("ft", "moment arm", low=0, low_open=True)
     rate_limit_deg_s: float = spec("deg/s", "rate limit", low=0, low_open=True)
+    rocking_damping: float = spec("-", "damping ratio of the engine rocking mode", low=0, high=1, high_open=True)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)

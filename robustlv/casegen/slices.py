@@ -89,7 +89,8 @@ def stage_base(description, stage_number):
                          "piston_stiffness_ft_lbf_rad": act.piston_stiffness_ft_lbf_rad,
                          "mount_stiffness_ft_lbf_rad": act.mount_stiffness_ft_lbf_rad,
                          "nozzle_stiffness_ft_lbf_rad": act.nozzle_stiffness_ft_lbf_rad,
-                         "moment_arm_ft": act.moment_arm_ft, "rate_limit_deg_s": act.rate_limit_deg_s},
+                         "moment_arm_ft": act.moment_arm_ft, "rate_limit_deg_s": act.rate_limit_deg_s,
+                         "rocking_damping": act.rocking_damping},
             "engines": engines}
     if stage.rcs is not None:
         base["rcs_jets"] = rcs_jets(description)
