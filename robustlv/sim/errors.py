@@ -1,0 +1,11 @@
+"""The error robustlv.sim raises for a simulation it cannot set up or run as asked."""
+
+from robustlv.errors import RobustlvError
+
+
+class SimulationError(RobustlvError):
+    """A simulation request that cannot be met, as one paragraph: where, what was found, what was expected."""
+
+    def __init__(self, where, found, expected):
+        self.where, self.found, self.expected = where, found, expected
+        super().__init__(f"{where}: found {found}; expected {expected}.")
