@@ -34,6 +34,11 @@ class BodyGeometry:
         return math.pi * 0.25 * self.diameter_ft ** 2
 
 
+def reference_area_ft2(description):
+    """Aerodynamic reference area of a description: the body cross-section pi D^2 / 4."""
+    return math.pi * 0.25 * description.diameter_ft ** 2
+
+
 def _ogive_radius(x, nose_length, radius):
     rho = (radius ** 2 + nose_length ** 2) / (2.0 * radius)
     return np.sqrt(rho ** 2 - (nose_length - x) ** 2) + radius - rho

@@ -10,7 +10,7 @@ time to double T2 = ln 2 / sqrt(qbar S L Cm_alpha / I_yy) uses).
 
 import math
 
-from robustlv.casegen.aero import BodyGeometry, axial_coefficient, derivatives_at
+from robustlv.casegen.aero import BodyGeometry, axial_coefficient, derivatives_at, reference_area_ft2
 from robustlv.casegen.atmosphere import standard_atmosphere
 from robustlv.casegen.mass_properties import mass_state, vehicle_items
 from robustlv.casegen.slosh import stage_slosh_modes
@@ -26,11 +26,6 @@ def body_geometry(description, stage_number):
     """Shape the aerodynamic model sees for the flying stage."""
     return BodyGeometry(length_ft=stage_length_ft(description, stage_number), diameter_ft=description.diameter_ft,
                         nose_length_ft=description.aero.nose_length_ft)
-
-
-def reference_area_ft2(description):
-    """Aerodynamic reference area, the body cross-section pi D^2 / 4."""
-    return math.pi * 0.25 * description.diameter_ft ** 2
 
 
 def engine_positions(description, stage_number):

@@ -11,9 +11,9 @@ import math
 
 import numpy as np
 
-from robustlv.casegen.aero import coefficients
+from robustlv.casegen.aero import coefficients, reference_area_ft2
 from robustlv.casegen.mass_properties import mass_state, vehicle_items
-from robustlv.casegen.slices import body_geometry, reference_area_ft2
+from robustlv.casegen.slices import body_geometry
 from robustlv.casegen.slosh import stage_slosh_modes
 from robustlv.casegen.trajectory import remaining_fraction
 

@@ -21,7 +21,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from robustlv.casegen.aero import axial_coefficient
+from robustlv.casegen.aero import axial_coefficient, reference_area_ft2
 from robustlv.casegen.atmosphere import EARTH_RADIUS_FT, G0_FT_S2, gravity_ft_s2, standard_atmosphere
 from robustlv.casegen.mass_properties import dry_mass_slug, mass_state, vehicle_items
 
@@ -65,10 +65,6 @@ def burn_time_s(description, stage_number):
     return usable / mass_flow_slug_s(stage.engines)
 
 
-def _ref_area(description):
-    return math.pi * (0.5 * description.diameter_ft) ** 2
-
-
 def _alpha_rad(description, stage_number, time_s):
     launch = description.launch
     if stage_number == 1:
@@ -84,7 +80,7 @@ def _point(description, stage_number, fairing_on, time_s, state):
     thrust = cluster.count * engine_thrust_lbf(cluster, air.pressure_psf)
     mach = velocity / air.speed_of_sound_ft_s
     qbar = 0.5 * air.density_slug_ft3 * velocity ** 2
-    drag = qbar * _ref_area(description) * axial_coefficient(description.aero, mach)
+    drag = qbar * reference_area_ft2(description) * axial_coefficient(description.aero, mach)
     return TrajectoryPoint(time_s=time_s, altitude_ft=altitude, velocity_ft_s=velocity, mach=mach, qbar_psf=qbar,
                            gamma_deg=math.degrees(gamma),
                            alpha_deg=math.degrees(_alpha_rad(description, stage_number, time_s)),

@@ -22,10 +22,10 @@ import sys
 import numpy as np
 from scipy.optimize import brentq, least_squares
 
-from robustlv.casegen.aero import derivatives_at
+from robustlv.casegen.aero import derivatives_at, reference_area_ft2
 from robustlv.casegen.atmosphere import standard_atmosphere
 from robustlv.casegen.description import read_description
-from robustlv.casegen.slices import body_geometry, reference_area_ft2, slice_state
+from robustlv.casegen.slices import body_geometry, slice_state
 from robustlv.casegen.trajectory import mass_flow_slug_s, point_at, simulate_ascent
 
 QBAR_TARGETS = {30.0: (90.0, 0.05), 60.0: (416.0, 0.05), 80.0: (530.0, 0.05), 100.0: (360.0, 0.05),
