@@ -34,6 +34,8 @@ TVC_THRUST_T10_LBF = 22803.0
 STAGE1_BURN_S = 170.0
 MAX_Q_TIME_S = 80.0
 TIME_TO_DOUBLE_T80_S = 0.5
+# starting point of the stage-1 fit: kick angle (deg), kick start (s), vacuum Isp (s), exit area (ft^2)
+STAGE1_START = (1.5, 18.0, 400.0, 3.0)
 
 
 def with_stage1_knobs(description, kick_angle_deg, kick_start_s, isp_vacuum_s, exit_area_ft2, t10_altitude_ft):
@@ -58,12 +60,12 @@ def qbar_residuals(description):
 
 def tune_stage1(description):
     """Least-squares fit of the stage-1 knobs; the T10 altitude is iterated to a fixed point."""
-    x = np.array([description.launch.kick_angle_deg, description.launch.kick_start_s,
-                  description.stage1.engines.isp_vacuum_s, description.stage1.engines.exit_area_ft2])
+    x = np.array(STAGE1_START)
     altitude = 400.0
     for _ in range(3):
         fit = least_squares(lambda k: qbar_residuals(with_stage1_knobs(description, *k, altitude)), x,
-                            bounds=([0.1, 3.0, 300.0, 0.5], [10.0, 30.0, 460.0, 8.0]), diff_step=1e-3)
+                            bounds=([0.1, 3.0, 300.0, 0.5], [10.0, 30.0, 460.0, 8.0]), diff_step=1e-3,
+                            xtol=1e-10, ftol=1e-10, gtol=1e-10)
         x = fit.x
         tuned = with_stage1_knobs(description, *x, altitude)
         altitude = point_at(simulate_ascent(tuned), 10.0).altitude_ft
