@@ -31,7 +31,7 @@ def gust_sensitivity(closed_loop, dataset, omega=None):
     -------
     omega, sigma : numpy.ndarray
     """
-    omega = frequency_grid(1e-2, 1e2, 600) if omega is None else np.asarray(omega, float)
+    omega = frequency_grid(1e-2, 1e2, 300) if omega is None else np.asarray(omega, float)
     if dataset.flight.qbar_psf <= 0:
         raise ControlError(f"gust sensitivity of {dataset.name}", "a dynamic pressure of 0",
                            "a slice with aerodynamics (Q-bar > 0)")

@@ -122,7 +122,7 @@ def _set_changed(table, key, value):
 
 
 def write_design(path, design, *, dry_run=False):
-    """Write the weights, gains and FCS settings of ``design`` into the design file at ``path``.
+    """Write the title, weights, gains and FCS settings of ``design`` into the design file at ``path``.
 
     Only the values change: comments, key order and layout of the file
     survive (:func:`robustlv.data.edit_file`), and the file is replaced
@@ -134,6 +134,7 @@ def write_design(path, design, *, dry_run=False):
         Unified diff of the change.
     """
     def change(document):
+        _set_changed(document, "title", design.title)
         for axis in ("pitch", "lateral"):
             axis_design = getattr(design, axis)
             table = document[axis]

@@ -16,7 +16,7 @@ POLYNOMIAL_STATES = 12
 STATIC_BELOW_RAD_S = 1e-4
 
 
-def frequency_grid(low_rad_s=1e-3, high_rad_s=1e3, points=1500):
+def frequency_grid(low_rad_s=1e-3, high_rad_s=1e3, points=600):
     """Logarithmic frequency grid (rad/s) used for margins and plots."""
     return np.logspace(np.log10(low_rad_s), np.log10(high_rad_s), points)
 

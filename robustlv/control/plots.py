@@ -11,13 +11,13 @@ from robustlv.control.margins import NICHOLS_ZONE_DB, NICHOLS_ZONE_DEG, frequenc
 def _save(figure, path):
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(path, dpi=110)
+    figure.savefig(path, dpi=90)
     return path
 
 
 def plot_bode(loop, path, *, omega=None, title=""):
     """Bode plot (gain in dB and phase in deg against rad/s) of a broken loop, written to ``path``."""
-    omega = frequency_grid(1e-2, 1e3, 3000) if omega is None else np.asarray(omega)
+    omega = frequency_grid(1e-2, 1e3, 1200) if omega is None else np.asarray(omega)
     phase, gain = nichols_coordinates(loop_response(loop, omega))
     figure = Figure(figsize=(7, 6))
     top, bottom = figure.subplots(2, 1, sharex=True)
@@ -31,13 +31,13 @@ def plot_bode(loop, path, *, omega=None, title=""):
     bottom.set_ylabel("phase (deg)")
     bottom.set_xlabel("frequency (rad/s)")
     for axes in (top, bottom):
-        axes.grid(True, which="both", lw=0.3)
+        axes.grid(True, lw=0.3)
     return _save(figure, path)
 
 
 def plot_nichols(loop, path, *, omega=None, title=""):
     """Nichols chart of a broken loop with the exclusion diamonds around the critical points."""
-    omega = frequency_grid(1e-2, 1e3, 3000) if omega is None else np.asarray(omega)
+    omega = frequency_grid(1e-2, 1e3, 1200) if omega is None else np.asarray(omega)
     phase, gain = nichols_coordinates(loop_response(loop, omega))
     figure = Figure(figsize=(7, 6))
     axes = figure.subplots()
@@ -59,7 +59,7 @@ def plot_nichols(loop, path, *, omega=None, title=""):
 
 def plot_nyquist(loop, path, *, omega=None, title="", radius=3.0):
     """Nyquist diagram of a broken loop (positive and negative frequencies), clipped to ``radius``."""
-    omega = frequency_grid(1e-3, 1e3, 4000) if omega is None else np.asarray(omega)
+    omega = frequency_grid(1e-3, 1e3, 1500) if omega is None else np.asarray(omega)
     response = loop_response(loop, omega)
     clipped = np.where(np.abs(response) > radius, response / np.abs(response) * radius, response)
     figure = Figure(figsize=(6, 6))
@@ -86,7 +86,7 @@ def plot_gust_sensitivity(omega, sigma, path, *, title="Gust sensitivity"):
     axes.set_xlabel("frequency (rad/s)")
     axes.set_ylabel("sigma max")
     axes.set_title(title)
-    axes.grid(True, which="both", lw=0.3)
+    axes.grid(True, lw=0.3)
     return _save(figure, path)
 
 
