@@ -14,6 +14,7 @@ NICHOLS_ZONE_DB = 8.0
 POLYNOMIAL_STATES = 12
 # crossings below this frequency are the static gain of integrating loops, not margins
 STATIC_BELOW_RAD_S = 1e-4
+REFINE_POINTS = 81
 
 
 def frequency_grid(low_rad_s=1e-3, high_rad_s=1e3, points=600):
@@ -61,6 +62,16 @@ def loop_response(loop, omega):
     return np.asarray(control.frequency_response(loop, omega).complex).reshape(-1)
 
 
+def _response_data(loop, omega):
+    response = loop_response(loop, omega)
+    return np.abs(response), np.degrees(np.angle(response)), omega
+
+
+def _margins(data):
+    gm, pm, _, wpc, wgc, _ = control.stability_margins(data, returnall=True, epsw=STATIC_BELOW_RAD_S)
+    return tuple(np.atleast_1d(np.asarray(v, float)) for v in (gm, pm, wpc, wgc))
+
+
 def loop_margins(loop, omega=None):
     """Gain and phase margins of the broken loop ``loop`` by :func:`control.stability_margins`.
 
@@ -69,7 +80,9 @@ def loop_margins(loop, omega=None):
     response (mag, phase, omega), evaluated from the state-space form on
     ``omega`` (default :func:`frequency_grid`), whose crossings python-control
     interpolates, because the transfer-function form of a loop with many
-    lightly damped modes is numerically unreliable.
+    lightly damped modes is numerically unreliable; the response is then
+    evaluated again densely (``REFINE_POINTS`` over +-2 %) around every
+    crossing found and the margins taken from that.
     Every -180 deg crossing is a gain margin: above 0 dB gain it is a
     gain-reduction margin (conditionally stable loop), below it the usual one.
 
@@ -86,13 +99,14 @@ def loop_margins(loop, omega=None):
     """
     if loop.nstates <= POLYNOMIAL_STATES and omega is None:
         loop_response(loop, [1.0])
-        data = loop
+        gm, pm, wpc, wgc = _margins(loop)
     else:
         omega = frequency_grid() if omega is None else np.asarray(omega, float)
-        response = loop_response(loop, omega)
-        data = (np.abs(response), np.degrees(np.angle(response)), omega)
-    gm, pm, _, wpc, wgc, _ = control.stability_margins(data, returnall=True, epsw=STATIC_BELOW_RAD_S)
-    gm, pm, wpc, wgc = (np.atleast_1d(np.asarray(v, float)) for v in (gm, pm, wpc, wgc))
+        gm, pm, wpc, wgc = _margins(_response_data(loop, omega))
+        # crossings near lightly damped modes need a finer grid than the sweep: refine around each
+        near = [np.linspace(0.98 * w, 1.02 * w, REFINE_POINTS) for w in np.concatenate([wpc, wgc]) if w > 0]
+        if near:
+            gm, pm, wpc, wgc = _margins(_response_data(loop, np.unique(np.concatenate([omega, *near]))))
     gm_db = 20.0 * np.log10(gm)
     up, down = gm_db > 0, gm_db < 0
     gain_margin = (gm_db[up].min(), wpc[up][np.argmin(gm_db[up])]) if up.any() else (np.inf, np.nan)
