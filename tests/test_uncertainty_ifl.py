@@ -39,7 +39,7 @@ def toy_build(dataset, **_):
     a[0, 1] = a[3, 4] = a[6, 7] = 1.0
     a[1, 2], a[2, 1], a[2, 2] = m_alpha, 1.0, z_alpha
     a[4, 5], a[5, 4], a[5, 5] = n_beta, -1.0, y_beta
-    inputs = [f"dz_{k}" for k in range(1, len(engines) + 1)] + [f"dy_{k}" for k in range(1, len(engines) + 1)]
+    inputs = [f"dy_{k}" for k in range(1, len(engines) + 1)] + [f"dz_{k}" for k in range(1, len(engines) + 1)]
     b = np.zeros((8, len(inputs) + 1))
     for k, e in enumerate(engines):
         arm = x_cg - e.position_ft[0]

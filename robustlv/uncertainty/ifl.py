@@ -42,6 +42,8 @@ from robustlv.uncertainty.lft import upper_lft
 from robustlv.uncertainty.named import named_ss, same_signals, stacked
 
 REPEATED = "repeated"
+_ROUNDING = 1e-13
+"""Singular values below this fraction of the largest are rounding, not dropped information."""
 INDEPENDENT = "independent"
 
 
@@ -62,7 +64,7 @@ class ParameterUncertainty:
     singular_values : tuple of float
         Kept singular values, one per wire, in wire order.
     dropped : tuple of float
-        Singular values dropped by the tolerance (largest first).
+        Singular values dropped by the tolerance (largest first; rounding-level ones omitted).
     wire_axes : tuple of str
         ``"pitch"``, ``"lateral"`` or ``"coupled"`` for each wire.
     nonlinearity : float
@@ -106,7 +108,13 @@ class ParameterUncertainty:
         return tuple(f"zp_{self.name}[{k}]" for k in range(1, self.rank + 1))
 
     def values_at(self, delta):
-        """Physical values ``nominal + a delta / (1 - b delta)`` of every field the path reaches."""
+        """Physical values ``nominal + a delta / (1 - b delta)`` of every field the path reaches.
+
+        Deltas beyond +-1 extrapolate the same map; it exists for ``b delta < 1``.
+        """
+        if self.skew * delta >= 1.0:
+            raise RobustlvError(f"uncertain parameter '{self.name}': found delta = {delta:g}, where the map of an "
+                                f"asymmetric range (b = {self.skew:g}) has its pole; expected b delta < 1.")
         t = delta / (1.0 - self.skew * delta)
         out = []
         for (_, nominal), up, down in zip(self.nominal, self.plus, self.minus):
@@ -242,7 +250,7 @@ def _wires(w, axes_of_entries, tolerance):
                 rows.append(vt[k] * np.sqrt(sigma))
                 kept.append(float(sigma))
                 wire_axes.append(axis)
-            elif sigma > 0:
+            elif sigma > _ROUNDING * top:
                 dropped.append(float(sigma))
     return (np.array(columns).T.reshape(w.shape[0], len(kept)), np.array(rows).reshape(len(kept), w.shape[1]),
             tuple(kept), tuple(wire_axes), tuple(sorted(dropped, reverse=True)))

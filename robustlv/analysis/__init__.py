@@ -1,0 +1,20 @@
+"""Robustness analysis per slice and axis: nominal performance, robust stability, robust performance.
+
+:func:`analyse_slice` and :func:`analyse_case` return frozen records
+(:mod:`robustlv.analysis.records`) that the report layer renders; nothing
+here writes files.
+"""
+
+from robustlv.analysis.loop import control_layer_close, largest_pole_real
+from robustlv.analysis.performance import INCIDENCE, PerformanceScaling
+from robustlv.analysis.records import (AxisRobustness, Curve, Peak, SamplingCheck, SliceRobustness, WorstCase,
+                                       WorstCaseParameter)
+from robustlv.analysis.robustness import (analyse_axis, analyse_case, analyse_slice, frequency_grid,
+                                          sampling_check)
+from robustlv.analysis.worst_case import worst_case
+
+__all__ = [
+    "AxisRobustness", "Curve", "INCIDENCE", "Peak", "PerformanceScaling", "SamplingCheck", "SliceRobustness",
+    "WorstCase", "WorstCaseParameter", "analyse_axis", "analyse_case", "analyse_slice", "control_layer_close",
+    "frequency_grid", "largest_pole_real", "sampling_check", "worst_case",
+]

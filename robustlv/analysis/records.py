@@ -1,0 +1,161 @@
+"""Frozen result records of the robustness analysis, as the report layer reads them.
+
+Every frequency is in rad/s, every mu value dimensionless. A verdict is
+"robust" when the certified upper bound is below 1 at every frequency.
+"""
+
+import dataclasses
+
+import numpy as np
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
+class Curve:
+    """Bounds over frequency: ``lower <= value <= upper`` at each ``omega``."""
+
+    omega: np.ndarray
+    upper: np.ndarray
+    lower: np.ndarray
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Peak:
+    """The largest upper bound of a curve, refined between grid points."""
+
+    upper: float
+    lower: float
+    frequency_rad_s: float
+
+    @property
+    def margin(self):
+        """``1 / upper``: how many times the stated uncertainty the loop is certified for."""
+        return 1.0 / self.upper if self.upper > 0 else np.inf
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class WorstCaseParameter:
+    """One parameter of a worst-case combination, in physical units."""
+
+    name: str
+    field: str
+    unit: str
+    delta: float
+    nominal: tuple
+    value: tuple
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class WorstCase:
+    """The lower bound's perturbation at the peak, mapped back to the vehicle and checked on it.
+
+    Attributes
+    ----------
+    kind : str
+        ``"stability"`` (robust stability) or ``"performance"`` (robust performance).
+    frequency_rad_s : float
+        Where the lower bound's perturbation acts.
+    size : float
+        ``||Delta||`` of the parameter part, ``1 / mu_lower``.
+    parameters : tuple of WorstCaseParameter
+        Every parameter of the axis at its worst-case value (delta scaled to ``size``).
+    lft_pole_real : float
+        Largest real part of the closed-loop poles of the LFT closed with the
+        perturbation (0 to rounding: a pole on the imaginary axis).
+    rebuilt_pole_real : float
+        The same for the rebuilt (non-LFT) vehicle: at ``Delta`` scaled just
+        beyond its size (by 1 + the verdict tolerance) for stability, at
+        ``Delta`` for performance.
+    destabilising_scale : float or None
+        Smallest factor on ``Delta`` (bisection, 1 = the lower bound's size) that
+        makes the rebuilt closed loop unstable; None for a performance case or
+        when no factor up to ``1.5`` does.
+    performance_gain : float or None
+        Scaled gust-to-incidence gain of the rebuilt closed loop at
+        ``frequency_rad_s`` (robust performance); the requirement scaled by
+        ``1 / mu`` is missed when it reaches ``mu_lower``.
+    verified : bool
+        The rebuilt vehicle confirms the bound: unstable from a scale within
+        the axis non-linearity of 1 (stability), or a performance gain at least
+        ``mu_lower`` within it (performance).
+    """
+
+    kind: str
+    frequency_rad_s: float
+    size: float
+    parameters: tuple
+    lft_pole_real: float
+    rebuilt_pole_real: float
+    destabilising_scale: float | None
+    performance_gain: float | None
+    verified: bool
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class SamplingCheck:
+    """Random parameter combinations inside the certified region, rebuilt and closed.
+
+    ``radius`` is the largest ``|delta|`` sampled per parameter
+    (just below ``1 / mu_upper``); ``max_pole_real`` the largest real part of
+    any sample's closed-loop poles.
+    """
+
+    samples: int
+    radius: dict
+    max_pole_real: float
+
+    @property
+    def all_stable(self):
+        return self.max_pole_real < 0.0
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
+class AxisRobustness:
+    """Nominal performance, robust stability and robust performance of one axis.
+
+    ``nominal_performance`` is ``sigma_max`` of the scaled gust-to-incidence
+    response (``gust`` times the design gust speed in, ``alpha`` or ``beta``
+    divided by the allowed incidence out); ``robust_stability`` is mu of the
+    uncertainty channels with one real scalar block per parameter;
+    ``robust_performance`` adds a full complex block on the performance channel.
+    """
+
+    axis: str
+    parameters: tuple
+    block_sizes: tuple
+    nominal_performance: Curve
+    robust_stability: Curve
+    robust_performance: Curve
+    np_peak: Peak
+    rs_peak: Peak
+    rp_peak: Peak
+    rs_worst_case: WorstCase | None
+    rp_worst_case: WorstCase | None
+
+    @property
+    def robust(self):
+        """Nominal performance, robust stability and robust performance all certified (< 1)."""
+        return self.np_peak.upper < 1.0 and self.rs_peak.upper < 1.0 and self.rp_peak.upper < 1.0
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
+class SliceRobustness:
+    """The robustness of one time slice.
+
+    ``parameters`` holds the IFL extraction report of every uncertain
+    parameter (:class:`robustlv.uncertainty.ParameterUncertainty`: rank,
+    singular values, non-linearity); ``closed_loop_poles_real`` the largest
+    real part of the nominal closed-loop poles.
+    """
+
+    slice_name: str
+    scale_uncertainty: float
+    gust_ft_s: float
+    incidence_max_rad: float
+    closed_loop_poles_real: float
+    parameters: tuple
+    axes: dict
+    sampling: SamplingCheck | None
+
+    @property
+    def robust(self):
+        return all(axis.robust for axis in self.axes.values())

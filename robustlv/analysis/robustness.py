@@ -1,0 +1,238 @@
+"""Nominal performance, robust stability and robust performance of a slice, per axis.
+
+Reference document sections 4.4-4.6. The closed loop ``M(s)`` from
+``[wp; gust]`` to ``[zp; alpha or beta]`` is the flight control system closed
+around the IFL-augmented vehicle (:mod:`robustlv.uncertainty`), with the
+performance channel scaled (:mod:`robustlv.analysis.performance`). Per axis
+(the axis's own and the coupled wires, section 4.5):
+
+* nominal performance: ``sigma_max`` of the scaled gust-to-incidence response
+  (``T22``), required below 1;
+* robust stability: ``mu`` of the wire channels (``T11``) over one real scalar
+  block per parameter, required below 1 (small-gain / main-loop theorem:
+  stable for every ``|delta| <= 1``);
+* robust performance: ``mu`` of ``M`` with a full complex block added on the
+  performance channel, required below 1.
+
+Sweeps are :func:`robustlv.mu.mu_sweep` (certified upper bounds, verified
+lower bounds, peak refined between grid points). The worst cases are
+checked on the rebuilt vehicle (:mod:`robustlv.analysis.worst_case`) and the
+slice's certified region is sampled (:func:`sampling_check`).
+
+Where the curves peak, for a launch vehicle like the bundled one at max-Q:
+at the slosh frequencies (3-5 rad/s, where the slosh masses and damping
+move lightly damped poles near the rigid-body loop), near the crossover of
+the attitude loop (about 10 rad/s, where the phase margin is set by the
+actuator and filter lags, so gain and moment-arm uncertainties count most),
+and in spikes at the lightly damped engine rocking (about 50 rad/s) and
+bending modes, where a small change of frequency moves a sharp resonance.
+"""
+
+import numpy as np
+
+from robustlv.analysis.loop import control_layer_close, largest_pole_real
+from robustlv.analysis.performance import GUST_INPUT, INCIDENCE, PerformanceScaling
+from robustlv.analysis.records import AxisRobustness, Curve, Peak, SamplingCheck, SliceRobustness
+from robustlv.analysis.worst_case import performance_gain, worst_case
+from robustlv.errors import RobustlvError
+from robustlv.mu import ComplexFull, MuOptions, RealScalar, mu_sweep
+from robustlv.uncertainty import AXES, REPEATED, dataset_at, extract_ifl, scaled_channels, subsystem
+from robustlv.vehicle import build_model
+
+GRID_POINTS = 400
+GRID_LOW_RAD_S = 0.1
+GRID_HIGH_RAD_S = 200.0
+"""Default grid: 400 log-spaced points from 0.1 to 200 rad/s (slosh 3-5, crossover ~10, rocking ~50 rad/s),
+extended to twice the highest flex-mode frequency of the slice; every grid also gets 0 rad/s."""
+
+ANALYSIS_MU_OPTIONS = MuOptions(sdp="never", upper_iterations=30, lower_iterations=30, lower_restarts=1,
+                                peak_candidates=1)
+"""Effort of the analysis sweeps: fast D,G upper bounds (each still certified by its LMI eigenvalue check),
+one restart of the lower bound, and the peak refined around the single best grid interval."""
+
+SAMPLE_RADIUS_MAX = 2.0
+"""Largest |delta| the sampling check draws (twice the stated variation) when mu is far below 1."""
+
+
+def frequency_grid(dataset, points=GRID_POINTS):
+    """The default analysis grid of ``dataset`` (rad/s, log-spaced; see ``GRID_*``)."""
+    flex = [m.frequency_rad_s for m in dataset.used_flex_modes]
+    high = max([GRID_HIGH_RAD_S] + [2.0 * f for f in flex])
+    return np.logspace(np.log10(GRID_LOW_RAD_S), np.log10(high), points)
+
+
+def with_zero(omega):
+    """``omega`` with 0 rad/s in front: a real parameter can destabilise through a pole crossing the origin,
+    which no positive frequency sees."""
+    omega = np.asarray(omega, float)
+    return omega if omega.size and omega[0] == 0.0 else np.concatenate([[0.0], omega])
+
+
+def _curve(sweep):
+    return Curve(omega=sweep.omega, upper=sweep.upper, lower=sweep.lower)
+
+
+def _peak(sweep):
+    return Peak(upper=float(sweep.peak_upper), lower=float(sweep.peak_lower),
+                frequency_rad_s=float(sweep.peak_upper_omega))
+
+
+def _zero_curve(omega):
+    zero = np.zeros_like(omega)
+    return Curve(omega=omega, upper=zero, lower=zero)
+
+
+def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_MU_OPTIONS):
+    """NP, RS and RP of one axis of a closed loop with every wire.
+
+    Parameters
+    ----------
+    axis : {"pitch", "lateral"}
+    loop : control.StateSpace
+        Closed loop, inputs ``gust`` and every ``wp_*``, outputs ``alpha``, ``beta``
+        and every ``zp_*`` (unscaled).
+    ifl : IflModel
+    scaling : PerformanceScaling
+    omega : ndarray
+    rebuild : callable
+        ``rebuild(deltas)``: closed loop of the rebuilt vehicle at the parameter deltas.
+    options : MuOptions
+
+    Returns
+    -------
+    AxisRobustness
+    """
+    incidence = INCIDENCE[axis]
+    blocks = ifl.delta_blocks(axis)
+    wp = [w for b in blocks for w in b.wire_inputs]
+    zp = [z for b in blocks for z in b.wire_outputs]
+    system = scaled_channels(subsystem(loop, wp + [GUST_INPUT], zp + [incidence]),
+                             {GUST_INPUT: scaling.gust_ft_s}, {incidence: 1.0 / scaling.incidence_max_rad})
+    np_sweep = mu_sweep(subsystem(system, [GUST_INPUT], [incidence]), [ComplexFull(1, 1)], omega, options=options)
+    if not blocks:
+        return AxisRobustness(axis=axis, parameters=(), block_sizes=(), nominal_performance=_curve(np_sweep),
+                              robust_stability=_zero_curve(omega), robust_performance=_curve(np_sweep),
+                              np_peak=_peak(np_sweep), rs_peak=Peak(upper=0.0, lower=0.0, frequency_rad_s=0.0),
+                              rp_peak=_peak(np_sweep), rs_worst_case=None, rp_worst_case=None)
+    structure = [RealScalar(b.size) for b in blocks]
+    rs_sweep = mu_sweep(subsystem(system, wp, zp), structure, omega, options=options)
+    rp_sweep = mu_sweep(system, structure + [ComplexFull(1, 1)], omega, options=options)
+
+    def gain(rebuilt, frequency):
+        return performance_gain(rebuilt, frequency, incidence, scaling)
+
+    return AxisRobustness(
+        axis=axis, parameters=tuple(dict.fromkeys(b.parameter for b in blocks)),
+        block_sizes=tuple(b.size for b in blocks), nominal_performance=_curve(np_sweep),
+        robust_stability=_curve(rs_sweep), robust_performance=_curve(rp_sweep), np_peak=_peak(np_sweep),
+        rs_peak=_peak(rs_sweep), rp_peak=_peak(rp_sweep),
+        rs_worst_case=worst_case("stability", rs_sweep, ifl, blocks, loop, rebuild),
+        rp_worst_case=worst_case("performance", rp_sweep, ifl, blocks, loop, rebuild, gain))
+
+
+def sampling_check(ifl, axes, rebuild, *, samples=16, seed=0):
+    """Rebuild and close the loop at random parameter combinations inside the certified region.
+
+    Each parameter is drawn uniformly in ``[-r, r]`` (every other sample at a
+    random corner ``+-r``), ``r = 0.99 / mu_upper`` of robust stability over the
+    axes that hold the parameter, capped at ``SAMPLE_RADIUS_MAX`` and inside the
+    domain of an asymmetric map.
+    """
+    radius = {}
+    for parameter in ifl.parameters:
+        peaks = [a.rs_peak.upper for a in axes.values() if parameter.name in a.parameters]
+        if not peaks:
+            continue
+        r = SAMPLE_RADIUS_MAX if max(peaks) == 0 else min(0.99 / max(peaks), SAMPLE_RADIUS_MAX)
+        if parameter.skew:
+            r = min(r, 0.99 / abs(parameter.skew))
+        radius[parameter.name] = r
+    rng = np.random.default_rng(seed)
+    worst = -np.inf
+    for k in range(samples):
+        draw = rng.choice([-1.0, 1.0], len(radius)) if k % 2 else rng.uniform(-1.0, 1.0, len(radius))
+        deltas = {name: float(d * r) for (name, r), d in zip(radius.items(), draw)}
+        worst = max(worst, largest_pole_real(rebuild(deltas)))
+    return SamplingCheck(samples=samples, radius=radius, max_pole_real=float(worst))
+
+
+def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, convention=REPEATED, build=None,
+                  close=None, samples=16, seed=0, options=ANALYSIS_MU_OPTIONS, **build_options):
+    """Robustness of one time slice: NP, RS, RP per axis, worst cases and a sampling check.
+
+    Parameters
+    ----------
+    dataset : SliceDataset
+        With its uncertainty set and control design loaded.
+    omega : array_like, optional
+        Frequency grid (rad/s); default :func:`frequency_grid`. 0 is added in front when absent.
+    scale_uncertainty : float
+        Factor on every variation of the uncertainty set.
+    scaling : PerformanceScaling, optional
+        Performance-channel scaling; default 25 ft/s and 0.068 rad.
+    convention : {"repeated", "independent"}
+        Delta blocks per parameter (see :class:`robustlv.uncertainty.IflModel`).
+    build : callable, optional
+        Vehicle model builder; default :func:`robustlv.vehicle.build_model`.
+    close : callable, optional
+        ``close(plant, extra_inputs, extra_outputs)``; default the nominal
+        FCS of the slice (:func:`robustlv.analysis.loop.control_layer_close`).
+    samples, seed : int
+        Sampling check size and seed (0 samples: no check).
+    options : MuOptions
+        Effort of the sweeps; default ``ANALYSIS_MU_OPTIONS``.
+    **build_options
+        Passed to ``build`` (``slosh``, ``flex``, ``twd``, ``n_modes``).
+
+    Returns
+    -------
+    SliceRobustness
+
+    Raises
+    ------
+    RobustlvError
+        If the slice has no uncertainty set or its nominal closed loop is unstable.
+    """
+    build = build_model if build is None else build
+    close = control_layer_close(dataset) if close is None else close
+    scaling = PerformanceScaling() if scaling is None else scaling
+    if dataset.uncertainty_set is None:
+        raise RobustlvError(f"slice {dataset.name}: found no uncertainty set; expected the dataset's "
+                            "'uncertainty' key to name one (see cases/<vehicle>/uncertainty/).")
+    uncertainty_set = dataset.uncertainty_set.scaled(scale_uncertainty)
+    ifl = extract_ifl(dataset, uncertainty_set, build=build, convention=convention, **build_options)
+    wp = [w for p in ifl.parameters for w in p.wire_inputs]
+    zp = [z for p in ifl.parameters for z in p.wire_outputs]
+    loop = close(ifl.plant, wp, zp)
+    nominal_pole = largest_pole_real(loop)
+    if nominal_pole >= 0:
+        raise RobustlvError(f"slice {dataset.name}: found a nominal closed loop with a pole of real part "
+                            f"{nominal_pole:.4g}; expected a stable nominal loop (robustness is analysed about "
+                            "a stabilising design).")
+    omega = with_zero(frequency_grid(dataset) if omega is None else omega)
+
+    def rebuild(deltas):
+        return close(build(dataset_at(dataset, ifl.parameters, deltas), **build_options), (), ())
+
+    axes = {axis: analyse_axis(axis, loop, ifl, scaling, omega, rebuild, options=options) for axis in AXES}
+    sampling = sampling_check(ifl, axes, rebuild, samples=samples, seed=seed) if samples else None
+    return SliceRobustness(slice_name=dataset.name, scale_uncertainty=float(scale_uncertainty),
+                           gust_ft_s=scaling.gust_ft_s, incidence_max_rad=scaling.incidence_max_rad,
+                           closed_loop_poles_real=nominal_pole, parameters=ifl.parameters, axes=axes,
+                           sampling=sampling)
+
+
+def analyse_case(case, slices=None, *, scalings=None, **options):
+    """:func:`analyse_slice` of every slice of ``case`` (or of ``slices``), in flight order.
+
+    ``scalings`` maps slice names to a :class:`PerformanceScaling` (default for
+    the others); every other keyword goes to :func:`analyse_slice`.
+    Returns a dict of slice name to :class:`SliceRobustness`.
+    """
+    names = case.slice_names if slices is None else list(slices)
+    scalings = scalings or {}
+    unknown = sorted(set(scalings) - set(case.slice_names))
+    if unknown:
+        raise RobustlvError(f"analyse_case: found performance scalings for {unknown}; expected slice names of "
+                            f"case {case.name} ({', '.join(case.slice_names)}).")
+    return {name: analyse_slice(case.slice(name), scaling=scalings.get(name), **options) for name in names}
