@@ -5,13 +5,15 @@ solved at the slice's fill level and written as ``structure/<stage>_<slice>_fill
 and ``.nod`` (12 modes: 6 bending frequencies in pitch and in yaw, at 8 nodes);
 reference sets at full tanks (both stages) and half-full (stage 1) are written
 too. The selected set ``modes/<slice>.toml`` keeps, in vehicle units, the
-``SELECTED_PAIRS`` strongest pitch/yaw pairs by the strength
+``SELECTED_PAIRS`` strongest pitch/yaw pairs below ``MAX_SELECTED_RAD_S`` by the strength
 
     s_k = |phi_k(gimbal)| |sigma_k(IMU)| / (m_k w_k^2),
 
 the static deflection a unit gimbal side force makes at the gimbal times the
 rate-gyro slope it makes at the IMU (reference document section 3.3: TVC
-excitation, IMU sensing), strongest first.
+excitation, IMU sensing), strongest first. Modes above ``MAX_SELECTED_RAD_S``
+(80 Hz, far beyond the actuator and filter bandwidths) stay in the modal files
+but are never selected: they would only stiffen the models.
 """
 
 from robustlv.casegen.aero import nose_centre_of_pressure_ft
@@ -24,6 +26,7 @@ from robustlv.casegen.toml_text import Inline, document
 MODAL_DAMPING = 0.005  # reference figures: zeta = 0.005 for all modes
 BENDING_FREQUENCIES = 6
 SELECTED_PAIRS = 3
+MAX_SELECTED_RAD_S = 500.0
 
 
 def stage_nodes(description, stage_number, fill, fairing_on=True):
@@ -76,7 +79,8 @@ def selected_set(description, stage_number, frames, slice_name, modal_file):
     """The FlexModeSet of the strongest pairs, in vehicle units, as a TOML-ready dict."""
     where = _point_nodes(description, stage_number)
     imu = where["imu"]
-    pairs = sorted(range(0, len(frames), 2), key=lambda k: -mode_strength(frames[k], 0, imu))[:SELECTED_PAIRS]
+    candidates = [k for k in range(0, len(frames), 2) if frames[k].frequency_rad_s <= MAX_SELECTED_RAD_S]
+    pairs = sorted(candidates, key=lambda k: -mode_strength(frames[k], 0, imu))[:SELECTED_PAIRS]
     modes = []
     for k in pairs:
         for frame in frames[k:k + 2]:
@@ -89,8 +93,9 @@ def selected_set(description, stage_number, frames, slice_name, modal_file):
                           "points": points})
     numbers = ", ".join(str(m["number"]) for m in modes)
     return {"title": f"{slice_name}: {len(modes)} of {len(frames)} modes of {modal_file}",
-            "notes": ("strongest pitch/yaw pairs by |shape at gimbal| x |slope at IMU| / (m w^2), strongest "
-                      f"first (modes {numbers}); vehicle units: generalized mass x 12 -> slug, slopes x 12 -> rad/ft"),
+            "notes": (f"strongest pitch/yaw pairs below {MAX_SELECTED_RAD_S:g} rad/s by |shape at gimbal| x "
+                      f"|slope at IMU| / (m w^2), strongest first (modes {numbers}); vehicle units: generalized "
+                      "mass x 12 -> slug, slopes x 12 -> rad/ft"),
             "modes": modes}
 
 
