@@ -172,3 +172,21 @@ def test_lox_is_phase_unstable_where_the_reference_says(case, name):
 def test_lox_is_phase_stable_at_the_end_of_stage2(case):
     # Slosh: "T490: both phase-stable" (reference document section 3.2.5: the LOX mass is no longer in between)
     assert not _lox_between_cg_and_centre_of_rotation(case.slice("T490"))
+
+
+def test_stage_separation_and_fairing_jettison(case):
+    # Vehicle: "stage separation ~ 170 s"; "fairing separation t = 206 s (step in XCG)"
+    stage1, stage2 = case.stage(1).trajectory, case.stage(2).trajectory
+    assert stage1.time_s[-1] == pytest.approx(170.0, abs=1.0)
+    assert 0.0 <= stage2.time_s[0] - stage1.time_s[-1] <= 1.0
+    t = np.array(stage2.time_s)
+    m = np.array(stage2.mass_slug)
+    k = int(np.searchsorted(t, 206.0))
+    drop = m[k - 1] - m[k]
+    flow = m[k - 2] - m[k - 1]
+    assert t[k] == 206.0 and drop > 10.0 * flow
+    masses = np.array(case.stage(2).mass_table.mass_slug)
+    cg = np.array(case.stage(2).mass_table.cg_x_ft)
+    step = int(np.argmax(-np.diff(masses)))
+    assert masses[step] - masses[step + 1] == pytest.approx(drop - flow, rel=1e-6)  # the fairing mass
+    assert cg[step + 1] < cg[step] - 0.5  # the CG jumps aft when the fairing leaves
