@@ -41,7 +41,6 @@ class BeamModes:
     deflection: np.ndarray      # (n_modes, n_nodes), per unit modal coordinate
     slope_per_ft: np.ndarray    # (n_modes, n_nodes), dw/dx
     generalized_mass_slug: np.ndarray
-    engine_rotation: np.ndarray  # (n_modes,), engine rotation per unit modal coordinate (0 without engine)
 
     def at(self, x_ft):
         """Deflection and slope of every mode at station ``x_ft`` by the elements' Hermite interpolation."""
@@ -121,6 +120,5 @@ def free_free_modes(nodes_x_ft, ei_lbf_ft2, mu_slug_ft, point_masses=(), engine=
     scale = deflection[np.arange(n_modes), np.argmax(np.abs(deflection), axis=1)]
     vectors = vectors / scale
     gen_mass = np.einsum("ik,ij,jk->k", vectors, M, vectors)
-    rotation = vectors[-1] if engine is not None else np.zeros(n_modes)
     return BeamModes(nodes_x_ft=x, frequencies_rad_s=omega, deflection=vectors[0:2 * n:2].T,
-                     slope_per_ft=vectors[1:2 * n:2].T, generalized_mass_slug=gen_mass, engine_rotation=rotation)
+                     slope_per_ft=vectors[1:2 * n:2].T, generalized_mass_slug=gen_mass)

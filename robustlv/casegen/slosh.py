@@ -32,7 +32,6 @@ class SloshMode:
     frequency_1g_rad_s: float
     pendulum_length_ft: float
     hinge_x_ft: float
-    liquid_mass_slug: float
     tank_radius_ft: float
 
 
@@ -62,5 +61,5 @@ def stage_slosh_modes(description, stage_number, remaining_fraction):
         x = tank.aft_x_ft + 0.5 * height + slosh_mass_height_ft(height, tank.radius_ft)
         modes.append(SloshMode(name=tank.name, mass_slug=liquid * slosh_mass_fraction(height, tank.radius_ft),
                                position_x_ft=x, frequency_1g_rad_s=omega, pendulum_length_ft=length,
-                               hinge_x_ft=x + length, liquid_mass_slug=liquid, tank_radius_ft=tank.radius_ft))
+                               hinge_x_ft=x + length, tank_radius_ft=tank.radius_ft))
     return tuple(modes)
