@@ -31,6 +31,8 @@ acceleration under a pendulum's force), the algebraic loop
 (zero for a block without ``feedthrough``: a fixed-point iteration).
 """
 
+import bisect
+
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.linalg import block_diag
@@ -58,13 +60,17 @@ class _Inputs:
                 value = np.broadcast_to(np.asarray(value, float), self.time.shape)
                 self.table[row] = value
 
+        varying = np.ptp(self.table, axis=1) > 0 if self.time.size > 1 else np.zeros(len(self.names), bool)
+        self.rows = np.flatnonzero(varying)
+        self.constant = self.table[:, 0].copy()
+        self.times = self.time.tolist()
+
     def __call__(self, t):
-        i = int(np.clip(np.searchsorted(self.time, t, side="right") - 1, 0, max(self.time.size - 2, 0)))
-        if self.time.size > 1:
-            frac = (t - self.time[i]) / (self.time[i + 1] - self.time[i])
-            w = self.table[:, i] + frac * (self.table[:, i + 1] - self.table[:, i])
-        else:
-            w = self.table[:, 0].copy()
+        w = self.constant.copy()
+        if self.rows.size:
+            i = min(max(bisect.bisect_right(self.times, t) - 1, 0), len(self.times) - 2)
+            frac = (t - self.times[i]) / (self.times[i + 1] - self.times[i])
+            w[self.rows] = (1.0 - frac) * self.table[self.rows, i] + frac * self.table[self.rows, i + 1]
         for row, function in self.functions.items():
             w[row] = function(t)
         return w
@@ -253,7 +259,8 @@ def simulate(system, time_s, *, inputs=None, blocks=(), initial=None, method="DO
         modes = tuple(updated)
         last = k == len(edges) - 2
         inside = (time_s >= ta) & ((time_s <= tb) if last else (time_s < tb))
-        sol = solve_ivp(rhs, (ta, tb), state, dense_output=True, args=(modes,), **options)
+        sol = solve_ivp(rhs, (ta, tb), state, dense_output=True, args=(modes,), first_step=min(tb - ta, max_step),
+                        **options)
         _check(sol, system)
         for kk in np.flatnonzero(inside):
             values[:, kk] = record(time_s[kk], sol.sol(time_s[kk]), modes)
