@@ -62,3 +62,20 @@ def test_selected_flex_set_is_the_modal_file_in_vehicle_units():
                                    rtol=1e-8, atol=1e-15)
         np.testing.assert_allclose(mode.points["imu"].shape, frame.translations[imu], rtol=1e-8, atol=1e-15)
     assert math.isclose(s.flex_modes[0].damping, 0.005)
+
+
+def test_tangent_ogive_volume_and_planform_against_closed_forms():
+    # Tangent ogive of length L, base radius R, arc radius rho = (R^2 + L^2) / (2 R):
+    # V = pi (rho^2 L - L^3 / 3 - (rho - R) rho^2 asin(L / rho)), planform A = rho^2 asin(L / rho) - (rho - R) L
+    # (integrals of pi y^2 and 2 y with y = sqrt(rho^2 - (L - x)^2) + R - rho; sqrt(rho^2 - L^2) = rho - R).
+    from robustlv.casegen.aero import BodyGeometry, nose_centre_of_pressure_ft, nose_volume_ft3, planform
+
+    length, radius = 22.0, 6.25
+    rho = (radius ** 2 + length ** 2) / (2.0 * radius)
+    volume = math.pi * (rho ** 2 * length - length ** 3 / 3.0 - (rho - radius) * rho ** 2 * math.asin(length / rho))
+    area = rho ** 2 * math.asin(length / rho) - (rho - radius) * length
+    body = BodyGeometry(length_ft=length, diameter_ft=2.0 * radius, nose_length_ft=length)
+    assert nose_volume_ft3(body) == pytest.approx(volume, rel=1e-6)
+    assert planform(body)[0] == pytest.approx(area, rel=1e-6)
+    # slender-body centre of pressure l - V / S_base
+    assert nose_centre_of_pressure_ft(body) == pytest.approx(length - volume / (math.pi * radius ** 2), rel=1e-6)
