@@ -27,7 +27,7 @@ def toy_close_for(dataset):
                           inputs=STATES, outputs=gimbals)
 
     def close(plant, extra_inputs=(), extra_outputs=()):
-        return lower_lft(plant, controller, keep_outputs=["alpha", "beta"] + list(extra_outputs))
+        return lower_lft(plant, controller, keep_outputs=["qalpha", "qbeta"] + list(extra_outputs))
 
     return close
 
@@ -50,6 +50,7 @@ def test_lower_lft_matches_python_control_feedback():
     dataset = mini_t10()
     plant = toy_build(dataset)
     ours = toy_close_for(dataset)(plant)
+    assert list(ours.output_labels) == ["qalpha", "qbeta"]
     gimbals = [u for u in plant.input_labels if u != "gust"]
     nominal = toy_build(dataset)
     b = nominal.B[:, [list(nominal.input_labels).index(u) for u in gimbals]]
@@ -58,13 +59,13 @@ def test_lower_lft_matches_python_control_feedback():
 
 
 def test_nominal_performance_is_the_scaled_gust_gain(nominal_result):
-    """Source: python-control's frequency response of the closed toy loop, scaled by 25 ft/s / 0.068 rad."""
+    """Source: python-control's frequency response of the closed toy loop, scaled by 25 ft/s / (Q 0.068 rad)."""
     dataset = mini_t10()
     loop = toy_close_for(dataset)(toy_build(dataset))
     curve = nominal_result.axes[PITCH].nominal_performance
     assert curve.omega[0] == 0.0 and np.array_equal(curve.omega[1:], OMEGA)
-    g = control.frequency_response(subsystem(loop, ["gust"], ["alpha"]), curve.omega).magnitude.ravel()
-    np.testing.assert_allclose(curve.upper, g * 25.0 / 0.068, rtol=1e-8)
+    g = control.frequency_response(subsystem(loop, ["gust"], ["qalpha"]), curve.omega).magnitude.ravel()
+    np.testing.assert_allclose(curve.upper, g * 25.0 / (dataset.flight.qbar_psf * 0.068), rtol=1e-8)
     assert nominal_result.axes[PITCH].np_peak.upper >= curve.upper.max() * (1 - 1e-12)
 
 

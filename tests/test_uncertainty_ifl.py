@@ -24,7 +24,8 @@ STATES = ["theta", "q", "alpha", "psi", "r", "beta", "phi", "p"]
 
 
 def toy_build(dataset, **_):
-    """Rigid-body model of ``dataset`` (small-angle, body axes, gimballing engines only)."""
+    """Rigid-body model of ``dataset`` (small-angle, body axes, gimballing engines only); outputs the states,
+    ``qalpha`` and ``qbeta``."""
     m, v, qbar = dataset.mass.mass_slug, dataset.flight.velocity_ft_s, dataset.flight.qbar_psf
     aero = dataset.aero
     x_cg = dataset.mass.cg_ft[0]
@@ -51,8 +52,11 @@ def toy_build(dataset, **_):
     direction = dataset.gust.direction()
     b[2, -1], b[1, -1] = direction[2] / v, m_alpha * direction[2] / v
     b[5, -1], b[4, -1] = -direction[1] / v, -n_beta * direction[1] / v
-    return named_ss(a, b, np.eye(8), np.zeros((8, len(inputs) + 1)), states=STATES, inputs=inputs + ["gust"],
-                    outputs=STATES)
+    # qalpha = Q (alpha - alpha_w), qbeta = Q (beta - beta_w): the aerodynamic incidences times Q
+    c = np.vstack([np.eye(8), qbar * np.eye(8)[[2, 5]]])
+    d = np.zeros((10, len(inputs) + 1))
+    d[8, -1], d[9, -1] = -qbar * direction[2] / v, -qbar * direction[1] / v
+    return named_ss(a, b, c, d, states=STATES, inputs=inputs + ["gust"], outputs=STATES + ["qalpha", "qbeta"])
 
 
 def mini_t10():

@@ -6,7 +6,7 @@ here writes files.
 """
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
-from robustlv.analysis.performance import INCIDENCE, PerformanceScaling
+from robustlv.analysis.performance import LOAD_OUTPUT, PerformanceScaling, performance_scaling
 from robustlv.analysis.records import (AxisRobustness, Curve, Peak, SamplingCheck, SliceRobustness, WorstCase,
                                        WorstCaseParameter)
 from robustlv.analysis.robustness import (analyse_axis, analyse_case, analyse_slice, frequency_grid,
@@ -14,7 +14,7 @@ from robustlv.analysis.robustness import (analyse_axis, analyse_case, analyse_sl
 from robustlv.analysis.worst_case import worst_case
 
 __all__ = [
-    "AxisRobustness", "Curve", "INCIDENCE", "Peak", "PerformanceScaling", "SamplingCheck", "SliceRobustness",
+    "AxisRobustness", "Curve", "LOAD_OUTPUT", "Peak", "PerformanceScaling", "SamplingCheck", "SliceRobustness",
     "WorstCase", "WorstCaseParameter", "analyse_axis", "analyse_case", "analyse_slice", "control_layer_close",
-    "frequency_grid", "largest_pole_real", "sampling_check", "worst_case",
+    "frequency_grid", "largest_pole_real", "performance_scaling", "sampling_check", "worst_case",
 ]

@@ -9,7 +9,7 @@ import numpy as np
 
 from robustlv.control.analysis_law import analysis_law
 from robustlv.control.loops import close_loop
-from robustlv.analysis.performance import INCIDENCE
+from robustlv.analysis.performance import LOAD_OUTPUT
 
 
 def control_layer_close(dataset):
@@ -17,14 +17,14 @@ def control_layer_close(dataset):
 
     The returned loop has the inputs ``gust`` + ``extra_inputs`` (commands are
     dropped: they are zero in a robustness analysis) and the outputs
-    ``alpha``, ``beta`` + ``extra_outputs``; see
+    ``qalpha``, ``qbeta`` + ``extra_outputs``; see
     :func:`robustlv.control.loops.close_loop`.
     """
     law = analysis_law(dataset)
 
     def close(plant, extra_inputs=(), extra_outputs=()):
         return close_loop(plant, dataset, extra_inputs=list(extra_inputs), extra_outputs=list(extra_outputs),
-                          outputs=list(INCIDENCE.values()), law=law)
+                          outputs=list(LOAD_OUTPUT.values()), law=law)
 
     return close
 

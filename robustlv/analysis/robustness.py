@@ -31,13 +31,13 @@ bending modes, where a small change of frequency moves a sharp resonance.
 import numpy as np
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
-from robustlv.analysis.performance import GUST_INPUT, INCIDENCE, PerformanceScaling
+from robustlv.control.plant import analysis_vehicle
+from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, performance_scaling
 from robustlv.analysis.records import AxisRobustness, Curve, Peak, SamplingCheck, SliceRobustness
 from robustlv.analysis.worst_case import performance_gain, worst_case
 from robustlv.errors import RobustlvError
 from robustlv.mu import ComplexFull, MuOptions, RealScalar, mu_sweep
 from robustlv.uncertainty import AXES, REPEATED, dataset_at, extract_ifl, scaled_channels, subsystem
-from robustlv.vehicle import build_model
 
 GRID_POINTS = 400
 GRID_LOW_RAD_S = 0.1
@@ -89,7 +89,7 @@ def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_M
     ----------
     axis : {"pitch", "lateral"}
     loop : control.StateSpace
-        Closed loop, inputs ``gust`` and every ``wp_*``, outputs ``alpha``, ``beta``
+        Closed loop, inputs ``gust`` and every ``wp_*``, outputs ``qalpha``, ``qbeta``
         and every ``zp_*`` (unscaled).
     ifl : IflModel
     scaling : PerformanceScaling
@@ -102,13 +102,13 @@ def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_M
     -------
     AxisRobustness
     """
-    incidence = INCIDENCE[axis]
+    output = LOAD_OUTPUT[axis]
     blocks = ifl.delta_blocks(axis)
     wp = [w for b in blocks for w in b.wire_inputs]
     zp = [z for b in blocks for z in b.wire_outputs]
-    system = scaled_channels(subsystem(loop, wp + [GUST_INPUT], zp + [incidence]),
-                             {GUST_INPUT: scaling.gust_ft_s}, {incidence: 1.0 / scaling.incidence_max_rad})
-    np_sweep = mu_sweep(subsystem(system, [GUST_INPUT], [incidence]), [ComplexFull(1, 1)], omega, options=options)
+    system = scaled_channels(subsystem(loop, wp + [GUST_INPUT], zp + [output]),
+                             {GUST_INPUT: scaling.gust_ft_s}, {output: scaling.output_factor})
+    np_sweep = mu_sweep(subsystem(system, [GUST_INPUT], [output]), [ComplexFull(1, 1)], omega, options=options)
     if not blocks:
         return AxisRobustness(axis=axis, parameters=(), block_sizes=(), nominal_performance=_curve(np_sweep),
                               robust_stability=_zero_curve(omega), robust_performance=_curve(np_sweep),
@@ -119,7 +119,7 @@ def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_M
     rp_sweep = mu_sweep(system, structure + [ComplexFull(1, 1)], omega, options=options)
 
     def gain(rebuilt, frequency):
-        return performance_gain(rebuilt, frequency, incidence, scaling)
+        return performance_gain(rebuilt, frequency, output, scaling)
 
     return AxisRobustness(
         axis=axis, parameters=tuple(dict.fromkeys(b.parameter for b in blocks)),
@@ -169,11 +169,13 @@ def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, c
     scale_uncertainty : float
         Factor on every variation of the uncertainty set.
     scaling : PerformanceScaling, optional
-        Performance-channel scaling; default 25 ft/s and 0.068 rad.
+        Performance-channel scaling; default :func:`robustlv.analysis.performance.performance_scaling`
+        (the FCS settings' gust speed and dispersion, 25 ft/s and 0.068 rad at max-Q).
     convention : {"repeated", "independent"}
         Delta blocks per parameter (see :class:`robustlv.uncertainty.IflModel`).
     build : callable, optional
-        Vehicle model builder; default :func:`robustlv.vehicle.build_model`.
+        Vehicle model builder; default :func:`robustlv.control.plant.analysis_vehicle` (slosh, flex and
+        the tail-wags-dog load torques on the actuators).
     close : callable, optional
         ``close(plant, extra_inputs, extra_outputs)``; default the nominal
         FCS of the slice (:func:`robustlv.analysis.loop.control_layer_close`).
@@ -193,9 +195,9 @@ def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, c
     RobustlvError
         If the slice has no uncertainty set or its nominal closed loop is unstable.
     """
-    build = build_model if build is None else build
+    build = analysis_vehicle if build is None else build
     close = control_layer_close(dataset) if close is None else close
-    scaling = PerformanceScaling() if scaling is None else scaling
+    scaling = performance_scaling(dataset) if scaling is None else scaling
     if dataset.uncertainty_set is None:
         raise RobustlvError(f"slice {dataset.name}: found no uncertainty set; expected the dataset's "
                             "'uncertainty' key to name one (see cases/<vehicle>/uncertainty/).")

@@ -104,7 +104,7 @@ def worst_case(kind, sweep, ifl, blocks, loop, rebuild, performance=None):
     rebuild : callable
         ``rebuild(deltas) -> control.StateSpace``: the rebuilt vehicle's closed
         loop at the normalised parameter deltas, inputs ``gust``, outputs
-        ``alpha``, ``beta``.
+        ``qalpha``, ``qbeta``.
     performance : callable, optional
         ``performance(loop, omega) -> float``: scaled performance gain of a
         rebuilt loop (robust performance only).
@@ -139,8 +139,8 @@ def worst_case(kind, sweep, ifl, blocks, loop, rebuild, performance=None):
                      destabilising_scale=scale, performance_gain=gain, verified=bool(verified))
 
 
-def performance_gain(loop, omega, incidence, scaling):
-    """``|alpha or beta / gust|`` of ``loop`` at ``omega``, times the gust speed over the allowed incidence."""
+def performance_gain(loop, omega, output, scaling):
+    """``|qalpha or qbeta / gust|`` of ``loop`` at ``omega`` in the scaling of the performance channel."""
     response = frequency_response(loop, [omega])[0]
-    g = response[list(loop.output_labels).index(incidence), list(loop.input_labels).index("gust")]
-    return float(abs(g) * scaling.gust_ft_s / scaling.incidence_max_rad)
+    g = response[list(loop.output_labels).index(output), list(loop.input_labels).index("gust")]
+    return float(abs(g) * scaling.gust_ft_s * scaling.output_factor)
