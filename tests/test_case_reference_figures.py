@@ -128,13 +128,14 @@ def test_time_to_double(case):
 
 
 def test_slosh_frequency_and_reference_damping(case):
-    # Slosh and flexibility: 1-g frequency 3.11 / 3.12 rad/s; damping per slice
+    # Slosh and flexibility: 1-g frequency 3.11 / 3.12 rad/s; damping per slice (T280: "LOX 0.002 unstable,
+    # 0.03 stabilises": the case carries the baffled 0.03 that the reference's final T280 analysis uses)
     for name in STAGE1 + STAGE2:
         for slosh in case.slice(name).slosh:
             assert slosh.frequency_1g_rad_s == (3.11 if name in STAGE1 else 3.12)
     damping = {("T10", "LH2"): 0.001, ("T10", "LOX"): 0.005, ("T30", "LOX"): 0.015, ("T30", "LH2"): 0.01,
                ("T60", "LOX"): 0.018, ("T100", "LOX"): 0.015, ("T120", "LOX"): 0.01, ("T140", "LOX"): 0.01,
-               ("T280", "LOX"): 0.002, ("T420", "LOX"): 0.02, ("T490", "LOX"): 0.001, ("T490", "LH2"): 0.001}
+               ("T280", "LOX"): 0.03, ("T420", "LOX"): 0.02, ("T490", "LOX"): 0.001, ("T490", "LH2"): 0.001}
     for (name, tank), zeta in damping.items():
         assert {s.name: s.damping for s in case.slice(name).slosh}[tank] == zeta
 
