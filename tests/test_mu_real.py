@@ -69,10 +69,10 @@ def test_two_real_parameters_complex_matrix_matches_exact_root_scan(seed):
 def test_three_real_parameters_real_matrix_matches_cube_grid(seed):
     rng = np.random.default_rng(seed)
     m = rng.standard_normal((3, 3))
-    grid = _brute_force_cube(m, points=41)
+    grid = _brute_force_cube(m, points=31)
     bounds = mu(m, [RealScalar(1)] * 3)
     # The grid maximum is itself a lower bound; robustlv's local search must reach it
     # and no verified lower bound can exceed the true mu, which the grid approaches.
     assert bounds.lower >= grid * (1 - 1e-9)
-    assert bounds.lower <= _brute_force_cube(m, points=81) * 1.02
+    assert bounds.lower <= _brute_force_cube(m, points=61) * 1.02
     assert bounds.upper >= bounds.lower

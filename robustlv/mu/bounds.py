@@ -8,7 +8,7 @@ from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealS
 from robustlv.mu.certificate import certify
 from robustlv.mu.errors import MuError
 from robustlv.mu.lower import lower_bound
-from robustlv.mu.lower_real import real_search
+from robustlv.mu.lower_search import local_search
 from robustlv.mu.options import MuOptions
 from robustlv.mu.upper_fast import upper_bound_fast
 from robustlv.mu.upper_lmi import upper_bound_lmi
@@ -59,12 +59,27 @@ def as_structure(blocks):
     return BlockStructure.from_mussv(blocks)
 
 
-def _real_search_starts(structure, delta, upper, rng, count):
-    params = [np.real(np.diagonal(delta)[np.cumsum([0] + [b.size for b in structure.blocks])[:-1]])]
-    params = [p for p in params if np.any(p != 0)]
+def search_starts(structure, delta, upper, rng, count):
+    """Starting perturbations of the local search: ``delta`` (if non-zero) and
+    ``count`` random structured ones of norm ``1 / upper``."""
+    starts = [delta] if np.any(delta != 0) else []
     scale = 1.0 / max(upper, 1e-300)
-    params += [scale * rng.uniform(-1, 1, len(structure.blocks)) for _ in range(count)]
-    return params
+    for _ in range(count):
+        random = np.zeros(structure.delta_shape, dtype=complex)
+        r0 = c0 = 0
+        for block in structure.blocks:
+            r, c = block.shape
+            if isinstance(block, RealScalar):
+                random[r0:r0 + r, c0:c0 + c] = rng.uniform(-1, 1) * np.eye(r)
+            elif isinstance(block, ComplexScalar):
+                random[r0:r0 + r, c0:c0 + c] = np.exp(2j * np.pi * rng.uniform()) * np.eye(r)
+            else:
+                u = rng.standard_normal(r) + 1j * rng.standard_normal(r)
+                v = rng.standard_normal(c) + 1j * rng.standard_normal(c)
+                random[r0:r0 + r, c0:c0 + c] = np.outer(u, v.conj()) / (np.linalg.norm(u) * np.linalg.norm(v))
+            r0, c0 = r0 + r, c0 + c
+        starts.append(scale * random)
+    return starts
 
 
 def stack_bounds(structure, m, options, warm=None, floor=0.0):
@@ -83,11 +98,11 @@ def stack_bounds(structure, m, options, warm=None, floor=0.0):
     upper = certify(mp, d, g, beta, options.lmi_rtol)
     lower, delta = lower_bound(structure, m, upper, options)
     gap = (upper - lower > options.gap_rtol * upper) & (upper > floor)
-    if structure.is_real and len(structure.blocks) <= options.real_search_max:
+    if not structure.is_complex and len(structure.blocks) <= options.search_max_blocks:
         rng = np.random.default_rng(options.seed)
         for i in np.flatnonzero(gap):
-            starts = _real_search_starts(structure, delta[i], upper[i], rng, 2 * len(structure.blocks))
-            value, attaining, _ = real_search(structure, lambda _omega, i=i: m[i], starts)
+            starts = search_starts(structure, delta[i], upper[i], rng, options.search_starts)
+            value, attaining, _ = local_search(structure, lambda _omega, i=i: m[i], starts)
             if value > lower[i]:
                 lower[i], delta[i] = value, attaining
         gap = (upper - lower > options.gap_rtol * upper) & (upper > floor)
@@ -122,8 +137,8 @@ def mu(matrix, blocks, *, options=MuOptions()):
     Clarabel, at most ``options.max_sdp`` matrices of a stack, largest bounds
     first). The returned ``D``, ``G`` pass an eigenvalue check of the LMI at
     the returned ``upper``. The lower bound is a mixed power iteration with
-    restarts (plus, for purely real structures, a local search over the real
-    parameters); its perturbation is verified.
+    restarts, followed where the gap remains (structures with real blocks) by a
+    local search over the block parameters; its perturbation is verified.
 
     Parameters
     ----------

@@ -89,7 +89,6 @@ def power_iteration(structure, m, b, w, q, iterations):
     """
     blk = _Blocks(structure)
     mh = _ct(m)
-    a = _unit((m @ b[..., None])[..., 0])
     w = _unit(w)
     tiny = 1e-300
     for _ in range(iterations):
@@ -241,9 +240,9 @@ def lower_bound(structure, m_orig, upper, options):
     n = m.shape[-1]
     rng = np.random.default_rng(options.seed)
     starts = 1 + options.lower_restarts
-    _, _, vh = np.linalg.svd(m)
-    b0 = np.conj(vh[:, 0, :])
-    u0 = np.linalg.svd(m)[0][:, :, 0]
+    # Deterministic start: the top singular pair of M (exact for one full block).
+    u, _, vh = np.linalg.svd(m)
+    b0, u0 = np.conj(vh[:, 0, :]), u[:, :, 0]
     b = np.concatenate([b0] + [rng.standard_normal((k, n)) + 1j * rng.standard_normal((k, n))
                                for _ in range(starts - 1)])
     w = np.concatenate([u0] + [rng.standard_normal((k, n)) + 1j * rng.standard_normal((k, n))

@@ -31,9 +31,12 @@ class MuOptions:
         Random restarts of the power iteration (besides the deterministic start).
     lower_iterations : int
         Iterations of each power iteration.
-    real_search_max : int
-        Largest number of real scalar blocks for which a purely real structure
-        gets the local search over the real parameters.
+    search_max_blocks : int
+        Largest number of blocks for which a structure with real blocks gets
+        the local search over the block parameters (SLSQP) after the power
+        iteration.
+    search_starts : int
+        Random starts of that search (besides the power-iteration perturbation).
     seed : int
         Seed of the restarts; results are deterministic given the seed.
     peak_rtol : float
@@ -50,7 +53,8 @@ class MuOptions:
     lmi_rtol: float = 1e-9
     lower_restarts: int = 4
     lower_iterations: int = 60
-    real_search_max: int = 8
+    search_max_blocks: int = 16
+    search_starts: int = 2
     seed: int = 0
     peak_rtol: float = 1e-5
     peak_candidates: int = 4
@@ -63,7 +67,7 @@ class MuOptions:
             if not 0 < value < 1:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a number in (0, 1).")
         for name in ("max_sdp", "upper_iterations", "lower_restarts", "lower_iterations",
-                     "real_search_max", "peak_candidates"):
+                     "search_max_blocks", "search_starts", "peak_candidates"):
             value = getattr(self, name)
             if not isinstance(value, int) or value < 0:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a non-negative integer.")

@@ -18,10 +18,10 @@ from dataclasses import dataclass, replace
 import control
 import numpy as np
 
-from robustlv.mu.bounds import as_structure, stack_bounds
+from robustlv.mu.bounds import as_structure, search_starts, stack_bounds
+from robustlv.mu.lower_search import local_search
 from robustlv.mu.errors import MuError
-from robustlv.mu.frequency_response import frequency_response
-from robustlv.mu.lower_real import real_search
+from robustlv.mu.frequency_response import frequency_response, response_function
 from robustlv.mu.options import MuOptions
 from robustlv.mu.upper_fast import osborne_scaling
 
@@ -135,8 +135,9 @@ def _envelope(structure, m):
 
 
 def _candidates(values, count):
-    order = np.argsort(-values)
-    return list(order[:count])
+    """Indices of the ``count`` largest positive values."""
+    order = np.argsort(-values)[:count]
+    return [int(i) for i in order if values[i] > 0]
 
 
 def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
@@ -170,9 +171,7 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
     if isinstance(system, control.StateSpace):
         _check_stable(system)
         m = frequency_response(system, omega)
-
-        def matrix_at(freqs):
-            return frequency_response(system, freqs)
+        matrix_at = response_function(system)
     else:
         m = np.asarray(system)
         if m.ndim != 3 or m.shape[0] != omega.size:
@@ -182,11 +181,22 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
     m = structure.check_matrix(m, "frequency response")
     fast = replace(options, sdp="never")
     upper, lower, delta = _grid_bounds(structure, m, fast, progress)
-    if structure.is_real:
+    searched = not structure.is_complex and len(structure.blocks) <= options.search_max_blocks
+    if searched:
         _searched_grid(structure, m, upper, lower, delta, fast)
 
     ev_omega, ev_upper, ev_lower = [omega], [upper], [lower]
     best = (lower.max(), omega[np.argmax(lower)], delta[np.argmax(lower)])
+
+    def consider(w, up, low, dl):
+        nonlocal best
+        ev_omega.append(w)
+        ev_upper.append(up)
+        ev_lower.append(low)
+        j = int(np.argmax(low))
+        if low[j] > best[0]:
+            best = (low[j], w[j], dl[j])
+
     if matrix_at is not None:
         count = options.peak_candidates
         picks = set(_candidates(upper, count)) | set(_candidates(lower, count))
@@ -195,22 +205,21 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
         for i in sorted(picks):
             lo = omega[max(i - 1, 0)]
             hi = omega[min(i + 1, omega.size - 1)]
-            if structure.is_real and len(structure.blocks) <= options.real_search_max:
-                value, attaining, w_star = _real_spike(structure, matrix_at, lo, hi, omega[i], options)
+            if structure.is_real and searched:
+                value, attaining, w_star = _spike(structure, matrix_at, lo, hi, omega[i], options)
                 if value > best[0]:
                     up, _, _, _, _, _ = stack_bounds(structure, matrix_at(np.array([w_star])), fast,
                                                      floor=np.inf)
-                    ev_omega.append(np.array([w_star]))
-                    ev_upper.append(up)
-                    ev_lower.append(np.array([value]))
-                    best = (value, w_star, attaining)
-            for w, up, low, dl in _zoom(structure, matrix_at, lo, hi, fast, options.peak_rtol, best[0]):
-                ev_omega.append(w)
-                ev_upper.append(up)
-                ev_lower.append(low)
-                j = np.argmax(low)
-                if low[j] > best[0]:
-                    best = (low[j], w[j], dl[j])
+                    consider(np.array([w_star]), up, np.array([value]), attaining[None])
+            for found in _zoom(structure, matrix_at, lo, hi, fast, options.peak_rtol):
+                consider(*found)
+        if searched:
+            flat_omega, flat_upper = np.concatenate(ev_omega), np.concatenate(ev_upper)
+            top = int(np.argmax(flat_upper))
+            w_top = np.array([flat_omega[top]])
+            if flat_upper[top] > best[0] * (1 + options.gap_rtol):
+                up, low, _, _, dl, _ = stack_bounds(structure, matrix_at(w_top), fast, floor=best[0])
+                consider(w_top, up, low, dl)
     all_omega = np.concatenate(ev_omega)
     all_upper = np.concatenate(ev_upper)
     all_lower = np.concatenate(ev_lower)
@@ -226,46 +235,44 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
 
 
 def _searched_grid(structure, m, upper, lower, delta, options):
-    """Real-parameter search at the grid points whose upper bound could hold the peak."""
-    order = np.argsort(-upper)[:2 * options.peak_candidates]
-    for i in order:
-        if upper[i] <= lower.max():
+    """Local search at the grid points whose upper bound could hold the peak."""
+    for i in np.argsort(-upper)[:options.peak_candidates]:
+        if upper[i] <= lower.max() * (1 + options.gap_rtol):
             break
         _, low, _, _, dl, _ = stack_bounds(structure, m[i:i + 1], options, floor=lower.max())
         if low[0] > lower[i]:
             lower[i], delta[i] = low[0], dl[0]
 
 
-def _zoom(structure, matrix_at, lo, hi, options, rtol, floor):
+def _zoom(structure, matrix_at, lo, hi, options, rtol):
     """Nested dense grids on [lo, hi] around the largest lower (then upper) bound."""
     found = []
-    centre = 0.5 * (lo + hi)
     while True:
         w = np.linspace(lo, hi, _ZOOM_POINTS)
-        up, low, _, _, dl, _ = stack_bounds(structure, matrix_at(w), options, floor=floor)
+        up, low, _, _, dl, _ = stack_bounds(structure, matrix_at(w), options, floor=np.inf)
         found.append((w, up, low, dl))
         score = low if low.max() > 0 else up
-        j = int(np.argmax(score))
-        centre = w[j]
+        centre = w[int(np.argmax(score))]
         step = (hi - lo) / (_ZOOM_POINTS - 1)
         if step <= rtol * max(centre, 1e-300):
             return found
         lo, hi = max(centre - step, lo), min(centre + step, hi)
 
 
-def _real_spike(structure, matrix_at, lo, hi, centre, options):
+def _spike(structure, matrix_at, lo, hi, centre, options):
     """Local search over (real parameters, frequency) on [lo, hi].
 
     Starts at ``||delta|| = 1 / sigma_max(M(j centre))``, the smallest norm
     that can make ``I - M Delta`` singular.
     """
     rng = np.random.default_rng(options.seed)
-    n_par = len(structure.blocks)
-    scale = 1.0 / max(np.linalg.norm(matrix_at(np.array([centre]))[0], 2), 1e-300)
-    starts = [scale * np.ones(n_par), -scale * np.ones(n_par)]
-    starts += [scale * rng.uniform(-1, 1, n_par) for _ in range(2 * n_par)]
-    return real_search(structure, lambda w: matrix_at(np.array([w]))[0], starts,
-                       omega_bracket=(lo, hi), omega_start=centre)
+    sigma = max(np.linalg.norm(matrix_at(np.array([centre]))[0], 2), 1e-300)
+    eye = np.eye(structure.delta_shape[0])
+    starts = [eye / sigma, -eye / sigma]
+    starts += search_starts(structure, np.zeros(structure.delta_shape), sigma, rng,
+                            2 * len(structure.blocks))
+    return local_search(structure, lambda w: matrix_at(np.array([w]))[0], starts,
+                        omega_bracket=(lo, hi), omega_start=centre)
 
 
 def _exact_near_peak(structure, m_grid, matrix_at, omega, all_omega, all_upper, all_lower,

@@ -1,0 +1,107 @@
+"""Speed of robustlv's mu bounds against slycot's AB13MD and dkpy, same grids, same run.
+
+Run: python tests/benchmarks/bench_mu.py   (prints ratios; asserts nothing)
+"""
+
+import os
+
+# Small dense problems: a multi-threaded BLAS only adds synchronisation (30x slower
+# SLSQP steps measured on a loaded 2-core machine); every peer runs under the same setting.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+
+import time
+
+import control
+import dkpy
+import numpy as np
+import slycot
+
+from robustlv.mu import ComplexFull, ComplexScalar, MuOptions, RealScalar, frequency_response, mu, mu_sweep
+
+
+def _stable(states, outputs, inputs, seed):
+    rng = np.random.default_rng(seed)
+    a = rng.standard_normal((states, states)) / np.sqrt(states)
+    a -= (np.linalg.eigvals(a).real.max() + 0.2) * np.eye(states)
+    return control.ss(a, rng.standard_normal((states, inputs)), rng.standard_normal((outputs, states)),
+                      0.3 * rng.standard_normal((outputs, inputs)))
+
+
+def _ab13md_curve(m_stack, blocks):
+    nblock = np.array([b.shape[0] for b in blocks], dtype=np.int64)
+    itype = np.array([1 if isinstance(b, RealScalar) else 2 for b in blocks], dtype=np.int64)
+    return np.array([slycot.ab13md(m, nblock, itype)[0] for m in m_stack])
+
+
+def _timed(func):
+    start = time.perf_counter()
+    value = func()
+    return value, time.perf_counter() - start
+
+
+CURVE = MuOptions(sdp="never", peak_candidates=0)
+
+
+def mixed_against_ab13md(stride=10):
+    """AB13MD needs 0.5-30 s per matrix on this system, so it runs on every
+    ``stride``-th frequency; robustlv runs on that same sub-grid (the ratio)
+    and on the full grid."""
+    blocks = [RealScalar(1)] * 15 + [ComplexScalar(1)]
+    system = _stable(30, 16, 16, seed=1)
+    omega = np.logspace(-2, 2, 400)
+    sub = omega[::stride]
+    curve, t_full = _timed(lambda: mu_sweep(system, blocks, omega, options=CURVE))
+    sub_curve, t_sub = _timed(lambda: mu_sweep(system, blocks, sub, options=CURVE))
+    reference, t_ab = _timed(lambda: _ab13md_curve(frequency_response(system, sub), blocks))
+    peak, t_peak = _timed(lambda: mu_sweep(system, blocks, omega))
+    print("16x16, 15 real + 1 complex scalar, random stable 30-state system")
+    print(f"  robustlv upper+lower curve, 400 frequencies   {t_full:8.2f} s")
+    print(f"  robustlv upper+lower curve, {sub.size} frequencies    {t_sub:8.2f} s")
+    print(f"  ab13md upper curve, same {sub.size} frequencies       {t_ab:8.2f} s")
+    print(f"  time ratio robustlv/ab13md ({sub.size} frequencies)   {t_sub / t_ab:8.4f}   (target <= 0.1)")
+    print(f"  time ratio robustlv(400)/ab13md(400, extrapolated x{stride}) {t_full / (stride * t_ab):8.4f}")
+    print(f"  max upper_robustlv/upper_ab13md  {np.max(sub_curve.upper / reference):.6f}"
+          f"  (full grid at the same points: {np.max(curve.upper[::stride] / reference):.6f})")
+    print(f"  median lower/upper (400)  {np.median(curve.lower / curve.upper):.4f}")
+    print(f"  certified peak, 400 frequencies: {t_peak:.2f} s; upper {peak.peak_upper:.6g} at "
+          f"{peak.peak_upper_omega:.6g} rad/s, lower {peak.peak_lower:.6g} at {peak.peak_omega:.6g} rad/s")
+
+
+def complex_against_dkpy(frequencies=20):
+    blocks = [ComplexScalar(1)] * 8 + [ComplexFull(2, 2)] * 4
+    dk_blocks = [dkpy.ComplexFullBlock(1, 1)] * 8 + [dkpy.ComplexFullBlock(2, 2)] * 4
+    system = _stable(30, 16, 16, seed=2)
+    omega = np.logspace(-2, 2, frequencies)
+    m = frequency_response(system, omega)
+    ours, t_ours = _timed(lambda: mu(m, blocks, options=MuOptions(sdp="never")))
+    solver = dkpy.SsvLmiBisection(n_jobs=None)
+    (dk_mu, _, _, _), t_dk = _timed(lambda: solver.compute_ssv(np.moveaxis(m, 0, -1), dk_blocks))
+    print(f"16x16 complex (8 scalars + 4 full 2x2), {frequencies} frequencies")
+    print(f"  robustlv upper+lower        {t_ours:8.3f} s")
+    print(f"  dkpy SsvLmiBisection upper  {t_dk:8.3f} s")
+    print(f"  time ratio robustlv/dkpy    {t_ours / t_dk:8.4f}")
+    print(f"  max upper_robustlv/upper_dkpy {np.max(ours.upper / dk_mu):.6f}")
+
+
+def growth():
+    print("growth (mixed: half real, half complex scalars), time of the upper+lower curve")
+    for size in (8, 16, 32):
+        blocks = [RealScalar(1)] * (size // 2) + [ComplexScalar(1)] * (size - size // 2)
+        system = _stable(30, size, size, seed=size)
+        omega = np.logspace(-2, 2, 200)
+        _, seconds = _timed(lambda: mu_sweep(system, blocks, omega, options=CURVE))
+        print(f"  size {size:3d}, 200 frequencies: {seconds:7.2f} s  ({1e3 * seconds / 200:.2f} ms/frequency)")
+    blocks = [RealScalar(1)] * 8 + [ComplexScalar(1)] * 8
+    system = _stable(30, 16, 16, seed=16)
+    for count in (100, 200, 400, 800):
+        omega = np.logspace(-2, 2, count)
+        _, seconds = _timed(lambda: mu_sweep(system, blocks, omega, options=CURVE))
+        print(f"  size  16, {count:4d} frequencies: {seconds:7.2f} s  ({1e3 * seconds / count:.2f} ms/frequency)")
+
+
+if __name__ == "__main__":
+    mixed_against_ab13md()
+    complex_against_dkpy()
+    growth()
