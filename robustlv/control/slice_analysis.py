@@ -9,7 +9,7 @@ from robustlv.control.analysis_law import analysis_law
 from robustlv.control.fcs import flight_control_system
 from robustlv.control.gust import gust_sensitivity
 from robustlv.control.loops import break_loop, join
-from robustlv.control.margins import loop_margins
+from robustlv.control.margins import exclusion_zone_violations, frequency_grid, loop_margins, loop_response
 from robustlv.control.modes import mode_peaks, slosh_damping
 from robustlv.control.plant import actuator_system, analysis_vehicle, assemble_plant, mixing_system, rigid_vehicle
 from robustlv.control.plots import plot_bode, plot_gust_sensitivity, plot_nichols, plot_nyquist, plot_time_response
@@ -74,6 +74,9 @@ class SliceAnalysis:
     mode_peaks : dict
         Demand name to :class:`~robustlv.control.modes.ModePeak` tuple.
     slosh : tuple of SloshDamping
+    zone_entries : dict
+        Demand name to the frequencies (rad/s) where the Nichols locus of the loop with slosh and flex
+        enters a 40 deg / 8 dB diamond (empty: clear).
     gust_peak : float
         Peak over frequency of the scaled gust sensitivity (1: the allowed dispersion); 0 without aerodynamics.
     """
@@ -83,6 +86,7 @@ class SliceAnalysis:
     max_real_pole: float
     mode_peaks: dict
     slosh: tuple
+    zone_entries: dict
     gust_peak: float
 
 
@@ -92,6 +96,7 @@ def analyze_slice(dataset, *, loops=None):
     demands = [d for d in ("roll", "pitch", "yaw") if d in loops.fcs.output_labels]
     closed = loops.closed_loop()
     broken = {d: loops.broken_loop(d) for d in demands}
+    omega = frequency_grid(1e-2, 1e3, 1200)
     _, sigma = gust_sensitivity(closed, dataset) if dataset.flight.qbar_psf > 0 else (None, [0.0])
     return SliceAnalysis(
         rigid_margins={d: loop_margins(loops.broken_loop(d, rigid=True)) for d in demands},
@@ -99,6 +104,7 @@ def analyze_slice(dataset, *, loops=None):
         max_real_pole=float(np.max(np.linalg.eigvals(np.asarray(closed.A)).real)),
         mode_peaks={d: mode_peaks(broken[d], dataset) for d in demands},
         slosh=slosh_damping(closed, dataset),
+        zone_entries={d: exclusion_zone_violations(loop_response(broken[d], omega), omega) for d in demands},
         gust_peak=float(np.max(sigma)))
 
 
