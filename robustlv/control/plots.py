@@ -17,8 +17,9 @@ def _save(figure, path):
 
 def plot_bode(loop, path, *, omega=None, title=""):
     """Bode plot (gain in dB and phase in deg against rad/s) of a broken loop, written to ``path``."""
-    omega = frequency_grid(1e-2, 1e3, 1200) if omega is None else np.asarray(omega)
+    omega = frequency_grid(1e-2, 1e3, 3000) if omega is None else np.asarray(omega)
     phase, gain = nichols_coordinates(loop_response(loop, omega))
+    phase = _conventional(phase, gain)
     figure = Figure(figsize=(7, 6))
     top, bottom = figure.subplots(2, 1, sharex=True)
     top.semilogx(omega, gain)
@@ -35,10 +36,18 @@ def plot_bode(loop, path, *, omega=None, title=""):
     return _save(figure, path)
 
 
+def _conventional(phase, gain):
+    """The unwrapped phase shifted by whole turns so that it lies in (-360, 0] at the first 0 dB crossing."""
+    crossing = np.flatnonzero(np.diff(np.sign(gain)) != 0)
+    reference = phase[crossing[0]] if crossing.size else phase[0]
+    return phase - 360.0 * np.ceil(reference / 360.0)
+
+
 def plot_nichols(loop, path, *, omega=None, title=""):
     """Nichols chart of a broken loop with the exclusion diamonds around the critical points."""
-    omega = frequency_grid(1e-2, 1e3, 1200) if omega is None else np.asarray(omega)
+    omega = frequency_grid(1e-2, 1e3, 3000) if omega is None else np.asarray(omega)
     phase, gain = nichols_coordinates(loop_response(loop, omega))
+    phase = _conventional(phase, gain)
     figure = Figure(figsize=(7, 6))
     axes = figure.subplots()
     axes.plot(phase, gain)
