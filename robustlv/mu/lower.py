@@ -125,11 +125,11 @@ def power_iteration(structure, m, b, w, q, iterations):
     return q_matrix, estimate
 
 
-def realise(structure, m, q_matrix, s_low, s_high, points=10, bisections=26):
+def realise(structure, m, q_matrix, grid, bisections=26):
     """Perturbations ``s (Q_real + z Q_complex)`` making ``I - M Delta`` singular.
 
-    For each matrix, finds the smallest ``s`` on a geometric grid in
-    ``[s_low, s_high]`` (refined by bisection) with
+    For each matrix, finds the smallest ``s`` of an increasing ``grid`` (B, P)
+    (refined by bisection) with
     ``rho((I - s M Q_real)^-1 s M Q_complex) >= 1``, and ``z`` the inverse of
     the eigenvalue of largest modulus, so that ``|z| <= 1`` and
     ``det(I - s M Q_real - z s M Q_complex) = 0``.
@@ -157,7 +157,8 @@ def realise(structure, m, q_matrix, s_low, s_high, points=10, bisections=26):
                 c = np.stack([np.linalg.lstsq(x, y, rcond=None)[0] for x, y in zip(lhs, rhs)])
             return np.linalg.eigvals(np.where(np.isfinite(c), c, 0.0))
 
-    grid = np.geomspace(s_low, np.maximum(s_high, s_low * 1.001), points, axis=-1)
+    s_low = grid[:, 0]
+    points = grid.shape[1]
     above = np.zeros(grid.shape, dtype=bool)
     for j in range(points):
         above[:, j] = np.abs(spectral(grid[:, j])).max(axis=-1) >= 1.0
@@ -254,10 +255,13 @@ def lower_bound(structure, m_orig, upper, options):
     delta_p = q_matrix
     if not structure.is_complex and not structure.is_real:
         safe_upper = np.maximum(np.concatenate([upper] * starts), 1e-300)
+        # No ||Delta|| < 1 / upper can be destabilising; search up to 1000 / upper,
+        # densely up to 1.5 / estimate where the power iteration points.
         s_low = 1.0 / safe_upper
-        s_high = np.maximum(1.0 / np.maximum(estimate, 1e-300) * 1.5, s_low * 1.01)
-        s_high = np.minimum(s_high, 50 * s_low)
-        delta_p = realise(structure, stack, q_matrix, s_low, s_high)
+        s_mid = np.clip(1.5 / np.maximum(estimate, 1e-300), s_low * 1.01, s_low * 500)
+        grid = np.concatenate([np.geomspace(s_low, s_mid, 10, axis=-1),
+                               np.geomspace(s_mid * 1.2, 1e3 * s_low, 6, axis=-1)], axis=1)
+        delta_p = realise(structure, stack, q_matrix, grid)
     delta = structure.unpad_delta(delta_p)
     values, attaining = verified_lower(structure, np.concatenate([m_orig] * starts), delta)
     values = values.reshape(starts, k)

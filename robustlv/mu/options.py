@@ -24,7 +24,8 @@ class MuOptions:
     max_sdp : int
         Most exact solves a sweep does.
     upper_iterations : int
-        Iterations of the first-order D,G optimisation.
+        Iterations of the fast D,G optimisation (BFGS; ten times as many
+        gradient steps when there are repeated scalar blocks).
     lmi_rtol : float
         Scale-aware tolerance of the eigenvalue check of the LMI certificate.
     lower_restarts : int

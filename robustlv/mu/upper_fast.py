@@ -8,14 +8,16 @@ with Delta and Hermitian ``G`` (non-zero on the real blocks only) satisfy
 
 With ``D = T^H T``, ``Mt = T M T^-1`` and ``Gt = T^-H G T^-1`` the smallest
 such beta is ``sqrt(lambda_max(H))``, ``H = Mt^H Mt + j (Gt Mt - Mt^H Gt)``.
-The optimisation is a first-order descent on a smoothed ``lambda_max(H)``
-(log-sum-exp of the eigenvalues at a temperature that decreases with the
-iterations), over multiplicative updates ``T <- expm(K) T`` (``K`` Hermitian,
-block-structured) and additive updates of ``Gt``, started from Osborne
-balancing of the block norms of ``M``. Every matrix of the stack takes its
-own step size. Any ``D``, ``G`` gives a valid bound, so the result is an
-upper bound whatever the optimisation reached; it is tight to the extent the
-descent converged.
+The optimisation minimises a smoothed ``lambda_max(H)`` (log-sum-exp of the
+eigenvalues at a temperature lowered in stages from 1e-3 to 1e-6 of
+``lambda_max``), started from Osborne balancing of the block norms of ``M``
+or from a neighbouring frequency's solution. With diagonal scalings (no
+repeated scalars) each matrix of the stack runs its own BFGS over
+``(log t, Gt)``, ``T = diag(t)``, vectorised across the stack; with
+repeated scalars the update is a gradient step ``T <- expm(K) T`` (``K``
+Hermitian, block-structured) and ``Gt <- Gt - alpha dGt``. Any ``D``, ``G``
+gives a valid bound, so the result is an upper bound whatever the
+optimisation reached; it is tight to the extent it converged.
 """
 
 import numpy as np
