@@ -87,7 +87,7 @@ def test_small_swing_decays_at_zeta_w():
     """Source: eq. 3 with D = 2 zeta w m (analytic): the amplitude of a small swing decays as exp(-zeta w t)."""
     zeta = 0.05
     block = SphericalPendulum("LOX", MASS, LENGTH, zeta, AX, (np.radians(0.5), 0.0, 0.0, 0.0))
-    t = np.linspace(0.0, 8.0, 8001)
+    t = np.linspace(0.0, 8.0, 1601)
     theta = pendulum_angles(LENGTH, *(simulate(_free(block), t, blocks=[block])[s] for s in block.states))[0]
     late = theta[t > 6.0].max()
     w = np.sqrt(AX / LENGTH)
