@@ -48,3 +48,17 @@ def test_engine_on_a_rigid_beam_rocks_at_the_two_body_frequency():
     stiffness = np.array([[0, 0, 0], [0, k, -k], [0, -k, k]])
     omega = np.sqrt(np.max(np.linalg.eigvals(np.linalg.solve(mass, stiffness)).real))
     assert modes.frequencies_rad_s[0] == pytest.approx(omega, rel=2e-5)
+
+
+def test_uniform_shaft_torsion_frequencies():
+    # Free-free uniform shaft: w_n = n pi / L sqrt(GJ / I_p) (Blevins, Table 8-19); linear elements
+    # converge from above as (n pi h / L)^2 / 24, so 200 elements are within 1e-4 for n = 1, 2.
+    from robustlv.casegen.beam import free_free_torsion
+
+    length, gj, polar = 80.0, 3.0e9, 400.0
+    x = np.linspace(-length, 0.0, 201)
+    modes = free_free_torsion(x, np.full(200, gj), np.full(200, polar), n_modes=2)
+    analytic = np.array([1.0, 2.0]) * np.pi / length * np.sqrt(gj / polar)
+    np.testing.assert_allclose(modes.frequencies_rad_s, analytic, rtol=1e-4)
+    # cos(n pi s / L) shapes scaled to 1 at an end: generalized inertia I_p L / 2
+    np.testing.assert_allclose(modes.generalized_inertia_slug_ft2, polar * length / 2.0, rtol=5e-4)

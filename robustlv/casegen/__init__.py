@@ -38,6 +38,7 @@ translations per unit modal displacement (in/in), rotations in rad/in.
 
 with the location in the vehicle frame (reference only). To vehicle units:
 generalized mass x 12 -> slug, rotations x 12 -> rad/ft, translations as they
-are. Bending modes come in pitch/yaw pairs of one frequency: odd numbers are
-pitch-plane modes (tz, ry = -dw/dx), even numbers yaw-plane modes (ty, rz = +dw/dx).
+are. Modes 1-10 are 5 bending frequencies in pitch/yaw pairs: odd numbers
+pitch-plane modes (tz, ry = -dw/dx), even numbers yaw-plane modes (ty, rz = +dw/dx);
+modes 11-12 are torsion modes (rx only, twist per ft of modal displacement / 12).
 """

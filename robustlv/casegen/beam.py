@@ -13,6 +13,10 @@ pinned at a node: its rotation theta_e is an extra degree of freedom with
 kinetic energy (m (w_g - d theta_e)^2 + I_cg theta_e^2) / 2 and a rotational spring
 K (theta_e - w'_g)^2 / 2 to the beam (d: CG aft of the gimbal). The modes solve
 K phi = w^2 M phi (SciPy ``eigh``); the two rigid-body modes (w = 0) are dropped.
+
+Torsion uses linear elements on the twist angle, K_e = GJ / L [[1, -1], [-1, 1]]
+and M_e = I_p L / 6 [[2, 1], [1, 2]] (I_p the polar inertia per length), with
+the one rigid roll mode dropped.
 """
 
 import dataclasses
@@ -55,6 +59,43 @@ class BeamModes:
         values = np.stack([self.deflection[:, j], self.slope_per_ft[:, j], self.deflection[:, j + 1],
                            self.slope_per_ft[:, j + 1]], axis=1)
         return values @ h, values @ dh
+
+
+@dataclasses.dataclass(frozen=True)
+class TorsionModes:
+    """Free-free torsion modes: frequencies (rad/s), twist per node scaled to a largest twist of 1 rad."""
+
+    nodes_x_ft: np.ndarray
+    frequencies_rad_s: np.ndarray
+    twist: np.ndarray           # (n_modes, n_nodes), rad per unit modal coordinate
+    generalized_inertia_slug_ft2: np.ndarray
+
+    def at(self, x_ft):
+        """Twist of every mode at station ``x_ft`` (linear between nodes)."""
+        return np.array([np.interp(x_ft, self.nodes_x_ft, row) for row in self.twist])
+
+
+def free_free_torsion(nodes_x_ft, gj_lbf_ft2, polar_slug_ft, point_inertias=(), n_modes=2):
+    """The lowest elastic torsion modes of a free-free shaft (module docstring).
+
+    ``gj_lbf_ft2`` and ``polar_slug_ft`` (slug ft^2 per ft) are per element;
+    ``point_inertias`` are (x_ft, roll inertia slug ft^2) added to the nearest node.
+    """
+    x = np.asarray(nodes_x_ft, float)
+    n = len(x)
+    K, M = np.zeros((n, n)), np.zeros((n, n))
+    for e in range(n - 1):
+        length = x[e + 1] - x[e]
+        K[e:e + 2, e:e + 2] += gj_lbf_ft2[e] / length * np.array([[1.0, -1.0], [-1.0, 1.0]])
+        M[e:e + 2, e:e + 2] += polar_slug_ft[e] * length / 6.0 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    for station, inertia in point_inertias:
+        node = int(np.argmin(np.abs(x - station)))
+        M[node, node] += inertia
+    eigenvalues, vectors = eigh(K, M, subset_by_index=(0, n_modes))
+    vectors = vectors[:, 1:].T
+    vectors = vectors / vectors[np.arange(n_modes), np.argmax(np.abs(vectors), axis=1)][:, None]
+    return TorsionModes(nodes_x_ft=x, frequencies_rad_s=np.sqrt(np.abs(eigenvalues[1:])), twist=vectors,
+                        generalized_inertia_slug_ft2=np.einsum("ki,ij,kj->k", vectors, M, vectors))
 
 
 def element_matrices(length_ft, ei_lbf_ft2, mu_slug_ft):

@@ -2,10 +2,11 @@
 
 For each slice the beam model (:mod:`robustlv.casegen.structural_model`) is
 solved at the slice's fill level and written as ``structure/<stage>_<slice>_fill<pct>.mod``
-and ``.nod`` (12 modes: 6 bending frequencies in pitch and in yaw, at 8 nodes);
+and ``.nod`` (12 modes at 8 nodes: 5 bending frequencies, each in pitch and in yaw,
+numbers 1-10, then 2 torsion modes, numbers 11-12);
 reference sets at full tanks (both stages) and half-full (stage 1) are written
 too. The selected set ``modes/<slice>.toml`` keeps, in vehicle units, the
-``SELECTED_PAIRS`` strongest pitch/yaw pairs below ``MAX_SELECTED_RAD_S`` by the strength
+``SELECTED_PAIRS`` strongest pitch/yaw bending pairs below ``MAX_SELECTED_RAD_S`` by the strength
 
     s_k = |phi_k(gimbal)| |sigma_k(IMU)| / (m_k w_k^2),
 
@@ -13,18 +14,20 @@ the static deflection a unit gimbal side force makes at the gimbal times the
 rate-gyro slope it makes at the IMU (reference document section 3.3: TVC
 excitation, IMU sensing), strongest first. Modes above ``MAX_SELECTED_RAD_S``
 (80 Hz, far beyond the actuator and filter bandwidths) stay in the modal files
-but are never selected: they would only stiffen the models.
+but are never selected: they would only stiffen the models. Torsion modes are
+not selected either: a gimbal side force does not excite them.
 """
 
 from robustlv.casegen.aero import nose_centre_of_pressure_ft
-from robustlv.casegen.modal_files import INCH_PER_FT, Node, mod_text, nod_text, planar_pair_frames
+from robustlv.casegen.modal_files import INCH_PER_FT, Node, mod_text, nod_text, planar_pair_frames, torsion_frames
 from robustlv.casegen.slices import body_geometry, engine_positions, rcs_jets, slice_state
 from robustlv.casegen.slosh import stage_slosh_modes
-from robustlv.casegen.structural_model import vehicle_modes
+from robustlv.casegen.structural_model import vehicle_modes, vehicle_torsion_modes
 from robustlv.casegen.toml_text import Inline, document
 
 MODAL_DAMPING = 0.005  # reference figures: zeta = 0.005 for all modes
-BENDING_FREQUENCIES = 6
+BENDING_FREQUENCIES = 5
+TORSION_MODES = 2
 SELECTED_PAIRS = 3
 MAX_SELECTED_RAD_S = 500.0
 
@@ -64,8 +67,12 @@ def _point_nodes(description, stage_number):
 def modal_frames(description, stage_number, fill, fairing_on):
     """Nodes and the 12 modal frames of the vehicle at a fill level."""
     nodes = stage_nodes(description, stage_number, fill, fairing_on)
-    modes = vehicle_modes(description, stage_number, fill, fairing_on, BENDING_FREQUENCIES)
-    return nodes, planar_pair_frames(modes, [n.location_ft[0] for n in nodes], MODAL_DAMPING)
+    stations = [n.location_ft[0] for n in nodes]
+    bending = planar_pair_frames(vehicle_modes(description, stage_number, fill, fairing_on, BENDING_FREQUENCIES),
+                                 stations, MODAL_DAMPING)
+    torsion = torsion_frames(vehicle_torsion_modes(description, stage_number, fill, fairing_on, TORSION_MODES),
+                             stations, MODAL_DAMPING, len(bending) + 1)
+    return nodes, bending + torsion
 
 
 def mode_strength(frame, gimbal, imu):
@@ -79,7 +86,8 @@ def selected_set(description, stage_number, frames, slice_name, modal_file):
     """The FlexModeSet of the strongest pairs, in vehicle units, as a TOML-ready dict."""
     where = _point_nodes(description, stage_number)
     imu = where["imu"]
-    candidates = [k for k in range(0, len(frames), 2) if frames[k].frequency_rad_s <= MAX_SELECTED_RAD_S]
+    candidates = [k for k in range(0, 2 * BENDING_FREQUENCIES, 2)
+                  if frames[k].frequency_rad_s <= MAX_SELECTED_RAD_S]
     pairs = sorted(candidates, key=lambda k: -mode_strength(frames[k], 0, imu))[:SELECTED_PAIRS]
     modes = []
     for k in pairs:
@@ -112,12 +120,13 @@ def flex_outputs(description, points, header, source):
     for number, fill in ((1, 1.0), (1, 0.5), (2, 1.0)):
         pct = round(100 * fill)
         write(f"stage{number}_fill{pct:03d}", number, fill, True,
-              f"Stage-{number} bending modes at {pct} % fill (beam model, robustlv.casegen.structural_model).")
+              f"Stage-{number} bending and torsion modes at {pct} % fill (robustlv.casegen.structural_model).")
     for spec in description.slices:
         point, _, _, fill = slice_state(description, points, spec)
         stem = f"stage{point.stage}_{spec.name}_fill{round(100 * fill):03d}"
         frames = write(stem, point.stage, fill, point.fairing_on,
-                       f"Bending modes of slice {spec.name} at {100 * fill:.1f} % fill of stage {point.stage}.")
+                       f"Bending and torsion modes of slice {spec.name} at {100 * fill:.1f} % fill of stage "
+                       f"{point.stage}.")
         selected = selected_set(description, point.stage, frames, spec.name, f"{stem}.mod")
         files[f"modes/{spec.name}.toml"] = document(selected, header(f"Selected flex modes of slice {spec.name}.",
                                                                       source))

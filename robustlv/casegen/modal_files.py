@@ -16,7 +16,8 @@ translations unchanged (ft/ft).
 
 with the location in the vehicle frame (for reference only). Bending modes of
 the axisymmetric vehicle come in pairs at one frequency: a pitch-plane mode
-(tz, ry = -dw/dx) and a yaw-plane mode (ty, rz = +dw/dx).
+(tz, ry = -dw/dx) and a yaw-plane mode (ty, rz = +dw/dx); torsion modes have
+only rx, the twist per unit modal displacement.
 """
 
 import dataclasses
@@ -62,6 +63,19 @@ def planar_pair_frames(modes, stations_ft, damping, first_number=1):
         yaw = ModalFrame(first_number + 2 * k + 1, omega, damping, gmass, tuple((0.0, v, 0.0) for v in w),
                          tuple((0.0, 0.0, s) for s in slope_in))
         frames += [pitch, yaw]
+    return tuple(frames)
+
+
+def torsion_frames(modes, stations_ft, damping, first_number):
+    """Frames of each torsion mode (rx only) at the given node stations, the twist taken per ft of modal
+    displacement (so, like the bending slopes, rad/in = (rad/ft) / 12 and the generalized mass in lb-s^2/in
+    is the generalized inertia in slug ft^2 / 12)."""
+    frames = []
+    for k in range(len(modes.frequencies_rad_s)):
+        twist = [float(modes.at(x)[k]) / INCH_PER_FT for x in stations_ft]
+        frames.append(ModalFrame(first_number + k, float(modes.frequencies_rad_s[k]), damping,
+                                 float(modes.generalized_inertia_slug_ft2[k]) / INCH_PER_FT,
+                                 tuple((0.0, 0.0, 0.0) for _ in twist), tuple((t, 0.0, 0.0) for t in twist)))
     return tuple(frames)
 
 
