@@ -29,15 +29,15 @@ def add_parser(sub):
     parser.set_defaults(run=run)
 
 
-def _panels(history):
-    """Groups of signals to plot, those the history holds."""
+def _panels(history, incidences):
+    """Groups of signals to plot, those the history holds (alpha and beta only with ``incidences``)."""
     gimbals = tuple(n for n in history.names if n[:3] in ("dy_", "dz_") and n[3:].isdigit())
     jets = tuple(n for n in history.names if n.startswith("rcs_"))
     tanks = tuple(n for n in history.names if n.startswith("pendulum_") and n.endswith("_theta"))
     spins = tuple(n for n in history.names if n.startswith("pendulum_") and n.endswith("_phi_dot"))
     panels = [("attitude (deg)", ("phi", "theta", "psi"), True), ("body rate (deg/s)", ("p", "q", "r"), True),
               ("gimbal (deg)", gimbals, True)]
-    if "qalpha" in history and np.any(history["alpha"]):
+    if incidences:
         panels.insert(2, ("incidence (deg)", ("alpha", "beta"), True))
     if jets:
         panels.append(("RCS jets (lbf)", jets, False))
@@ -47,13 +47,13 @@ def _panels(history):
     return [(label, names, degrees) for label, names, degrees in panels if names]
 
 
-def write_plots(history, path, title):
+def write_plots(history, path, title, *, incidences=True):
     """One PNG with a panel per signal group over time; returns the path."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    panels = _panels(history)
+    panels = _panels(history, incidences)
     fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.1 * len(panels)), sharex=True, squeeze=False)
     for ax, (label, names, degrees) in zip(axes[:, 0], panels):
         for name in names:
@@ -95,7 +95,9 @@ def run(args):
     out.mkdir(parents=True, exist_ok=True)
     stem = f"{dataset.name}_{scenario.name}"
     csv = history.write_csv(out / f"{stem}.csv")
-    png = write_plots(history, out / f"{stem}.png", f"{case.name} {dataset.name}: {scenario.title or scenario.name}")
+    # below 1 psf the incidences carry no load and only follow the attitude
+    png = write_plots(history, out / f"{stem}.png", f"{case.name} {dataset.name}: {scenario.title or scenario.name}",
+                      incidences=dataset.flight.qbar_psf > 1.0)
     print(f"robustlv simulate: {dataset.name}, scenario {scenario.name}, {history.time_s[-1]:g} s")
     print("\n".join(summary_lines(history)))
     print(f"wrote {csv}\nwrote {png}")
