@@ -1,4 +1,4 @@
-"""``robustlv simulate CASE SLICE --scenario NAME``: time simulation of a slice, plots (PNG) and a CSV of the histories."""
+"""``robustlv simulate CASE SLICE --scenario NAME``: time simulation of a slice, a PNG plot and a CSV."""
 
 import argparse
 import pathlib

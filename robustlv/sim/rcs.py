@@ -41,7 +41,10 @@ class PhasePlane:
 
 
 def phase_plane_request(plane, error_rad, rate_rad_s, request):
-    """The torque request of an axis (-1, 0 or +1) after one sample, from the previous ``request`` (module docstring)."""
+    """The torque request of an axis (-1, 0 or +1) after one sample, from its previous ``request``.
+
+    Switching lines of the module docstring on ``s = e + tau w``.
+    """
     s = error_rad + plane.rate_gain_s * rate_rad_s
     if s > plane.deadband_rad:
         return -1
@@ -165,7 +168,10 @@ class ReactionControl:
 
 
 def jet_torques(dataset):
-    """Torques about the CG (ft lbf) of the slice's RCS jets firing ``+`` and ``-``: ``2 n x 3``, rows ``+`` then ``-``."""
+    """Torques ``(r_j - r_cg) x f_j`` (ft lbf) of the slice's RCS jets firing ``+`` and ``-``.
+
+    Returns an array ``2 n x 3``: jet ``j`` firing ``+`` in row ``2 j``, ``-`` in row ``2 j + 1``.
+    """
     cg = np.asarray(dataset.mass.cg_ft, float)
     rows = []
     for jet in dataset.rcs_jets:
