@@ -125,7 +125,7 @@ def power_iteration(structure, m, b, w, q, iterations):
     return q_matrix, estimate
 
 
-def realise(structure, m, q_matrix, grid, bisections=26):
+def realise(structure, m, q_matrix, grid, bisections=18):
     """Perturbations ``s (Q_real + z Q_complex)`` making ``I - M Delta`` singular.
 
     For each matrix, finds the smallest ``s`` of an increasing ``grid`` (B, P)

@@ -102,7 +102,7 @@ def _smoothed(lam, temperature):
     return top[..., 0] + temperature * np.log(np.exp((lam - top) / temperature[..., None]).sum(-1))
 
 
-def _descent_diagonal(structure, m, t0, g0, iterations):
+def _descent_diagonal(structure, m, t0, g0, iterations, warm_started=False):
     """BFGS on ``(log t, Gt / beta_0)`` for diagonal scalings; returns ``beta, t, Gt``.
 
     Each matrix of the stack runs its own BFGS with a backtracking (Armijo)
@@ -148,7 +148,8 @@ def _descent_diagonal(structure, m, t0, g0, iterations):
     x[:, n:] = g0 / beta0[:, None] * real
     identity = np.diag(free)
     h_inv = np.tile(identity, (k, 1, 1))
-    stages = np.geomspace(1e-3, 1e-6, 4)
+    # A warm start is near the optimum already: skip the smoothest stage.
+    stages = np.geomspace(1e-3, 1e-6, 4) if not warm_started else np.geomspace(1e-5, 1e-6, 2)
     per_stage = max(iterations // len(stages), 1)
     everyone = np.arange(k)
     lam = lam0
@@ -194,7 +195,7 @@ def _descent_diagonal(structure, m, t0, g0, iterations):
                      + (rho**2 * yhy + rho)[:, None, None] * s_vec[:, :, None] * s_vec[:, None, :])
             h_inv[idx] = np.where(update[:, None, None], new_h, h)
             # lambda_max < 0 certifies beta = 0 (real mu of a matrix with no real eigen-direction).
-            stalled = (~accepted) | (f[idx] - f_new <= 1e-10 * np.abs(f[idx])) | (lam_new[:, -1] < 0)
+            stalled = (~accepted) | (f[idx] - f_new <= 1e-9 * np.abs(f[idx])) | (lam_new[:, -1] < 0)
             active[idx[stalled]] = False
             x[idx], f[idx], grad[idx], lam[idx] = x_new, f_new, grad_new, lam_new
     t = t0 * np.exp(x[:, :n])
@@ -275,7 +276,9 @@ def upper_bound_fast(structure, m, iterations, warm=None):
         t0, g0 = osborne_scaling(structure, m), np.zeros(m.shape[:-1])
     else:
         t0, g0 = warm
-    beta, t, gt = _descent_diagonal(structure, m, t0, g0, iterations)
+    # From a neighbour's optimum a third of the iterations suffices.
+    beta, t, gt = _descent_diagonal(structure, m, t0, g0, iterations if warm is None else iterations // 3,
+                                    warm is not None)
     eye = np.eye(n)
     d = np.einsum("ki,ij->kij", t**2, eye).astype(complex)
     g = np.einsum("ki,ij->kij", gt * t**2, eye).astype(complex)
