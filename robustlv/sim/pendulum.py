@@ -165,23 +165,22 @@ class SphericalPendulum:
         return np.array([fy, fz, dz * fx - dx * fz, dx * fy - dy * fx])
 
 
-def spherical_pendulums(dataset, *, damping=None, length_ft=None, initial=None):
+def spherical_pendulums(dataset, *, length_ft=None, initial=None):
     """The slice's slosh tanks as :class:`SphericalPendulum` blocks.
 
     Parameters
     ----------
     dataset : SliceDataset
-    damping : dict, optional
-        Tank name to damping ratio, instead of the dataset's.
+        Its slosh masses, damping ratios and axial acceleration.
     length_ft : dict, optional
         Tank name to pendulum length; default ``A_x / w_s^2``, the length whose small-angle
         frequency is the slice's slosh frequency (:func:`robustlv.vehicle.slosh_frequency_at`).
     initial : dict, optional
         Tank name to ``(theta0, phi0, theta_dot0, phi_dot0)`` (rad, rad/s).
     """
-    damping, length_ft, initial = dict(damping or {}), dict(length_ft or {}), dict(initial or {})
+    length_ft, initial = dict(length_ft or {}), dict(initial or {})
     names = {t.name for t in dataset.slosh}
-    for what, given in (("damping", damping), ("length", length_ft), ("initial angles", initial)):
+    for what, given in (("length", length_ft), ("initial angles", initial)):
         unknown = sorted(set(given) - names)
         if unknown:
             raise SimulationError(f"pendulum {what}", f"the tanks {unknown}", f"tanks of {dataset.name} among "
@@ -192,6 +191,6 @@ def spherical_pendulums(dataset, *, damping=None, length_ft=None, initial=None):
         length = length_ft.get(t.name, ax / slosh_frequency_at(t, dataset.flight) ** 2)
         if length <= 0:
             raise SimulationError(f"pendulum of {t.name}", f"a length of {length:g} ft", "a positive length")
-        blocks.append(SphericalPendulum(t.name, t.mass_slug, float(length), damping.get(t.name, t.damping), ax,
+        blocks.append(SphericalPendulum(t.name, t.mass_slug, float(length), t.damping, ax,
                                         tuple(float(v) for v in initial.get(t.name, (0.0, 0.0, 0.0, 0.0)))))
     return tuple(blocks)

@@ -180,7 +180,7 @@ def jet_torques(dataset):
     return np.array(rows).reshape(-1, 3)
 
 
-def reaction_control(dataset, *, axes=("roll",), deadband_deg=1.0, hysteresis_deg=0.2, rate_gain_s=1.0,
+def reaction_control(dataset, *, axes=("roll",), deadband_deg=0.5, hysteresis_deg=0.1, rate_gain_s=1.0,
                      period_s=0.01, max_jets=None):
     """The slice's RCS jets under phase-plane control of ``axes`` (stage 2: roll).
 
