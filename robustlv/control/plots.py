@@ -99,20 +99,23 @@ def plot_gust_sensitivity(omega, sigma, path, *, title="Gust sensitivity"):
     return _save(figure, path)
 
 
-def plot_time_response(response, path, *, signals, degrees=(), title=""):
+def plot_time_response(response, path, *, signals, degrees=(), scales=None, title=""):
     """Time histories of the named ``signals`` of a :class:`control.TimeResponseData`, one panel per group.
 
-    ``signals`` is a sequence of groups (tuples of output names); names in ``degrees`` are plotted in deg.
+    ``signals`` is a sequence of groups (tuples of output names); names in ``degrees`` are plotted in deg;
+    ``scales`` maps a name to (factor, label) to plot ``factor * signal`` under ``label``.
     """
+    scales = scales or {}
     labels = list(response.output_labels)
     figure = Figure(figsize=(8, 2.4 * len(signals)))
     axes_list = np.atleast_1d(figure.subplots(len(signals), 1, sharex=True))
     outputs = np.atleast_2d(response.outputs)
     for axes, group in zip(axes_list, signals):
         for name in group:
-            y = outputs[labels.index(name)]
+            factor, label = scales.get(name, (1.0, name))
+            y = factor * outputs[labels.index(name)]
             axes.plot(response.time, np.degrees(y) if name in degrees else y,
-                      label=f"{name} (deg)" if name in degrees else name)
+                      label=f"{label} (deg)" if name in degrees else label)
         axes.legend(loc="best", fontsize=8)
         axes.grid(True, lw=0.3)
     axes_list[0].set_title(title)

@@ -136,7 +136,11 @@ def write_slice_plots(dataset, folder, *, loops=None):
     files.append(plot_time_response(step, folder / f"{name}_step.png", signals=[("phi", "theta", "psi"), gimbals],
                                     degrees=angles, title=f"{name}: 1 deg roll, pitch and yaw commands"))
     gust = gust_response(closed)
+    incidences = ("qalpha", "qbeta") if dataset.flight.qbar_psf > 0 else ("alpha", "beta")
+    scales = {q: (1.0 / dataset.flight.qbar_psf, f"{q[1:]} aerodynamic") for q in ("qalpha", "qbeta")
+              if dataset.flight.qbar_psf > 0}
     files.append(plot_time_response(gust, folder / f"{name}_gust.png",
-                                    signals=[("alpha", "beta"), ("phi", "theta", "psi"), gimbals],
-                                    degrees=angles, title=f"{name}: 30 ft/s wind-gust pulse"))
+                                    signals=[incidences, ("phi", "theta", "psi"), gimbals],
+                                    degrees=angles + ("qalpha", "qbeta"), scales=scales,
+                                    title=f"{name}: 30 ft/s wind-gust pulse"))
     return files
