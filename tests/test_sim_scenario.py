@@ -1,13 +1,16 @@
 """Scenario files, the scenario runner and ``robustlv simulate`` (CSV and PNG), with errors as one paragraph."""
 
 import argparse
+import dataclasses
 
 import numpy as np
 import pytest
 
 from robustlv.cli import simulate_cmd
+from robustlv.data import load_case
 from robustlv.errors import DatasetError
-from robustlv.sim import read_csv
+from robustlv.sim import read_csv, run_scenario
+from robustlv.sim.run import scenario_inputs
 from robustlv.sim.scenario import BUILT_IN, load_scenario
 
 
@@ -61,3 +64,14 @@ def test_simulate_command_writes_csv_and_plot(tmp_path, capsys):
     out = capsys.readouterr().out
     peak = float(next(line.split()[1] for line in out.splitlines() if line.startswith("theta ")))
     assert peak == pytest.approx(np.degrees(np.max(np.abs(history["theta"]))), rel=1e-3)
+
+
+def test_random_gust_scenario_is_seeded():
+    """Source: the seed rule of robustlv.sim.gusts (numpy default_rng): the same scenario gives the same history,
+    another seed another gust; T180 with non-linear actuators, 1 s."""
+    dataset = load_case("cases/classic_lv").slice("T180")
+    scenario = dataclasses.replace(BUILT_IN["random-gust"], duration_s=1.0, output_step_s=0.02, flex=False)
+    one, two = run_scenario(dataset, scenario), run_scenario(dataset, scenario)
+    other = scenario_inputs(dataset, dataclasses.replace(scenario, seed=2), one.time_s)["gust"]
+    assert np.array_equal(one.values, two.values)
+    assert np.std(one["gust"]) > 1.0 and not np.allclose(one["gust"], other)
