@@ -15,7 +15,7 @@ from robustlv.errors import RobustlvError
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 # Subcommand name -> module under robustlv.cli with add_parser(subparsers) and run(args) -> int.
-SUBCOMMANDS = ("summary", "report", "check", "design", "uncertainty", "static", "modes", "casegen")
+SUBCOMMANDS = ("summary", "report", "check", "design", "uncertainty", "static", "modes", "simulate", "casegen")
 
 
 def build_parser():
