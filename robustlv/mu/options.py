@@ -58,7 +58,7 @@ class MuOptions:
     search_starts: int = 2
     seed: int = 0
     peak_rtol: float = 1e-5
-    peak_candidates: int = 4
+    peak_candidates: int = 3
 
     def __post_init__(self):
         if self.sdp not in ("gap", "never", "always"):

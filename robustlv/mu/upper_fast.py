@@ -148,8 +148,9 @@ def _descent_diagonal(structure, m, t0, g0, iterations, warm_started=False):
     x[:, n:] = g0 / beta0[:, None] * real
     identity = np.diag(free)
     h_inv = np.tile(identity, (k, 1, 1))
-    # A warm start is near the optimum already: skip the smoothest stage.
-    stages = np.geomspace(1e-3, 1e-6, 4) if not warm_started else np.geomspace(1e-5, 1e-6, 2)
+    # A warm start near the optimum skips the smoothest stages; one from a far
+    # neighbour (coarse grid) keeps them, as a nonsmooth kink can stop BFGS.
+    stages = np.geomspace(1e-4 if warm_started else 1e-3, 1e-6, 3 if warm_started else 4)
     per_stage = max(iterations // len(stages), 1)
     everyone = np.arange(k)
     lam = lam0
@@ -276,9 +277,7 @@ def upper_bound_fast(structure, m, iterations, warm=None):
         t0, g0 = osborne_scaling(structure, m), np.zeros(m.shape[:-1])
     else:
         t0, g0 = warm
-    # From a neighbour's optimum a third of the iterations suffices.
-    beta, t, gt = _descent_diagonal(structure, m, t0, g0, iterations if warm is None else iterations // 3,
-                                    warm is not None)
+    beta, t, gt = _descent_diagonal(structure, m, t0, g0, iterations, warm is not None)
     eye = np.eye(n)
     d = np.einsum("ki,ij->kij", t**2, eye).astype(complex)
     g = np.einsum("ki,ij->kij", gt * t**2, eye).astype(complex)
