@@ -10,6 +10,7 @@ import tomlkit
 
 from robustlv.control.design_model import axis_design_of, design_model
 from robustlv.control.errors import ControlError
+from robustlv.control.plant import demand_model
 from robustlv.data.design import ControlDesign
 from robustlv.data.save import edit_file
 from robustlv.data.schema import from_toml
@@ -99,8 +100,6 @@ def design_axis(dataset, axis, *, axis_design=None, rigid=None):
 
 def design_control(dataset, *, rigid=None):
     """The slice's :class:`ControlDesign` with the LQR gains of both axis groups computed from its weights."""
-    from robustlv.control.plant import demand_model
-
     rigid = demand_model(dataset) if rigid is None else rigid
     return dataclasses.replace(dataset.control_design, pitch=design_axis(dataset, "pitch", rigid=rigid),
                                lateral=design_axis(dataset, "lateral", rigid=rigid))
