@@ -8,14 +8,15 @@ gives one element to each.
 
 robustlv finds the axis of every signal from the nominal model itself. The
 rigid states are the seeds (``theta q alpha`` pitch, ``phi p psi r beta``
-lateral); every other state, input and output takes the axis of the nearest
-seed in the undirected graph of the model's non-zero couplings (A, B, C, D),
-both axes on a tie (a flex mode bending in both planes, a gust that blows in
-both), none when it couples with no seed. An entry of a perturbation
-``dP[i, j]`` (signal j acting on signal i) belongs to the axes both ends share,
-a signal of no axis sharing any: a single axis makes it a pitch or lateral
-entry, none (pitch acting on lateral) or both make it a coupled entry, which
-both analyses include.
+lateral); every other state takes the axis of the nearest seed in the
+undirected graph of the state matrix A (both axes on a tie, none when it
+couples with no seed), so a bending mode in the pitch plane is pitch. An
+input belongs to the axes of the states it drives (a gimbal of an engine off
+both planes drives pitch and roll: both), an output to those of the states
+it reads (or, reading no state, of the inputs it passes through). An entry of a perturbation ``dP[i, j]`` (signal j acting on
+signal i) belongs to the axes both ends share, a signal of no axis sharing
+any: a single axis makes it a pitch or lateral entry, none (pitch acting on
+lateral) or both make it a coupled entry, which both analyses include.
 """
 
 import numpy as np
@@ -29,6 +30,15 @@ AXES = (PITCH, LATERAL)
 
 PITCH_SEEDS = ("theta", "q", "alpha")
 LATERAL_SEEDS = ("phi", "p", "psi", "r", "beta")
+
+
+def _nonzero(block, tolerance):
+    scale = np.abs(block).max() if block.size else 0.0
+    return np.abs(block) > tolerance * scale if scale > 0 else np.zeros(block.shape, bool)
+
+
+def _union(labels, mask):
+    return frozenset().union(*[labels[k] for k in np.flatnonzero(mask)])
 
 
 def signal_axes(model, *, tolerance=1e-12):
@@ -49,37 +59,26 @@ def signal_axes(model, *, tolerance=1e-12):
         For each row of ``[A B; C D]`` (states then outputs) and each column
         (states then inputs), the subset of ``{"pitch", "lateral"}`` it belongs to.
     """
-    n, m, p = model.nstates, model.ninputs, model.noutputs
-    # graph nodes: states 0..n-1, inputs n..n+m-1, outputs n+m..n+m+p-1
-    size = n + m + p
-    link = np.zeros((size, size), bool)
-
-    def nonzero(block):
-        scale = np.abs(block).max() if block.size else 0.0
-        return np.abs(block) > tolerance * scale if scale > 0 else np.zeros(block.shape, bool)
-
-    link[:n, :n] = nonzero(model.A)
-    link[:n, n:n + m] = nonzero(model.B)
-    link[n + m:, :n] = nonzero(model.C)
-    link[n + m:, n:n + m] = nonzero(model.D)
+    a, b, c, d = (np.asarray(m) for m in (model.A, model.B, model.C, model.D))
+    link = _nonzero(a, tolerance)
     link = link | link.T
     np.fill_diagonal(link, False)
     states = list(model.state_labels)
-    seeds = {axis: [states.index(s) for s in names if s in states]
-             for axis, names in ((PITCH, PITCH_SEEDS), (LATERAL, LATERAL_SEEDS))}
     graph = csr_matrix(link.astype(float))
     distance = {}
-    for axis, nodes in seeds.items():
-        if nodes:
-            distance[axis] = shortest_path(graph, unweighted=True, indices=nodes, directed=False).min(axis=0)
-        else:
-            distance[axis] = np.full(size, np.inf)
-    labels = []
-    for k in range(size):
+    for axis, names in ((PITCH, PITCH_SEEDS), (LATERAL, LATERAL_SEEDS)):
+        nodes = [states.index(s) for s in names if s in states]
+        distance[axis] = (shortest_path(graph, unweighted=True, indices=nodes, directed=False).min(axis=0)
+                          if nodes else np.full(len(states), np.inf))
+    state_axes = []
+    for k in range(len(states)):
         best = min(distance[PITCH][k], distance[LATERAL][k])
-        labels.append(frozenset() if not np.isfinite(best) else
-                      frozenset(axis for axis in AXES if distance[axis][k] == best))
-    state_axes, input_axes, output_axes = labels[:n], labels[n:n + m], labels[n + m:]
+        state_axes.append(frozenset() if not np.isfinite(best) else
+                          frozenset(axis for axis in AXES if distance[axis][k] == best))
+    b_mask, c_mask = _nonzero(b, tolerance), _nonzero(c, tolerance)
+    input_axes = [_union(state_axes, b_mask[:, j]) for j in range(b.shape[1])]
+    d_mask = _nonzero(d, tolerance)
+    output_axes = [_union(state_axes, c_mask[i]) or _union(input_axes, d_mask[i]) for i in range(c.shape[0])]
     return tuple(state_axes + output_axes), tuple(state_axes + input_axes)
 
 

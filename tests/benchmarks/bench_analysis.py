@@ -1,0 +1,97 @@
+"""Time of the full robustness analysis of the bundled vehicle, against slycot's ab13md on the same matrices.
+
+Measures, in one run on this machine:
+
+* ``analyse_slice`` of T80 (IFL extraction with its model builds, loop
+  closure, NP / RS / RP sweeps of both axes on 400 frequencies plus 0,
+  worst cases rebuilt and verified, sampling check), and of all 13 slices;
+* the peer: slycot ``ab13md`` (SLICOT's mixed-mu upper bound, no lower bound,
+  no peak search, no certificate) on the same RS and RP frequency responses
+  of T80, one call per frequency, warm-started along the grid. ab13md takes
+  real blocks of size 1 only, so each wire is its own real scalar there (the
+  reference tool's convention, a looser bound than robustlv's repeated blocks).
+
+Run: ``python tests/benchmarks/bench_analysis.py`` (add ``--all`` for every slice).
+"""
+
+import sys
+import time
+
+import numpy as np
+import slycot
+
+from robustlv.analysis import analyse_slice, control_layer_close, performance_scaling
+from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT
+from robustlv.analysis.robustness import frequency_grid, with_zero
+from robustlv.data import load_case
+from robustlv.mu import frequency_response
+from robustlv.uncertainty import AXES, extract_ifl, scaled_channels, subsystem
+from robustlv.control.plant import analysis_vehicle
+
+CASE = "cases/classic_lv"
+
+
+def ab13md_sweep(response, sizes, kinds):
+    """Upper bounds by slycot.ab13md at every frequency of a response stack (k, n, n), warm-started."""
+    nblock = np.asarray(sizes, dtype=np.int64)
+    itype = np.asarray(kinds, dtype=np.int64)
+    bounds, x = [], None
+    for m in response:
+        bound, _, _, x = slycot.ab13md(np.asarray(m, complex, order="F"), nblock, itype, x)
+        bounds.append(bound)
+    return np.array(bounds)
+
+
+def peer_time(dataset):
+    """Seconds for ab13md over the RS and RP responses of both axes (responses computed outside the timing)."""
+    ifl = extract_ifl(dataset, build=analysis_vehicle)
+    wp = [w for p in ifl.parameters for w in p.wire_inputs]
+    zp = [z for p in ifl.parameters for z in p.wire_outputs]
+    loop = control_layer_close(dataset)(ifl.plant, wp, zp)
+    scaling = performance_scaling(dataset)
+    omega = with_zero(frequency_grid(dataset))
+    problems = []
+    for axis in AXES:
+        blocks = ifl.delta_blocks(axis)
+        bwp = [w for b in blocks for w in b.wire_inputs]
+        bzp = [z for b in blocks for z in b.wire_outputs]
+        out = LOAD_OUTPUT[axis]
+        system = scaled_channels(subsystem(loop, bwp + [GUST_INPUT], bzp + [out]), {GUST_INPUT: scaling.gust_ft_s},
+                                 {out: scaling.output_factor})
+        g = frequency_response(system, omega)
+        wires = len(bwp)
+        problems.append((g[:, :-1, :-1], [1] * wires, [1] * wires))
+        problems.append((g, [1] * (wires + 1), [1] * wires + [2]))
+    start = time.perf_counter()
+    peaks = [ab13md_sweep(*p).max() for p in problems]
+    return time.perf_counter() - start, peaks
+
+
+def main():
+    case = load_case(CASE)
+    t80 = case.slice("T80")
+    start = time.perf_counter()
+    result = analyse_slice(t80)
+    ours = time.perf_counter() - start
+    peer, peer_peaks = peer_time(t80)
+    print(f"T80 analyse_slice (400 + 1 frequencies, both axes, NP/RS/RP, worst cases, sampling): {ours:.2f} s")
+    print(f"T80 slycot ab13md upper bounds only, same RS and RP responses:                      {peer:.2f} s")
+    print(f"ratio robustlv / ab13md: {ours / peer:.2f}")
+    for axis, a in result.axes.items():
+        print(f"  {axis}: RS upper {a.rs_peak.upper:.4f} (ab13md grid max {peer_peaks[2 * AXES.index(axis)]:.4f}), "
+              f"RP upper {a.rp_peak.upper:.4f} (ab13md {peer_peaks[2 * AXES.index(axis) + 1]:.4f})")
+    if "--all" in sys.argv:
+        start = time.perf_counter()
+        done = []
+        for name in case.slice_names:
+            t = time.perf_counter()
+            try:
+                analyse_slice(case.slice(name))
+                done.append(f"{name} {time.perf_counter() - t:.1f} s")
+            except Exception as exc:  # a slice the analysis refuses is reported, not timed
+                done.append(f"{name} refused ({type(exc).__name__})")
+        print(f"all {len(case.slice_names)} slices: {time.perf_counter() - start:.1f} s: " + ", ".join(done))
+
+
+if __name__ == "__main__":
+    main()
