@@ -5,12 +5,20 @@ the user's input (:class:`robustlv.errors.RobustlvError`) are printed as one
 paragraph on stderr, without a traceback.
 """
 
-import argparse
-import importlib
-import sys
+import os
 
-from robustlv import __version__
-from robustlv.errors import RobustlvError
+# Small dense problems (mu, LMIs, Riccati) run many times slower with a multi-threaded BLAS on few cores;
+# slices run in parallel processes instead. Set before numpy is first imported.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import importlib  # noqa: E402
+import sys  # noqa: E402
+
+from robustlv import __version__  # noqa: E402
+from robustlv.errors import RobustlvError  # noqa: E402
+from robustlv.mu.errors import MuError  # noqa: E402
 
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -37,7 +45,7 @@ def main(argv=None):
         return EXIT_BAD_INPUT
     try:
         return args.run(args)
-    except RobustlvError as exc:
+    except (RobustlvError, MuError) as exc:
         print(f"robustlv {args.command}: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
