@@ -1,0 +1,66 @@
+"""Robustness of the bundled vehicle at max-Q (T80) against the reference document, section 4.
+
+Sources: the "Robustness at max-Q (T80)" table of the reference figures
+(nominal performance, robust stability and robust performance below 1 in
+pitch and lateral), and the rebuilt (non-LFT) vehicle for the worst cases and
+the sampling check. The full analyses take minutes on two cores: marked slow.
+"""
+
+import numpy as np
+import pytest
+
+from robustlv.analysis import analyse_slice
+from robustlv.data import load_case
+from robustlv.errors import RobustlvError
+
+from conftest import CLASSIC_CASE, MINI_CASE
+
+OMEGA = np.logspace(-1, np.log10(200), 60)
+
+
+@pytest.fixture(scope="module")
+def max_q():
+    return analyse_slice(load_case(CLASSIC_CASE).slice("T80"), omega=OMEGA, samples=8)
+
+
+def test_unstable_nominal_loop_is_refused():
+    """Source: robustlv error contract; the mini case's first bending mode is not stabilised by its FCS."""
+    with pytest.raises(RobustlvError, match="nominal closed loop"):
+        analyse_slice(load_case(MINI_CASE).slice("T10"), omega=OMEGA, samples=0)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("axis", ["pitch", "lateral"])
+def test_max_q_meets_np_rs_rp(max_q, axis):
+    """Source: reference figures, robustness at max-Q: NP, RS and RP below 1, pitch and lateral."""
+    result = max_q.axes[axis]
+    assert result.np_peak.upper < 1.0
+    assert result.rs_peak.upper < 1.0
+    assert result.rp_peak.upper < 1.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("axis", ["pitch", "lateral"])
+def test_max_q_worst_cases_hold_on_the_rebuilt_vehicle(max_q, axis):
+    """Source: the rebuilt vehicle at the lower bounds' worst-case parameters (scaled to 1 / mu)."""
+    result = max_q.axes[axis]
+    for worst in (result.rs_worst_case, result.rp_worst_case):
+        assert worst is not None and worst.verified, worst
+
+
+@pytest.mark.slow
+def test_max_q_sampling_inside_certified_region_is_stable(max_q):
+    """Source: the rebuilt vehicle closed at random parameters inside |delta| < 1 / mu_upper."""
+    assert max_q.sampling.all_stable, max_q.sampling
+
+
+@pytest.mark.slow
+def test_max_q_set_scaled_past_robust_stability_destabilises_rebuilt_vehicle(max_q):
+    """Source: the rebuilt vehicle at the worst case of the set scaled to 1.5 / mu_upper of pitch RS."""
+    factor = 1.5 / max_q.axes["pitch"].rs_peak.upper
+    scaled = analyse_slice(load_case(CLASSIC_CASE).slice("T80"), omega=OMEGA, samples=0, scale_uncertainty=factor)
+    pitch = scaled.axes["pitch"]
+    assert pitch.rs_peak.lower > 1.0
+    worst = pitch.rs_worst_case
+    assert worst.verified and worst.rebuilt_pole_real > 0.0
+    assert all(abs(p.delta) <= 1.0 for p in worst.parameters)
