@@ -130,6 +130,7 @@ class AxisRobustness:
     rp_peak: Peak
     rs_worst_case: WorstCase | None
     rp_worst_case: WorstCase | None
+    margins: dict = dataclasses.field(default_factory=dict)
 
     @property
     def robust(self):

@@ -28,16 +28,20 @@ and in spikes at the lightly damped engine rocking (about 50 rad/s) and
 bending modes, where a small change of frequency moves a sharp resonance.
 """
 
+import dataclasses
+
 import numpy as np
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
+from robustlv.control.margins import loop_margins
 from robustlv.control.plant import analysis_vehicle
+from robustlv.control.slice_analysis import slice_loops
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, performance_scaling
 from robustlv.analysis.records import AxisRobustness, Curve, Peak, SamplingCheck, SliceRobustness
 from robustlv.analysis.worst_case import performance_gain, worst_case
 from robustlv.errors import RobustlvError
 from robustlv.mu import ComplexFull, MuOptions, RealScalar, mu_sweep
-from robustlv.uncertainty import AXES, REPEATED, dataset_at, extract_ifl, scaled_channels, subsystem
+from robustlv.uncertainty import AXES, LATERAL, PITCH, REPEATED, dataset_at, extract_ifl, scaled_channels, subsystem
 
 GRID_POINTS = 400
 GRID_LOW_RAD_S = 0.1
@@ -156,8 +160,20 @@ def sampling_check(ifl, axes, rebuild, *, samples=16, seed=0):
     return SamplingCheck(samples=samples, radius=radius, max_pole_real=float(worst))
 
 
+AXIS_DEMANDS = {PITCH: ("pitch",), LATERAL: ("roll", "yaw")}
+"""Acceleration demands whose broken-loop margins each axis reports."""
+
+
+def nominal_margins(dataset):
+    """Margins of the nominal loops broken at each demand (control layer, slosh and flex included), by axis."""
+    loops = slice_loops(dataset)
+    demands = set(loops.fcs.output_labels)
+    return {axis: {d: loop_margins(loops.broken_loop(d)) for d in names if d in demands}
+            for axis, names in AXIS_DEMANDS.items()}
+
+
 def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, convention=REPEATED, build=None,
-                  close=None, samples=16, seed=0, options=ANALYSIS_MU_OPTIONS, **build_options):
+                  close=None, samples=16, seed=0, margins=False, options=ANALYSIS_MU_OPTIONS, **build_options):
     """Robustness of one time slice: NP, RS, RP per axis, worst cases and a sampling check.
 
     Parameters
@@ -181,6 +197,8 @@ def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, c
         FCS of the slice (:func:`robustlv.analysis.loop.control_layer_close`).
     samples, seed : int
         Sampling check size and seed (0 samples: no check).
+    margins : bool
+        Add the nominal broken-loop margins of each axis (:func:`nominal_margins`).
     options : MuOptions
         Effort of the sweeps; default ``ANALYSIS_MU_OPTIONS``.
     **build_options
@@ -217,6 +235,9 @@ def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, c
         return close(build(dataset_at(dataset, ifl.parameters, deltas), **build_options), (), ())
 
     axes = {axis: analyse_axis(axis, loop, ifl, scaling, omega, rebuild, options=options) for axis in AXES}
+    if margins:
+        by_axis = nominal_margins(dataset)
+        axes = {axis: dataclasses.replace(result, margins=by_axis[axis]) for axis, result in axes.items()}
     sampling = sampling_check(ifl, axes, rebuild, samples=samples, seed=seed) if samples else None
     return SliceRobustness(slice_name=dataset.name, scale_uncertainty=float(scale_uncertainty),
                            gust_ft_s=scaling.gust_ft_s, incidence_max_rad=scaling.incidence_max_rad,
