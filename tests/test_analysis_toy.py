@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from robustlv.analysis import PerformanceScaling, analyse_slice, largest_pole_real
-from robustlv.uncertainty import (PITCH, extract_ifl, lower_lft, named_ss, scaled_channels, subsystem,
+from robustlv.errors import RobustlvError
+from robustlv.uncertainty import (PITCH, extract_ifl, lower_lft, named_ss, subsystem,
                                   upper_lft)
 from test_uncertainty_ifl import STATES, mini_t10, toy_build
 
@@ -127,7 +128,17 @@ def test_robust_performance_worst_case_misses_the_scaled_requirement(nominal_res
     assert worst.performance_gain >= nominal_result.axes[PITCH].rp_peak.lower * (1 - 0.02)
 
 
+def test_analyse_case_refuses_scalings_of_unknown_slices():
+    """Source: robustlv error contract (a scaling for a slice the case does not have is a typo)."""
+    from robustlv.analysis import analyse_case
+    from robustlv.data import load_case
+    from conftest import MINI_CASE
+
+    with pytest.raises(RobustlvError, match="T99"):
+        analyse_case(load_case(MINI_CASE), slices=[], scalings={"T99": PerformanceScaling()})
+
+
 def test_bad_scaling_is_refused():
     """Source: robustlv error contract."""
-    with pytest.raises(Exception, match="positive"):
+    with pytest.raises(RobustlvError, match="positive"):
         PerformanceScaling(gust_ft_s=0.0)

@@ -16,7 +16,7 @@ import pytest
 
 from robustlv.data import UncertainParameter, UncertaintySet, load_case
 from robustlv.errors import RobustlvError
-from robustlv.uncertainty import (COUPLED, LATERAL, PITCH, dataset_at, extract_ifl, perturbed_model, stacked,
+from robustlv.uncertainty import (LATERAL, PITCH, dataset_at, extract_ifl, perturbed_model, stacked,
                                   upper_lft)
 from robustlv.uncertainty.named import named_ss
 

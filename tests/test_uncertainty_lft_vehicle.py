@@ -9,7 +9,6 @@ model is affine in the parameter.
 """
 
 import numpy as np
-import pytest
 
 from robustlv.control.plant import analysis_vehicle
 from robustlv.data import load_case

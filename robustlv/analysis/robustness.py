@@ -33,15 +33,16 @@ import dataclasses
 import numpy as np
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
-from robustlv.control.margins import loop_margins
-from robustlv.control.plant import analysis_vehicle
-from robustlv.control.slice_analysis import slice_loops
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, performance_scaling
 from robustlv.analysis.records import AxisRobustness, Curve, Peak, SamplingCheck, SliceRobustness
 from robustlv.analysis.worst_case import performance_gain, worst_case
+from robustlv.control.margins import loop_margins
+from robustlv.control.plant import analysis_vehicle
+from robustlv.control.slice_analysis import slice_loops
 from robustlv.errors import RobustlvError
 from robustlv.mu import ComplexFull, MuOptions, RealScalar, mu_sweep
-from robustlv.uncertainty import AXES, LATERAL, PITCH, REPEATED, dataset_at, extract_ifl, scaled_channels, subsystem
+from robustlv.uncertainty import (AXES, LATERAL, PITCH, REPEATED, dataset_at, extract_ifl, scaled_channels,
+                                  subsystem)
 
 GRID_POINTS = 400
 GRID_LOW_RAD_S = 0.1

@@ -14,11 +14,16 @@ Measures, in one run on this machine:
 Run: ``python tests/benchmarks/bench_analysis.py`` (add ``--all`` for every slice).
 """
 
+import os
 import sys
 import time
 
-import numpy as np
-import slycot
+# One BLAS thread for both contenders: on the shared 2-core machine a threaded eigh of a stack of small
+# matrices oversubscribes the cores (measured 5x slower than one thread under load).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+import slycot  # noqa: E402
 
 from robustlv.analysis import analyse_slice, control_layer_close, performance_scaling
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT
