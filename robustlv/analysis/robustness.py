@@ -51,9 +51,10 @@ GRID_HIGH_RAD_S = 200.0
 extended to twice the highest flex-mode frequency of the slice; every grid also gets 0 rad/s."""
 
 ANALYSIS_MU_OPTIONS = MuOptions(sdp="never", upper_iterations=30, lower_iterations=30, lower_restarts=1,
-                                peak_candidates=1)
+                                peak_candidates=1, peak_rtol=1e-3)
 """Effort of the analysis sweeps: fast D,G upper bounds (each still certified by its LMI eigenvalue check),
-one restart of the lower bound, and the peak refined around the single best grid interval."""
+one restart of the lower bound, and the peak refined around the single best grid interval to 0.1 % in
+frequency."""
 
 SAMPLE_RADIUS_MAX = 2.0
 """Largest |delta| the sampling check draws (twice the stated variation) when mu is far below 1."""
