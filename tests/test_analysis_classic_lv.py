@@ -64,3 +64,22 @@ def test_max_q_set_scaled_past_robust_stability_destabilises_rebuilt_vehicle(max
     worst = pitch.rs_worst_case
     assert worst.verified and worst.rebuilt_pole_real > 0.0
     assert all(abs(p.delta) <= 1.0 for p in worst.parameters)
+
+
+def test_max_q_nominal_performance_matches_control_gust_sensitivity():
+    """Source: robustlv.control.gust.gust_sensitivity (python-control singular values of [qalpha; qbeta] / Q
+    per gust), an independent implementation: per frequency, the larger axis gain <= sigma_max <= their norm."""
+    from robustlv.analysis import control_layer_close, performance_scaling
+    from robustlv.analysis.robustness import nominal_performance
+    from robustlv.control.gust import gust_sensitivity
+    from robustlv.control.plant import analysis_vehicle
+
+    dataset = load_case(CLASSIC_CASE).slice("T80")
+    loop = control_layer_close(dataset)(analysis_vehicle(dataset))
+    scaling = performance_scaling(dataset)
+    gains = [nominal_performance(loop, axis, scaling, OMEGA).upper for axis in ("pitch", "lateral")]
+    _, sigma = gust_sensitivity(loop, dataset, OMEGA)
+    assert np.all(np.maximum(*gains) <= sigma * (1 + 1e-9))
+    assert np.all(sigma <= np.hypot(*gains) * (1 + 1e-9))
+    # reference figures: nominal performance at max-Q below 1
+    assert sigma.max() < 1.0

@@ -88,6 +88,19 @@ def _zero_curve(omega):
     return Curve(omega=omega, upper=zero, lower=zero)
 
 
+def performance_system(loop, axis, scaling, wire_inputs=(), wire_outputs=()):
+    """``[wires; gust] -> [wires; qalpha or qbeta]`` of ``loop`` with the performance channel scaled."""
+    output = LOAD_OUTPUT[axis]
+    return scaled_channels(subsystem(loop, list(wire_inputs) + [GUST_INPUT], list(wire_outputs) + [output]),
+                           {GUST_INPUT: scaling.gust_ft_s}, {output: scaling.output_factor})
+
+
+def nominal_performance(loop, axis, scaling, omega, *, options=ANALYSIS_MU_OPTIONS):
+    """Sweep of ``|T22(j w)|``, the scaled gust-to-incidence gain of ``axis`` (a 1x1 complex mu: the gain itself)."""
+    system = performance_system(loop, axis, scaling)
+    return mu_sweep(system, [ComplexFull(1, 1)], omega, options=options)
+
+
 def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_MU_OPTIONS):
     """NP, RS and RP of one axis of a closed loop with every wire.
 
@@ -112,9 +125,8 @@ def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_M
     blocks = ifl.delta_blocks(axis)
     wp = [w for b in blocks for w in b.wire_inputs]
     zp = [z for b in blocks for z in b.wire_outputs]
-    system = scaled_channels(subsystem(loop, wp + [GUST_INPUT], zp + [output]),
-                             {GUST_INPUT: scaling.gust_ft_s}, {output: scaling.output_factor})
-    np_sweep = mu_sweep(subsystem(system, [GUST_INPUT], [output]), [ComplexFull(1, 1)], omega, options=options)
+    system = performance_system(loop, axis, scaling, wp, zp)
+    np_sweep = nominal_performance(loop, axis, scaling, omega, options=options)
     if not blocks:
         return AxisRobustness(axis=axis, parameters=(), block_sizes=(), nominal_performance=_curve(np_sweep),
                               robust_stability=_zero_curve(omega), robust_performance=_curve(np_sweep),
