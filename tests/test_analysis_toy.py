@@ -121,6 +121,15 @@ def test_scaled_up_set_loses_robust_stability_on_the_rebuilt_vehicle(scaled_resu
     assert cm.value[0] == pytest.approx(cm.nominal[0] * (1 + 8.0 * cm.delta), rel=1e-12)
 
 
+def test_one_at_a_time_ends_agree_with_mu_verdict(nominal_result, scaled_result):
+    """Source: the rebuilt toy vehicle at each parameter end; robust stability certified (mu_upper < 1) means no
+    end destabilises; at 40 times the set the lower cm_alpha end (-700 % of nominal, the moment slope reversed
+    against the LQR gains) does on its own."""
+    assert nominal_result.axes[PITCH].rs_peak.upper < 1 and not nominal_result.one_at_a_time.destabilising
+    assert ("cm_alpha", -1.0) in scaled_result.one_at_a_time.destabilising
+    assert not scaled_result.robust
+
+
 def test_robust_performance_worst_case_misses_the_scaled_requirement(nominal_result):
     """Source: the rebuilt toy vehicle's scaled gust gain at the worst case reaches mu_lower."""
     worst = nominal_result.axes[PITCH].rp_worst_case

@@ -7,14 +7,15 @@ here writes files.
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
 from robustlv.analysis.performance import LOAD_OUTPUT, PerformanceScaling, performance_scaling
-from robustlv.analysis.records import (AxisRobustness, Curve, Peak, SamplingCheck, SliceRobustness, WorstCase,
-                                       WorstCaseParameter)
+from robustlv.analysis.records import (AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck,
+                                       SliceRobustness, WorstCase, WorstCaseParameter)
 from robustlv.analysis.robustness import (analyse_axis, analyse_case, analyse_slice, frequency_grid,
-                                          sampling_check)
+                                          nominal_performance, one_at_a_time_check, sampling_check)
 from robustlv.analysis.worst_case import worst_case
 
 __all__ = [
-    "AxisRobustness", "Curve", "LOAD_OUTPUT", "Peak", "PerformanceScaling", "SamplingCheck", "SliceRobustness",
-    "WorstCase", "WorstCaseParameter", "analyse_axis", "analyse_case", "analyse_slice", "control_layer_close",
-    "frequency_grid", "largest_pole_real", "performance_scaling", "sampling_check", "worst_case",
+    "AxisRobustness", "Curve", "LOAD_OUTPUT", "OneAtATimeCheck", "Peak", "PerformanceScaling", "SamplingCheck",
+    "SliceRobustness", "WorstCase", "WorstCaseParameter", "analyse_axis", "analyse_case", "analyse_slice",
+    "control_layer_close", "frequency_grid", "largest_pole_real", "nominal_performance", "one_at_a_time_check",
+    "performance_scaling", "sampling_check", "worst_case",
 ]

@@ -108,6 +108,23 @@ class SamplingCheck:
         return self.max_pole_real < 0.0
 
 
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class OneAtATimeCheck:
+    """Every parameter alone at each end of its range (delta = -1, +1), rebuilt and closed.
+
+    ``max_pole_real`` maps ``(parameter name, delta)`` to the largest real part of
+    the rebuilt closed loop's poles. Any non-negative entry disproves robust
+    stability on its own, whatever the mu bounds say.
+    """
+
+    max_pole_real: dict
+
+    @property
+    def destabilising(self):
+        """The ``(parameter, delta)`` ends that make the rebuilt loop unstable."""
+        return tuple(key for key, pole in self.max_pole_real.items() if pole >= 0.0)
+
+
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
 class AxisRobustness:
     """Nominal performance, robust stability and robust performance of one axis.
@@ -145,7 +162,8 @@ class SliceRobustness:
     ``parameters`` holds the IFL extraction report of every uncertain
     parameter (:class:`robustlv.uncertainty.ParameterUncertainty`: rank,
     singular values, non-linearity); ``closed_loop_poles_real`` the largest
-    real part of the nominal closed-loop poles.
+    real part of the nominal closed-loop poles; ``one_at_a_time`` the
+    rebuilt vehicle with each parameter alone at each end of its range.
     """
 
     slice_name: str
@@ -156,7 +174,10 @@ class SliceRobustness:
     parameters: tuple
     axes: dict
     sampling: SamplingCheck | None
+    one_at_a_time: OneAtATimeCheck | None = None
 
     @property
     def robust(self):
-        return all(axis.robust for axis in self.axes.values())
+        """Every axis certified and no single parameter end destabilising the rebuilt vehicle."""
+        alone = self.one_at_a_time is None or not self.one_at_a_time.destabilising
+        return alone and all(axis.robust for axis in self.axes.values())

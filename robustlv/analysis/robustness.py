@@ -12,7 +12,9 @@ performance channel scaled (:mod:`robustlv.analysis.performance`). Per axis
   block per parameter, required below 1 (small-gain / main-loop theorem:
   stable for every ``|delta| <= 1``);
 * robust performance: ``mu`` of ``M`` with a full complex block added on the
-  performance channel, required below 1.
+  performance channel, required below 1;
+* and, beside the bounds, every parameter alone at each end of its range on
+  the rebuilt vehicle (:func:`one_at_a_time_check`).
 
 Sweeps are :func:`robustlv.mu.mu_sweep` (certified upper bounds, verified
 lower bounds, peak refined between grid points). The worst cases are
@@ -34,7 +36,7 @@ import numpy as np
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, performance_scaling
-from robustlv.analysis.records import AxisRobustness, Curve, Peak, SamplingCheck, SliceRobustness
+from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck, SliceRobustness
 from robustlv.analysis.worst_case import performance_gain, worst_case
 from robustlv.control.margins import loop_margins
 from robustlv.control.plant import analysis_vehicle
@@ -186,6 +188,16 @@ def nominal_margins(dataset):
             for axis, names in AXIS_DEMANDS.items()}
 
 
+def one_at_a_time_check(ifl, rebuild):
+    """The rebuilt closed loop with each parameter alone at delta = -1 and +1 (reference section 4.2, step 2).
+
+    A cheap vertex test beside the mu lower bound: a real-parameter lower
+    bound can miss a destabilising end that one rebuild finds.
+    """
+    return OneAtATimeCheck(max_pole_real={(p.name, delta): largest_pole_real(rebuild({p.name: delta}))
+                                          for p in ifl.parameters for delta in (-1.0, 1.0)})
+
+
 def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, convention=REPEATED, build=None,
                   close=None, samples=16, seed=0, margins=False, options=ANALYSIS_MU_OPTIONS, **build_options):
     """Robustness of one time slice: NP, RS, RP per axis, worst cases and a sampling check.
@@ -253,10 +265,11 @@ def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, c
         by_axis = nominal_margins(dataset)
         axes = {axis: dataclasses.replace(result, margins=by_axis[axis]) for axis, result in axes.items()}
     sampling = sampling_check(ifl, axes, rebuild, samples=samples, seed=seed) if samples else None
+    alone = one_at_a_time_check(ifl, rebuild)
     return SliceRobustness(slice_name=dataset.name, scale_uncertainty=float(scale_uncertainty),
                            gust_ft_s=scaling.gust_ft_s, incidence_max_rad=scaling.incidence_max_rad,
                            closed_loop_poles_real=nominal_pole, parameters=ifl.parameters, axes=axes,
-                           sampling=sampling)
+                           sampling=sampling, one_at_a_time=alone)
 
 
 def analyse_case(case, slices=None, *, scalings=None, **options):
