@@ -7,13 +7,14 @@ kept), and, as a second implementation, the flex set robustlv.casegen selected
 and wrote for T180 (``cases/classic_lv/modes/T180.toml``) with its own strength
 |phi(gimbal)| |sigma(IMU)| / (m w^2) and its own unit conversion.
 
-The generated modal data cannot give the reference's 9 of 12: its 12 modes are
-6 bending modes of an axisymmetric beam, each in pitch and in yaw at the same
-frequency and with the same shapes, so every y/z pair has one strength and any
-strength threshold keeps an even number of modes. With the threshold 0.01 (of
-the strongest mode) robustlv keeps 8 of 12: the pairs at 49, 131, 289 and
-538 rad/s, dropping those at 977 and 1483 rad/s (relative strengths 6.5e-3
-and 2.1e-3).
+The generated modal data has 5 bending modes of an axisymmetric beam, each in
+pitch and in yaw at the same frequency with the same shapes (one strength per
+y/z pair), and 2 torsion modes (modes 11 and 12), which only the roll torque
+and roll sensing see. With the threshold 0.005 (of the strongest mode)
+robustlv keeps 9 of 12, as the reference does: the bending pairs at 49, 165,
+484 and 898 rad/s and the first torsion mode at 299 rad/s, dropping the pair
+at 1647 rad/s (relative strength 1.9e-3) and the second torsion mode
+(2.6e-3).
 """
 
 import dataclasses
@@ -32,7 +33,7 @@ from conftest import CLASSIC_CASE, ROOT
 STRUCTURE = CLASSIC_CASE / "structure"
 MOD, NOD = STRUCTURE / "stage2_T180_fill097.mod", STRUCTURE / "stage2_T180_fill097.nod"
 MAP = ROOT / "tests" / "fixtures" / "modal" / "classic_lv_stage2_map.toml"
-THRESHOLD = 0.01
+THRESHOLD = 0.005
 
 
 @pytest.fixture(scope="module")
@@ -50,15 +51,15 @@ def test_t180_modal_data_as_the_reference_describes(t180):
     assert modal.nodes[4].description == "IMU"
 
 
-def test_reference_excitation_and_sensing_keep_8_of_12_in_pitch_yaw_pairs(t180):
+def test_reference_excitation_and_sensing_keep_9_of_12(t180):
     modal, selection_map = t180
     s = mode_strength(modal, selection_map.excitation, selection_map.sensing, selection_map.measure)
     kept = above_threshold(modal.mode_numbers, s, THRESHOLD)
-    assert sorted(kept) == [1, 2, 3, 4, 5, 6, 7, 8]
-    # why not 9: twins in pitch and yaw have equal strengths, so every threshold keeps an even count
-    assert np.allclose(s[0::2], s[1::2], rtol=1e-12)
+    assert sorted(kept) == [1, 2, 3, 4, 5, 6, 7, 8, 11]
+    # bending twins in pitch and yaw have equal strengths; the torsion modes have no twin
+    assert np.allclose(s[0:10:2], s[1:10:2], rtol=1e-12)
     counts = {len(above_threshold(modal.mode_numbers, s, t)) for t in s / s.max()}
-    assert counts == {2, 4, 6, 8, 10, 12}
+    assert counts == {2, 4, 6, 7, 9, 10, 12}
 
 
 def test_same_selection_as_casegen_with_its_strength(t180):
@@ -88,10 +89,10 @@ def test_select_write_on_a_copy_of_the_case(tmp_path, monkeypatch, capsys):
     shutil.copytree(CLASSIC_CASE, case, ignore=shutil.ignore_patterns("*.mod", "*.nod"))
     assert cli.main(["modes", "select", str(case), "T180", "--mod", str(MOD), "--nod", str(NOD), "--map", str(MAP),
                      "--threshold", str(THRESHOLD), "--write"]) == 0
-    assert "kept 8 of 12 modes" in capsys.readouterr().out
+    assert "kept 9 of 12 modes" in capsys.readouterr().out
     dataset = load_case(case).slice("T180")
-    assert dataset.flex.modes_file == "../modes/T180_modes.toml" and dataset.flex.n_modes == 8
-    assert [m.number for m in dataset.flex_modes] == [3, 4, 1, 2, 5, 6, 7, 8]
+    assert dataset.flex.modes_file == "../modes/T180_modes.toml" and dataset.flex.n_modes == 9
+    assert [m.number for m in dataset.flex_modes] == [3, 4, 5, 6, 1, 2, 11, 7, 8]
     untouched = load_case(CLASSIC_CASE).slice("T180")
     assert dataclasses.replace(dataset, flex=untouched.flex, flex_modes=untouched.flex_modes,
                                source=untouched.source) == untouched

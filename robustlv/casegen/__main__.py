@@ -1,10 +1,17 @@
 """``python -m robustlv.casegen CASE_DIR [--out DIR]``: regenerate a case from its vehicle description."""
 
-import argparse
-import sys
+import os
 
-from robustlv.casegen.writer import write_case
-from robustlv.errors import RobustlvError
+# Byte-for-byte regeneration needs the same floating-point reductions every time: one BLAS thread,
+# as the robustlv command and the test suite use (set before numpy is first imported).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import sys  # noqa: E402
+
+from robustlv.casegen.writer import write_case  # noqa: E402
+from robustlv.errors import RobustlvError  # noqa: E402
 
 
 def main(argv=None):

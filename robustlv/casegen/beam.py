@@ -12,7 +12,8 @@ rotary inertias add to the diagonal. A gimballed engine is a rigid body
 pinned at a node: its rotation theta_e is an extra degree of freedom with
 kinetic energy (m (w_g - d theta_e)^2 + I_cg theta_e^2) / 2 and a rotational spring
 K (theta_e - w'_g)^2 / 2 to the beam (d: CG aft of the gimbal). The modes solve
-K phi = w^2 M phi (SciPy ``eigh``); the two rigid-body modes (w = 0) are dropped.
+K phi = w^2 M phi (SciPy ``eigh``, shift-invert: :func:`lowest_modes`); the two rigid-body modes (w = 0) are
+dropped.
 
 Torsion uses linear elements on the twist angle, K_e = GJ / L [[1, -1], [-1, 1]]
 and M_e = I_p L / 6 [[2, 1], [1, 2]] (I_p the polar inertia per length), with
@@ -91,11 +92,25 @@ def free_free_torsion(nodes_x_ft, gj_lbf_ft2, polar_slug_ft, point_inertias=(), 
     for station, inertia in point_inertias:
         node = int(np.argmin(np.abs(x - station)))
         M[node, node] += inertia
-    eigenvalues, vectors = eigh(K, M, subset_by_index=(0, n_modes))
+    eigenvalues, vectors = lowest_modes(K, M, n_modes + 1)
     vectors = vectors[:, 1:].T
     vectors = vectors / vectors[np.arange(n_modes), np.argmax(np.abs(vectors), axis=1)][:, None]
     return TorsionModes(nodes_x_ft=x, frequencies_rad_s=np.sqrt(np.abs(eigenvalues[1:])), twist=vectors,
                         generalized_inertia_slug_ft2=np.einsum("ki,ij,kj->k", vectors, M, vectors))
+
+
+def lowest_modes(K, M, count, shift=1.0):
+    """The ``count`` lowest eigenpairs of K phi = w^2 M phi, by shift-invert: M phi = mu (K + s M) phi.
+
+    With w^2 = 1/mu - s the low modes are the largest mu, resolved to rounding
+    relative to mu itself, whereas a direct solve resolves them only relative
+    to the stiffest element's eigenvalue (about 1e-7 here), which would make
+    the written mode data depend on the BLAS in use.
+    """
+    size = K.shape[0]
+    mu, vectors = eigh(M, K + shift * M, subset_by_index=(size - count, size - 1))
+    order = np.argsort(-mu)
+    return 1.0 / mu[order] - shift, vectors[:, order]
 
 
 def element_matrices(length_ft, ei_lbf_ft2, mu_slug_ft):
@@ -154,7 +169,7 @@ def free_free_modes(nodes_x_ft, ei_lbf_ft2, mu_slug_ft, point_masses=(), engine=
         K[r, r] += kt
         K[g + 1, r] -= kt
         K[r, g + 1] -= kt
-    eigenvalues, vectors = eigh(K, M, subset_by_index=(0, n_modes + 1))
+    eigenvalues, vectors = lowest_modes(K, M, n_modes + 2)
     omega = np.sqrt(np.abs(eigenvalues[2:]))
     vectors = vectors[:, 2:]
     deflection = vectors[0:2 * n:2].T
