@@ -49,12 +49,11 @@ def _panels(history, incidences):
 
 def write_plots(history, path, title, *, incidences=True):
     """One PNG with a panel per signal group over time; returns the path."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     panels = _panels(history, incidences)
-    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.1 * len(panels)), sharex=True, squeeze=False)
+    fig = Figure(figsize=(8, 2.1 * len(panels)))
+    axes = fig.subplots(len(panels), 1, sharex=True, squeeze=False)
     for ax, (label, names, degrees) in zip(axes[:, 0], panels):
         for name in names:
             values = history[name]
@@ -66,7 +65,6 @@ def write_plots(history, path, title, *, incidences=True):
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 

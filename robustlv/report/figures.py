@@ -1,25 +1,26 @@
-"""Report figures as PNG bytes (matplotlib, Agg backend), reproducible for the same inputs."""
+"""Report figures as PNG bytes, reproducible for the same inputs.
+
+Figures are made with matplotlib's object API (no pyplot), so making them
+neither needs a display nor changes the backend of the user's session.
+"""
 
 import io
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402  (the backend is chosen first)
-import numpy as np  # noqa: E402
+import numpy as np
+from matplotlib.figure import Figure
 
 
 def png_bytes(fig):
     """The figure as PNG bytes, without a timestamp or software tag so the bytes are reproducible."""
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=90, metadata={"Software": None})
-    plt.close(fig)
     return buffer.getvalue()
 
 
 def mu_plot(omega, upper, lower, title, *, peak=None, limit=1.0):
     """mu upper and lower bounds versus frequency (rad/s), the limit line, and the refined peak."""
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    fig = Figure(figsize=(6.4, 3.6))
+    ax = fig.add_subplot()
     ax.semilogx(omega, upper, "-", color="#1f4e9c", label="upper bound (certified)")
     ax.semilogx(omega, lower, "--", color="#c0392b", label="lower bound (attained)")
     ax.axhline(limit, color="k", lw=0.8, ls=":")
@@ -36,7 +37,8 @@ def mu_plot(omega, upper, lower, title, *, peak=None, limit=1.0):
 
 def sigma_plot(omega, sigma, title, *, limit=1.0):
     """Singular values versus frequency (rad/s), with the performance limit."""
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    fig = Figure(figsize=(6.4, 3.6))
+    ax = fig.add_subplot()
     sigma = np.atleast_2d(np.asarray(sigma).T).T
     for k in range(sigma.shape[1]):
         ax.semilogx(omega, sigma[:, k], lw=1.2 if k == 0 else 0.8)
@@ -51,7 +53,8 @@ def sigma_plot(omega, sigma, title, *, limit=1.0):
 
 def peaks_versus_time(times, series, title, *, limit=1.0):
     """Peak values versus flight time (s): ``series`` maps a label to a list of values (None for missing)."""
-    fig, ax = plt.subplots(figsize=(7.5, 3.8))
+    fig = Figure(figsize=(7.5, 3.8))
+    ax = fig.add_subplot()
     for label, values in series.items():
         values = np.array([np.nan if v is None else v for v in values], float)
         ax.plot(times, values, "o-", ms=4, label=label)

@@ -1,4 +1,4 @@
-"""PNG plots of the static analysis (matplotlib, Agg backend, no display needed).
+"""PNG plots of the static analysis (matplotlib's object API: no display needed, the session's backend untouched).
 
 Every function takes results (records) and a file path, writes one PNG and
 returns the path; angles are plotted in degrees.
@@ -6,13 +6,10 @@ returns the path; angles are plotted in degrees.
 
 import math
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from robustlv.static.aero_table import aero_curves, nearby_machs  # noqa: E402
+from robustlv.static.aero_table import aero_curves, nearby_machs
 
 TRAJECTORY_PANELS = (("altitude_ft", "altitude (ft)"), ("velocity_ft_s", "velocity (ft/s)"), ("mach", "Mach"),
                      ("qbar_psf", "Q-bar (psf)"), ("alpha_deg", "alpha (deg)"), ("gamma_deg", "gamma (deg)"),
@@ -24,13 +21,13 @@ def _save(fig, path, left=0.1, bottom=0.08):
     # Fixed margins: tight_layout costs more than drawing these small figures.
     fig.subplots_adjust(left=left, right=0.97, bottom=bottom, top=0.9, wspace=0.35, hspace=0.45)
     fig.savefig(path, dpi=80)
-    plt.close(fig)
     return path
 
 
 def _grid(n, width=4.0, height=2.8, columns=3):
     rows = math.ceil(n / columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(width * columns, height * rows), squeeze=False)
+    fig = Figure(figsize=(width * columns, height * rows))
+    axes = fig.subplots(rows, columns, squeeze=False)
     for ax in axes.flat[n:]:
         ax.set_visible(False)
     return fig, axes.flat
@@ -158,7 +155,8 @@ COLOURS = {"control": "tab:blue", "disturbance": "tab:red", "demand": "tab:green
 
 def plot_vector_diagram(diagram, path):
     """Arrows from the origin for every vector of ``diagram`` (controls blue, disturbances red, demands green)."""
-    fig, ax = plt.subplots(figsize=(5.5, 5.0))
+    fig = Figure(figsize=(5.5, 5.0))
+    ax = fig.add_subplot()
     # Each axis scaled on its own: the components often have different units.
     extent = [max([abs(v.components[i]) for v in diagram.vectors] + [1e-12]) for i in (0, 1)]
     for v in diagram.vectors:
