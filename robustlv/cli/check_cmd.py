@@ -7,7 +7,7 @@ or not proven either way when the bounds straddle the limit), 2 on bad input.
 
 import argparse
 
-from robustlv.cli.report_cmd import positive_float, slice_list
+from robustlv.cli.report_cmd import add_common_options, positive_float, slice_list
 from robustlv.data import load_case, write_atomic
 from robustlv.errors import RobustlvError
 from robustlv.report.run import run_slices
@@ -33,7 +33,7 @@ def add_parser(sub):
     parser.add_argument("--scale-uncertainty", type=positive_float, default=1.0, metavar="K",
                         help="multiply every variation of the uncertainty sets by K")
     parser.add_argument("--junit", metavar="FILE", help="also write JUnit XML to FILE")
-    parser.add_argument("--jobs", type=int, default=None, help="parallel processes (default: the CPU count)")
+    add_common_options(parser)
     parser.set_defaults(run=run)
 
 
@@ -52,7 +52,7 @@ def run(args):
     names = select_slices(case, args.slices)
     checks, lines = [], []
     for name, summary, slice_checks, _ in run_slices(case.root, names, scale_uncertainty=args.scale_uncertainty,
-                                                     with_pages=False, workers=args.jobs):
+                                                     with_pages=False, workers=args.jobs, points=args.points):
         if summary["error"]:
             for axis in args.axes:
                 for criterion in args.criteria:

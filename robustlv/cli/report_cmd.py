@@ -3,6 +3,7 @@
 import argparse
 import sys
 
+from robustlv.report.evaluate import REPORT_POINTS
 from robustlv.report.write import write_report
 
 
@@ -18,8 +19,22 @@ def add_parser(sub):
     parser.add_argument("--out", default="report", help="output folder (default: report)")
     parser.add_argument("--scale-uncertainty", type=positive_float, default=1.0, metavar="K",
                         help="multiply every variation of the uncertainty sets by K")
-    parser.add_argument("--jobs", type=int, default=None, help="parallel processes (default: the CPU count)")
+    add_common_options(parser)
     parser.set_defaults(run=run)
+
+
+def add_common_options(parser):
+    """Options ``report`` and ``check`` share: parallel processes and the frequency grid."""
+    parser.add_argument("--jobs", type=int, default=None, help="parallel processes (default: the CPU count)")
+    parser.add_argument("--points", type=points_count, default=REPORT_POINTS,
+                        help=f"log-spaced frequencies of the mu sweeps (default {REPORT_POINTS}; the peak is "
+                             "refined between them)")
+
+
+def points_count(text):
+    if not text.isdigit() or int(text) < 10:
+        raise argparse.ArgumentTypeError(f"expected a whole number of at least 10, found {text!r}")
+    return int(text)
 
 
 def slice_list(text):
@@ -41,7 +56,7 @@ def positive_float(text):
 
 def run(args):
     summary = write_report(args.case, args.out, slices=args.slices, scale_uncertainty=args.scale_uncertainty,
-                           workers=args.jobs)
+                           workers=args.jobs, points=args.points)
     failed = [name for name, s in summary["slices"].items() if not s["robust"]]
     print(f"wrote {args.out}/index.html ({len(summary['slices'])} slices; "
           f"{len(failed)} not robust{': ' + ', '.join(failed) if failed else ''})", file=sys.stderr)

@@ -10,10 +10,19 @@ import dataclasses
 import pathlib
 import tempfile
 
-from robustlv.analysis import analyse_slice
+from robustlv.analysis import analyse_slice, frequency_grid
 from robustlv.control.slice_analysis import analyze_slice, slice_loops, write_slice_plots
 from robustlv.errors import RobustlvError
+from robustlv.mu import MuOptions
 from robustlv.vehicle import build_model
+
+REPORT_POINTS = 150
+"""Frequency points of a report's mu sweeps: the sweep refines the peak between grid points, so a report
+grid only has to be fine enough to bracket it."""
+
+REPORT_MU_OPTIONS = MuOptions(upper_iterations=40, peak_candidates=1, max_sdp=2)
+"""Effort of a report's sweeps: every upper bound is still certified by its LMI and every lower bound attained
+by a perturbation; less effort only leaves a wider gap between them (reported per slice)."""
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -42,8 +51,8 @@ class SliceOutcome:
     error: str | None
 
 
-def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True):
-    """Analyse one slice for the report (see :class:`SliceOutcome`)."""
+def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True, points=REPORT_POINTS, options=REPORT_MU_OPTIONS):
+    """Analyse one slice for the report (see :class:`SliceOutcome`) on ``points`` frequencies."""
     model = build_model(dataset)
     size = {"states": model.nstates, "inputs": model.ninputs, "outputs": model.noutputs}
     loops, loop_plots = None, {}
@@ -55,7 +64,8 @@ def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True):
                 for path in write_slice_plots(dataset, folder, loops=built):
                     path = pathlib.Path(path)
                     loop_plots[path.stem.removeprefix(f"{dataset.name}_")] = path.read_bytes()
-        robustness = analyse_slice(dataset, scale_uncertainty=scale_uncertainty)
+        omega = frequency_grid(dataset, points=points)
+        robustness = analyse_slice(dataset, scale_uncertainty=scale_uncertainty, omega=omega, options=options)
     except RobustlvError as exc:
         return SliceOutcome(dataset=dataset, robustness=None, loops=loops, loop_plots=loop_plots,
                             model_size=size, error=str(exc))

@@ -5,15 +5,15 @@ import os
 import sys
 
 from robustlv.data import load_case
-from robustlv.report.evaluate import evaluate_slice
+from robustlv.report.evaluate import REPORT_POINTS, evaluate_slice
 from robustlv.report.slice_page import checks_of, slice_page
 from robustlv.report.summary import slice_summary
 
 
-def slice_job(case_root, name, scale_uncertainty, with_page):
+def slice_job(case_root, name, scale_uncertainty, with_page, points):
     """Evaluate one slice in a worker: ``(name, summary, checks, page_html_or_None)``."""
     case = load_case(case_root)
-    outcome = evaluate_slice(case.slice(name), scale_uncertainty=scale_uncertainty, plots=with_page)
+    outcome = evaluate_slice(case.slice(name), scale_uncertainty=scale_uncertainty, plots=with_page, points=points)
     summary = slice_summary(outcome.dataset, outcome.robustness, outcome.loops, outcome.error)
     checks = checks_of(name, outcome.robustness) if outcome.robustness is not None else []
     html = slice_page(outcome, case.name) if with_page else None
@@ -38,18 +38,19 @@ class Progress:
             self.stream.flush()
 
 
-def run_slices(case_root, names, *, scale_uncertainty=1.0, with_pages=True, workers=None):
-    """Evaluate ``names`` of the case in parallel; results in the order of ``names``."""
+def run_slices(case_root, names, *, scale_uncertainty=1.0, with_pages=True, workers=None, points=REPORT_POINTS):
+    """Evaluate ``names`` of the case in parallel on ``points`` frequencies; results in the order of ``names``."""
     workers = min(len(names), workers or os.cpu_count() or 1)
     progress = Progress(len(names))
     results = {}
     if workers <= 1:
         for name in names:
-            results[name] = slice_job(case_root, name, scale_uncertainty, with_pages)
+            results[name] = slice_job(case_root, name, scale_uncertainty, with_pages, points)
             progress.step(name)
     else:
         with concurrent.futures.ProcessPoolExecutor(max_workers=workers) as pool:
-            futures = {pool.submit(slice_job, case_root, name, scale_uncertainty, with_pages): name for name in names}
+            futures = {pool.submit(slice_job, case_root, name, scale_uncertainty, with_pages, points): name
+                       for name in names}
             for future in concurrent.futures.as_completed(futures):
                 results[futures[future]] = future.result()
                 progress.step(futures[future])

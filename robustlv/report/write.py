@@ -6,6 +6,7 @@ import pathlib
 from robustlv import __version__
 from robustlv.data import load_case, write_atomic
 from robustlv.errors import RobustlvError
+from robustlv.report.evaluate import REPORT_POINTS
 from robustlv.report.index_page import index_page
 from robustlv.report.run import run_slices
 
@@ -33,17 +34,18 @@ def prepare_folder(out):
     return out
 
 
-def write_report(case_path, out, *, slices=None, scale_uncertainty=1.0, workers=None):
+def write_report(case_path, out, *, slices=None, scale_uncertainty=1.0, workers=None, points=REPORT_POINTS):
     """Analyse the case's slices and write the report into folder ``out``; return the summary dict."""
     case = load_case(case_path)
     names = select_slices(case, slices)
     out = prepare_folder(out)
-    results = run_slices(case.root, names, scale_uncertainty=scale_uncertainty, workers=workers)
+    results = run_slices(case.root, names, scale_uncertainty=scale_uncertainty, workers=workers, points=points)
     summaries = {}
     for name, summary, _, html in results:
         summaries[name] = summary
         write_atomic(out / f"{name}.html", html)
-    summary = {"case": case.name, "robustlv_version": __version__, "slices": summaries}
+    summary = {"case": case.name, "robustlv_version": __version__, "frequency_points": points,
+               "slices": summaries}
     write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     write_atomic(out / "index.html", index_page(case.name, summaries, __version__))
     return summary
