@@ -14,6 +14,7 @@ from robustlv.analysis import analyse_slice, frequency_grid
 from robustlv.control.slice_analysis import analyze_slice, slice_loops, write_slice_plots
 from robustlv.errors import RobustlvError
 from robustlv.mu import MuOptions
+from robustlv.mu.errors import MuError
 from robustlv.vehicle import build_model
 
 REPORT_POINTS = 150
@@ -66,7 +67,7 @@ def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True, points=REPORT_
                     loop_plots[path.stem.removeprefix(f"{dataset.name}_")] = path.read_bytes()
         omega = frequency_grid(dataset, points=points)
         robustness = analyse_slice(dataset, scale_uncertainty=scale_uncertainty, omega=omega, options=options)
-    except RobustlvError as exc:
+    except (RobustlvError, MuError) as exc:
         return SliceOutcome(dataset=dataset, robustness=None, loops=loops, loop_plots=loop_plots,
                             model_size=size, error=str(exc))
     return SliceOutcome(dataset=dataset, robustness=robustness, loops=loops, loop_plots=loop_plots,
