@@ -6,6 +6,7 @@ or not proven either way when the bounds straddle the limit), 2 on bad input.
 """
 
 import argparse
+import dataclasses
 
 from robustlv.cli.report_cmd import add_common_options, positive_float, slice_list
 from robustlv.data import load_case, write_atomic
@@ -63,8 +64,7 @@ def run(args):
             continue
         for c in slice_checks:
             if c.axis in args.axes and c.criterion in args.criteria:
-                c = Check(slice=c.slice, axis=c.axis, criterion=c.criterion, upper=c.upper, lower=c.lower,
-                          freq_rad_s=c.freq_rad_s, limit=args.limit)
+                c = dataclasses.replace(c, limit=args.limit)
                 checks.append(c)
                 lines.append(c.line())
     print("\n".join(lines))

@@ -55,17 +55,14 @@ def _flight_table(outcome):
 def _robustness_section(outcome):
     r = outcome.robustness
     named = features(outcome)
+    labels = dict(CRITERIA)
     rows, classes = [], []
-    for axis, result in r.axes.items():
-        wires = sum(result.block_sizes)
-        for criterion, label in CRITERIA:
-            peak = getattr(result, f"{criterion}_peak")
-            check = Check(slice=outcome.dataset.name, axis=axis, criterion=criterion, upper=peak.upper,
-                          lower=peak.lower, freq_rad_s=peak.frequency_rad_s, limit=1.0)
-            rows.append((f"{axis} {label}", fmt(peak.upper, 4), fmt(peak.lower, 4), fmt(peak.frequency_rad_s, 4),
-                         explain(peak.frequency_rad_s, named), f"{len(result.parameters)} / {wires}",
-                         check.status))
-            classes.append([None] * 6 + ["pass" if check.status == PASS else "fail"])
+    for check in checks_of(outcome.dataset.name, r):
+        result = r.axes[check.axis]
+        rows.append((f"{check.axis} {labels[check.criterion]}", fmt(check.upper, 4), fmt(check.lower, 4),
+                     fmt(check.freq_rad_s, 4), explain(check.freq_rad_s, named),
+                     f"{len(result.parameters)} / {sum(result.block_sizes)}", check.status))
+        classes.append([None] * 6 + ["pass" if check.status == PASS else "fail"])
     body = [heading("Robustness"),
             paragraph(f"Uncertainty scaled by {r.scale_uncertainty:g}; performance: gust {r.gust_ft_s:g} ft/s in, "
                       f"incidence divided by {r.incidence_max_rad:g} rad out. Upper bounds are certified by "
