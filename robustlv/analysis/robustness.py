@@ -35,6 +35,7 @@ import dataclasses
 import numpy as np
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
+from robustlv.analysis.nested_peaks import nested_sweeps
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, performance_scaling
 from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck, SliceRobustness
 from robustlv.analysis.worst_case import performance_gain, worst_case
@@ -135,8 +136,11 @@ def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_M
                               np_peak=_peak(np_sweep), rs_peak=Peak(upper=0.0, lower=0.0, frequency_rad_s=0.0),
                               rp_peak=_peak(np_sweep), rs_worst_case=None, rp_worst_case=None)
     structure = [RealScalar(b.size) for b in blocks]
-    rs_sweep = mu_sweep(subsystem(system, wp, zp), structure, omega, options=options)
-    rp_sweep = mu_sweep(system, structure + [ComplexFull(1, 1)], omega, options=options)
+    rs_system = subsystem(system, wp, zp)
+    rp_structure = structure + [ComplexFull(1, 1)]
+    rs_sweep = mu_sweep(rs_system, structure, omega, options=options)
+    rp_sweep = mu_sweep(system, rp_structure, omega, options=options)
+    rs_sweep, rp_sweep = nested_sweeps(rs_sweep, rp_sweep, rs_system, system, structure, rp_structure, options)
 
     def gain(rebuilt, frequency):
         return performance_gain(rebuilt, frequency, output, scaling)

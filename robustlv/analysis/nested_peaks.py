@@ -1,0 +1,74 @@
+"""Robust stability and robust performance sweeps made consistent with each other.
+
+The robust-stability problem is the principal sub-problem of the robust-performance one: with
+``M = [[M11, M12], [M21, M22]]`` and ``Delta_RP = diag(Delta, Delta_p)``, ``Delta_p = 0`` gives
+``det(I - M Delta_RP) = det(I - M11 Delta)``, so at every frequency
+
+    mu_RS(M11(j w)) <= mu_RP(M(j w)).
+
+Two sweeps refine their peaks on their own frequencies, and a narrow spike that one finds can
+fall between the other's points; then the RS lower bound could exceed the RP upper bound, which
+no true pair of curves does. :func:`nested_sweeps` evaluates each sweep at the other's peak
+frequencies and gives RP the RS perturbation (padded with ``Delta_p = 0``) when that one is
+larger, so ``rs.peak_lower <= rp.peak_lower`` and ``rp.peak_upper >= rs.peak_lower``.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from robustlv.mu import BlockStructure, frequency_response, mu
+
+
+def with_frequencies(sweep, system, blocks, omegas, options):
+    """``sweep`` with certified bounds added at ``omegas`` (rad/s) and its peaks updated."""
+    omegas = np.array(sorted(set(float(w) for w in omegas) - set(sweep.evaluated_omega.tolist())))
+    if omegas.size == 0:
+        return sweep
+    bounds = mu(frequency_response(system, omegas), blocks, options=options)
+    upper, lower = np.atleast_1d(bounds.upper), np.atleast_1d(bounds.lower)
+    all_omega = np.concatenate([sweep.evaluated_omega, omegas])
+    order = np.argsort(all_omega, kind="stable")
+    changes = dict(evaluated_omega=all_omega[order],
+                   evaluated_upper=np.concatenate([sweep.evaluated_upper, upper])[order],
+                   evaluated_lower=np.concatenate([sweep.evaluated_lower, lower])[order])
+    top = int(np.argmax(upper))
+    if upper[top] > sweep.peak_upper:
+        changes.update(peak_upper=float(upper[top]), peak_upper_omega=float(omegas[top]))
+    best = int(np.argmax(lower))
+    if lower[best] > sweep.peak_lower:
+        delta = bounds.delta if bounds.delta.ndim == 3 else bounds.delta[None]
+        changes.update(peak_lower=float(lower[best]), peak_omega=float(omegas[best]), peak_delta=delta[best])
+    return dataclasses.replace(sweep, **changes)
+
+
+def padded_delta(delta, shape):
+    """``diag(delta, 0)``: the RS perturbation as an RP one with no performance perturbation."""
+    out = np.zeros(shape, dtype=complex)
+    out[: delta.shape[0], : delta.shape[1]] = delta
+    return out
+
+
+def nested_sweeps(rs, rp, rs_system, rp_system, rs_blocks, rp_blocks, options):
+    """The RS and RP sweeps, each evaluated at the other's peak frequencies, RP's lower bound at least RS's.
+
+    Parameters
+    ----------
+    rs, rp : robustlv.mu.MuSweep
+    rs_system, rp_system : control.StateSpace
+        ``M11`` and ``M``.
+    rs_blocks, rp_blocks : sequence of blocks
+        The RS structure and the RP structure (the RS blocks then the performance block).
+    options : MuOptions
+
+    Returns
+    -------
+    tuple of MuSweep
+    """
+    rs = with_frequencies(rs, rs_system, rs_blocks, [rp.peak_omega, rp.peak_upper_omega], options)
+    rp = with_frequencies(rp, rp_system, rp_blocks, [rs.peak_omega, rs.peak_upper_omega], options)
+    if rs.peak_lower > rp.peak_lower:
+        rp = dataclasses.replace(rp, peak_lower=rs.peak_lower, peak_omega=rs.peak_omega,
+                                 peak_delta=padded_delta(rs.peak_delta,
+                                                                    BlockStructure.from_blocks(rp_blocks).delta_shape))
+    return rs, rp

@@ -1,0 +1,56 @@
+"""RS and RP sweeps made consistent (robustlv.analysis.nested_peaks).
+
+Source of the expected values: a lightly damped mode ``x'' + 2 zeta w0 (1 + w delta) x' + w0^2 x``
+loses stability exactly when its damping vanishes, at ``delta = -1/w`` and ``omega = w0``
+(analytic: real mu of the damping wire is ``w`` at ``w0`` and 0 elsewhere), and the principal
+sub-problem inequality ``mu_RS <= mu_RP`` at every frequency.
+"""
+
+import control
+import numpy as np
+
+from robustlv.analysis.nested_peaks import nested_sweeps
+from robustlv.mu import ComplexFull, MuOptions, RealScalar, frequency_response, mu_sweep
+
+W0, ZETA, WEIGHT, EPS = 5.0, 0.002, 0.5, 1e-3
+OPTIONS = MuOptions(sdp="never", upper_iterations=30, peak_candidates=1, peak_rtol=1e-3)
+RS_BLOCKS = [RealScalar(1)]
+RP_BLOCKS = [RealScalar(1), ComplexFull(1, 1)]
+
+
+def _systems():
+    a = np.array([[0.0, 1.0], [-W0**2, -2 * ZETA * W0]])
+    b = np.array([[0.0, 0.0], [1.0, 1.0]])
+    c = np.array([[0.0, -2 * ZETA * W0 * WEIGHT], [EPS, 0.0]])
+    rp = control.ss(a, b, c, np.zeros((2, 2)))
+    return control.ss(a, b[:, :1], c[:1], np.zeros((1, 1))), rp
+
+
+def test_rp_sweep_that_missed_the_spike_gets_the_rs_peak():
+    rs_system, rp_system = _systems()
+    omega = np.logspace(-1, 2, 30)
+    rs = mu_sweep(rs_system, RS_BLOCKS, omega, options=OPTIONS)
+    # Frequency-response data: the RP sweep stays on a grid that does not hold w0.
+    rp = mu_sweep(frequency_response(rp_system, omega), RP_BLOCKS, omega, options=OPTIONS)
+    assert abs(rs.peak_lower - WEIGHT) < 1e-6 and abs(rs.peak_omega - W0) < 1e-2 * W0
+    assert rp.peak_upper < rs.peak_lower   # the inconsistency nested_sweeps removes
+    rs2, rp2 = nested_sweeps(rs, rp, rs_system, rp_system, RS_BLOCKS, RP_BLOCKS, OPTIONS)
+    assert rp2.peak_lower >= rs2.peak_lower and rp2.peak_upper >= rp2.peak_lower
+    assert abs(rp2.peak_omega - W0) < 1e-2 * W0
+    # The padded perturbation is the analytic one, delta = -1/w on the damping wire and none on performance.
+    np.testing.assert_allclose(rp2.peak_delta, np.diag([-1 / WEIGHT, 0.0]), atol=1e-6)
+    m = frequency_response(rp_system, [rp2.peak_omega])[0]
+    assert abs(np.linalg.det(np.eye(2) - m @ rp2.peak_delta)) < 1e-8
+    assert rp2.evaluated_omega.size == rp.evaluated_omega.size + 1
+    assert np.all(np.diff(rp2.evaluated_omega) > 0)
+
+
+def test_nested_rp_peak_holds_the_analytic_rs_peak_on_state_space_sweeps():
+    """Whatever the RP sweep of the model found, its nested peak bounds bracket mu_RP(j w0) >= w."""
+    rs_system, rp_system = _systems()
+    omega = np.logspace(-1, 2, 30)
+    rs = mu_sweep(rs_system, RS_BLOCKS, omega, options=OPTIONS)
+    rp = mu_sweep(rp_system, RP_BLOCKS, omega, options=OPTIONS)
+    rs2, rp2 = nested_sweeps(rs, rp, rs_system, rp_system, RS_BLOCKS, RP_BLOCKS, OPTIONS)
+    assert rp2.peak_lower >= WEIGHT - 1e-6 and rp2.peak_upper >= rp2.peak_lower
+    assert rs2.peak_lower == rs.peak_lower and rs2.peak_upper >= rs.peak_upper
