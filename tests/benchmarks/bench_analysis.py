@@ -47,14 +47,15 @@ def ab13md_sweep(response, sizes, kinds):
     return np.array(bounds)
 
 
-def peer_time(dataset):
-    """Seconds for ab13md over the RS and RP responses of both axes (responses computed outside the timing)."""
+def peer_time(dataset, omega=None):
+    """Seconds for ab13md over the RS and RP responses of both axes on ``omega`` (default: the analysis grid),
+    responses computed outside the timing."""
     ifl = extract_ifl(dataset, build=analysis_vehicle)
     wp = [w for p in ifl.parameters for w in p.wire_inputs]
     zp = [z for p in ifl.parameters for z in p.wire_outputs]
     loop = control_layer_close(dataset)(ifl.plant, wp, zp)
     scaling = performance_scaling(dataset)
-    omega = with_zero(frequency_grid(dataset))
+    omega = with_zero(frequency_grid(dataset) if omega is None else omega)
     problems = []
     for axis in AXES:
         blocks = ifl.delta_blocks(axis)
