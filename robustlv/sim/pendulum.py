@@ -36,6 +36,7 @@ import math
 import numpy as np
 
 from robustlv.sim.errors import SimulationError
+from robustlv.sim.slosh import slosh_inputs, slosh_outputs
 from robustlv.vehicle import slosh_frequency_at
 
 
@@ -137,12 +138,11 @@ class SphericalPendulum:
 
     @property
     def inputs(self):
-        return (f"aslosh_{self.tank}_y", f"aslosh_{self.tank}_z")
+        return slosh_inputs(self.tank)
 
     @property
     def outputs(self):
-        t = self.tank
-        return (f"fslosh_{t}_y", f"fslosh_{t}_z", f"mslosh_{t}_y", f"mslosh_{t}_z")
+        return slosh_outputs(self.tank)
 
     def initial_state(self):
         return pendulum_position(self.length_ft, *self.initial)

@@ -17,6 +17,16 @@ import numpy as np
 from robustlv.vehicle import slosh_frequency_at
 
 
+def slosh_inputs(tank):
+    """Signals a slosh element of ``tank`` reads: the lateral accelerations at the tank (ft/s^2)."""
+    return (f"aslosh_{tank}_y", f"aslosh_{tank}_z")
+
+
+def slosh_outputs(tank):
+    """Signals it writes: slosh forces (lbf) and moments (ft-lb) on the vehicle, the external-slosh ports."""
+    return (f"fslosh_{tank}_y", f"fslosh_{tank}_z", f"mslosh_{tank}_y", f"mslosh_{tank}_z")
+
+
 @dataclasses.dataclass(frozen=True)
 class SpringMassSlosh:
     """One tank's spring-mass model as a simulation block (:mod:`robustlv.sim.simulator`).
@@ -48,12 +58,11 @@ class SpringMassSlosh:
 
     @property
     def inputs(self):
-        return (f"aslosh_{self.tank}_y", f"aslosh_{self.tank}_z")
+        return slosh_inputs(self.tank)
 
     @property
     def outputs(self):
-        t = self.tank
-        return (f"fslosh_{t}_y", f"fslosh_{t}_z", f"mslosh_{t}_y", f"mslosh_{t}_z")
+        return slosh_outputs(self.tank)
 
     def initial_state(self):
         return np.zeros(4)

@@ -23,19 +23,9 @@ import robustlv
 from robustlv.vehicle import build_model, slosh_frequency_at
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "tests"))
 
-
-def spring_mass(tank, flight):
-    w, z, m, ax = slosh_frequency_at(tank, flight), tank.damping, tank.mass_slug, flight.axial_accel_ft_s2
-    osc = np.array([[0.0, 1.0], [-w ** 2, -2 * z * w]])
-    a = np.block([[osc, np.zeros((2, 2))], [np.zeros((2, 2)), osc]])
-    b = np.array([[0.0, 0.0], [-1.0, 0.0], [0.0, 0.0], [0.0, -1.0]])
-    c = np.array([[m * w ** 2, 2 * m * z * w, 0, 0], [0, 0, m * w ** 2, 2 * m * z * w],
-                  [0, 0, -m * ax, 0], [m * ax, 0, 0, 0]])
-    n = tank.name
-    return control.ss(a, b, c, np.zeros((4, 2)), inputs=[f"aslosh_{n}_y", f"aslosh_{n}_z"],
-                      outputs=[f"fslosh_{n}_y", f"fslosh_{n}_z", f"mslosh_{n}_y", f"mslosh_{n}_z"],
-                      name=f"slosh_{n}")
+from test_vehicle_slosh_external import spring_mass  # noqa: E402  the independent slosh model of the tests
 
 
 def best_of(fn, repeat=5, number=20):
