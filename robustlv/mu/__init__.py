@@ -8,10 +8,12 @@ from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealS
 from robustlv.mu.bounds import MuBounds, mu
 from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response
+from robustlv.mu.lower_ray import RayBound, ray_lower_bound
 from robustlv.mu.options import MuOptions
 from robustlv.mu.sweep import MuSweep, mu_sweep
 
 __all__ = [
     "BlockStructure", "ComplexFull", "ComplexScalar", "RealScalar",
     "MuBounds", "mu", "MuError", "frequency_response", "MuOptions", "MuSweep", "mu_sweep",
+    "RayBound", "ray_lower_bound",
 ]

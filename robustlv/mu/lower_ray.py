@@ -356,17 +356,29 @@ class _PerformanceSearch:
         damping = -poles.real / np.maximum(np.abs(poles), 1e-300)
         return np.unique(np.abs(poles.imag[(damping < DAMPING_MAX) & (poles.imag != 0)]))
 
-    def _refine(self, s, omega, v, scales, bracket):
-        """Alternate ``omega = argmax g(s, .)`` on ``bracket`` and ``s`` = first root of ``s g(s, omega) = 1``."""
+    def _refine(self, s, omega, v, scales, frequencies):
+        """Alternate ``omega = argmax g(s, .)`` and ``s`` = first root of ``s g(s, omega) = 1`` on ``scales``.
+
+        The frequency is searched among ``frequencies`` and the lightly damped
+        poles of the loop at ``s V``, then between the neighbours of the best.
+        """
         wire_v = self.loop.wire_values(v)
 
         def gain(s_value, w):
-            return float(self.channel.gain(self.matrix_at(w), s_value * wire_v))
+            return self.channel.gain(self.matrix_at(w), s_value * wire_v)
 
         for _ in range(3):
+            near = np.union1d(frequencies, self._candidates(s, v))
+            gains = gain(s, near)
+            k = int(np.argmax(gains))
+            if gains[k] > gain(s, omega):
+                omega = float(near[k])
+            position = int(np.searchsorted(near, omega))
+            bracket = (float(near[max(position - 1, 0)]), float(near[min(position + 1, near.size - 1)]))
             if bracket[1] > bracket[0]:
-                result = scipy.optimize.minimize_scalar(lambda w: -gain(s, w), bounds=bracket, method="bounded",
-                                                        options={"xatol": 1e-7 * max(omega, 1e-3)})
+                result = scipy.optimize.minimize_scalar(lambda w: -float(gain(s, w)), bounds=bracket,
+                                                        method="bounded",
+                                                        options={"xatol": 1e-9 * max(omega, 1e-3)})
                 if -result.fun > gain(s, omega):
                     omega = float(result.x)
             balance = scales * np.array([gain(x, omega) for x in scales]) - 1.0
@@ -375,7 +387,8 @@ class _PerformanceSearch:
                 break
             i = int(above[0])
             low = scales[i - 1] if i > 0 else 0.0
-            s = scipy.optimize.brentq(lambda x: x * gain(x, omega) - 1.0, low, scales[i], xtol=1e-14 * scales[i])
+            s = scipy.optimize.brentq(lambda x: x * float(gain(x, omega)) - 1.0, low, scales[i],
+                                      xtol=1e-14 * scales[i])
         return s, omega
 
     def evaluate(self, v):
@@ -384,23 +397,15 @@ class _PerformanceSearch:
         s_star = found[0] if found is not None else self.s_high
         scales = s_star * PERFORMANCE_FRACTIONS
         wire_v = self.loop.wire_values(v)
-        gains = np.array([self.channel.gain(self.m_grid, s * wire_v) for s in scales])
+        frequencies = [self.omega, self._candidates(scales[len(scales) // 2], v), self._candidates(scales[-1], v)]
+        if found is not None and np.isfinite(found[1]):
+            frequencies.append([found[1]])
+        frequencies = np.unique(np.concatenate(frequencies))
+        m = self.matrix_at(frequencies)
+        gains = np.array([self.channel.gain(m, s * wire_v) for s in scales])
         values = np.minimum(1.0 / scales[:, None], gains)
         j, k = np.unravel_index(np.argmax(values), values.shape)
-        extra = self._candidates(scales[j], v)
-        if extra.size:
-            m_extra = self.matrix_at(extra)
-            extra_gains = np.array([self.channel.gain(m_extra, s * wire_v) for s in scales])
-            omega = np.concatenate([self.omega, extra])
-            values = np.concatenate([values, np.minimum(1.0 / scales[:, None], extra_gains)], axis=1)
-            j, k = np.unravel_index(np.argmax(values), values.shape)
-        else:
-            omega = self.omega
-        w = float(omega[k])
-        ordered = np.sort(omega)
-        position = int(np.searchsorted(ordered, w))
-        bracket = (float(ordered[max(position - 1, 0)]), float(ordered[min(position + 1, ordered.size - 1)]))
-        s, w = self._refine(float(scales[j]), w, v, scales, bracket)
+        s, w = self._refine(float(scales[j]), float(frequencies[k]), v, scales, frequencies)
         value = min(1.0 / s, float(self.channel.gain(self.matrix_at(w), s * wire_v)))
         return value, s, w
 
@@ -563,8 +568,25 @@ def _performance_bound(structure, loop, matrix_at, grid, m_grid, search, real, s
             best = trial
     if best is not None:
         _, s, w, v = performance.sign_moves(best)
-        candidates.append((w, channel.delta(matrix_at(w), s * loop.wire_values(v)), v))
+        balance = channel.delta(matrix_at(w), s * loop.wire_values(v))
+        candidates.append((w, balance, v))
+        candidates += _polished_performance(structure, loop, matrix_at, balance, w)
     m_stack = np.stack([matrix_at(w) for w, _, _ in candidates])
     lower, attaining = verified_lower(structure, m_stack, np.stack([d for _, d, _ in candidates]), real_tol=1e-7)
     i = int(np.argmax(lower))
     return RayBound(float(lower[i]), float(candidates[i][0]), attaining[i], candidates[i][2])
+
+
+def _polished_performance(structure, loop, matrix_at, delta, omega):
+    """The local search on ``(delta, omega)`` from a balance; kept when its real blocks leave the loop stable."""
+    bracket = (0.98 * omega, 1.02 * omega) if omega > 0 else None
+    _, polished, w = local_search(structure, matrix_at, [delta], omega_bracket=bracket, omega_start=omega)
+    if polished is None:
+        return []
+    w = omega if w is None else w
+    n = loop.wires
+    wire_delta = np.real(np.diag(polished)[:n])
+    if np.linalg.eigvals(loop.closed(wire_delta)).real.max() >= 0.0:
+        return []
+    values = _block_values(structure, polished)
+    return [(float(w), polished, values / max(np.abs(values).max(), 1e-300))]
