@@ -193,3 +193,49 @@ def test_bad_input_is_refused():
         ray_lower_bound(system, [RealScalar(2)])
     with pytest.raises(MuError, match="start"):
         ray_lower_bound(system, [RealScalar(1)], starts=[np.zeros((2, 2))])
+
+
+@pytest.fixture(scope="module")
+def early_flight():
+    """T30 of the bundled case: the pitch RS system, its blocks, and what the worst-case check needs."""
+    from robustlv.analysis import control_layer_close, performance_scaling
+    from robustlv.analysis.robustness import performance_system
+    from robustlv.control.plant import analysis_vehicle
+    from robustlv.data import load_case
+    from robustlv.uncertainty import dataset_at, extract_ifl, subsystem
+
+    from conftest import CLASSIC_CASE
+
+    dataset = load_case(CLASSIC_CASE).slice("T30")
+    ifl = extract_ifl(dataset, dataset.uncertainty_set, build=analysis_vehicle)
+    close = control_layer_close(dataset)
+    loop = close(ifl.plant, [w for p in ifl.parameters for w in p.wire_inputs],
+                 [z for p in ifl.parameters for z in p.wire_outputs])
+    blocks = ifl.delta_blocks("pitch")
+    wp = [w for b in blocks for w in b.wire_inputs]
+    zp = [z for b in blocks for z in b.wire_outputs]
+    system = subsystem(performance_system(loop, "pitch", performance_scaling(dataset), wp, zp), wp, zp)
+
+    def rebuild(deltas):
+        return close(analysis_vehicle(dataset_at(dataset, ifl.parameters, deltas)), (), ())
+
+    return system, blocks, ifl, loop, rebuild
+
+
+def test_bundled_t30_pitch_robust_stability_is_tight_and_destabilises_the_rebuilt_vehicle(early_flight):
+    """Sources: the exact D,G-scaling LMI (robustlv.mu.mu, sdp="always", cvxpy + Clarabel) at the ray's
+    frequency, 0.76837 at 18.31 rad/s, within 0.1 % of the ray bound; and the rebuilt (non-LFT) vehicle
+    closed by the nominal FCS along the ray of the worst case, unstable at a scale within the LFT tolerance
+    (robustlv.analysis.worst_case)."""
+    import types
+
+    from robustlv.analysis.worst_case import worst_case
+
+    system, blocks, ifl, loop, rebuild = early_flight
+    structure = [RealScalar(b.size) for b in blocks]
+    bound = ray_lower_bound(system, structure, omega=np.concatenate([[0.0], np.logspace(-1, np.log10(200), 60)]))
+    exact = mu(frequency_response(system, [bound.omega])[0], structure, options=MuOptions(sdp="always"))
+    assert exact.upper * (1 - 1e-3) <= bound.lower <= exact.upper * (1 + 1e-9)
+    peak = types.SimpleNamespace(peak_lower=bound.lower, peak_delta=bound.delta, peak_omega=bound.omega)
+    checked = worst_case("stability", peak, ifl, blocks, loop, rebuild)
+    assert checked.verified and checked.rebuilt_pole_real > 0.0
