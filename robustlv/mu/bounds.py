@@ -82,20 +82,58 @@ def search_starts(structure, delta, upper, rng, count):
     return starts
 
 
-def stack_bounds(structure, m, options, warm=None, floor=0.0):
+def fast_upper(structure, mp, iterations, warm=None, lmi_rtol=1e-9):
+    """Certified fast upper bound of a stack of padded matrices.
+
+    Returns the bounds, ``D``, ``G`` and the warm start reached (see
+    :func:`robustlv.mu.upper_fast.upper_bound_fast`).
+    """
+    beta, d, g, reached = upper_bound_fast(structure, mp, iterations, warm)
+    return certify(mp, d, g, beta, lmi_rtol), d, g, reached
+
+
+def exact_upper(structure, mp, d, g, lower, upper, sdp_rtol, lmi_rtol):
+    """The exact LMI for one padded matrix, solved on ``M`` scaled by its fast ``D``.
+
+    With ``D = L L^H`` (block-diagonal, so commuting with Delta) the LMI for
+    ``Mt = L^H M L^-H``, ``Dt = L^-1 D' L^-H``, ``Gt = L^-1 G' L^-H`` is the
+    original one congruence-transformed by ``L^-1``: same feasible ``beta``,
+    but the optimum is near ``Dt = I`` and the solver starts well
+    conditioned. The bisection on ``beta`` starts from the fast bound
+    ``upper`` (already certified, with ``d``, ``g``) and ``lower``.
+
+    Returns
+    -------
+    upper, d, g
+        The better of the fast and the exact bound, certified, with its scalings.
+    """
+    chol = np.linalg.cholesky(0.5 * (d + d.conj().T))
+    chol_inv = np.linalg.inv(chol)
+    mt = chol.conj().T @ mp @ chol_inv.conj().T
+    beta, d_t, g_t = upper_bound_lmi(structure, mt, lower, upper, sdp_rtol)
+    if d_t is None:
+        return upper, d, g
+    d_new = chol @ d_t @ chol.conj().T
+    g_new = chol @ g_t @ chol.conj().T
+    checked = certify(mp[None], d_new[None], g_new[None], [beta], lmi_rtol)[0]
+    if checked < upper:
+        return checked, d_new, g_new
+    return upper, d, g
+
+
+def stack_bounds(structure, m, options, warm=None, floor=0.0, iterations=None):
     """Bounds for a stack (k, n, m) of original-size matrices; see :func:`mu`.
 
-    ``warm`` is a warm start of the fast upper bound. The real-parameter
-    search and the exact LMI run only where the gap exceeds
-    ``options.gap_rtol`` and the fast upper bound exceeds ``floor`` (in a
-    sweep, the best lower bound so far: elsewhere the peak cannot be).
-    Returns the bounds, padded ``D``, ``G``, the perturbations and the warm
-    start reached.
+    ``warm`` is a warm start of the fast upper bound, ``iterations`` its
+    iterations (``options.upper_iterations`` by default). The real-parameter search and the exact LMI
+    run only where the gap exceeds ``options.gap_rtol`` and the fast upper
+    bound exceeds ``floor`` (in a sweep, the best lower bound so far:
+    elsewhere the peak cannot be). Returns the bounds, padded ``D``, ``G``,
+    the perturbations and the warm start reached.
     """
     mp = structure.pad(m)
-    iterations = options.upper_iterations * (1 if structure.diagonal_scalings else 10)
-    beta, d, g, reached = upper_bound_fast(structure, mp, iterations, warm)
-    upper = certify(mp, d, g, beta, options.lmi_rtol)
+    iterations = options.upper_iterations if iterations is None else iterations
+    upper, d, g, reached = fast_upper(structure, mp, iterations, warm, options.lmi_rtol)
     lower, delta = lower_bound(structure, m, upper, options)
     gap = (upper - lower > options.gap_rtol * upper) & (upper > floor)
     if not structure.is_complex and len(structure.blocks) <= options.search_max_blocks:
@@ -111,12 +149,8 @@ def stack_bounds(structure, m, options, warm=None, floor=0.0):
         order = np.flatnonzero(want)
         order = order[np.argsort(-upper[order])][:options.max_sdp]
         for i in order:
-            exact, d_i, g_i = upper_bound_lmi(structure, mp[i], lower[i], upper[i], options.sdp_rtol)
-            if d_i is None:
-                continue
-            checked = certify(mp[i][None], d_i[None], g_i[None], [exact], options.lmi_rtol)[0]
-            if checked < upper[i]:
-                upper[i], d[i], g[i] = checked, d_i, g_i
+            upper[i], d[i], g[i] = exact_upper(structure, mp[i], d[i], g[i], lower[i], upper[i],
+                                               options.sdp_rtol, options.lmi_rtol)
     return upper, lower, d, g, delta, reached
 
 

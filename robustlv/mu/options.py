@@ -20,12 +20,20 @@ class MuOptions:
         lower bound (and, in a sweep, only where it could hold the peak),
         ``"never"`` (fast bound only), ``"always"``.
     sdp_rtol : float
-        Relative tolerance of the bisection on beta in the exact solve.
+        Relative tolerance of the search on beta in the exact solve.
+    sweep_sdp_rtol : float
+        The same in a sweep (its exact solves only settle the peak).
     max_sdp : int
         Most exact solves a sweep does.
     upper_iterations : int
-        Iterations of the fast D,G optimisation (BFGS; ten times as many
-        gradient steps when there are repeated scalar blocks).
+        Iterations of the fast D,G optimisation (BFGS).
+    grid_effort : float
+        Fraction of ``upper_iterations`` a sweep spends at a frequency warm
+        started from a neighbour, before refinement.
+    max_refine : int
+        Most frequencies of a sweep refined with the full
+        ``upper_iterations`` (those whose upper bound could hold the peak,
+        highest first).
     lmi_rtol : float
         Scale-aware tolerance of the eigenvalue check of the LMI certificate.
     lower_restarts : int
@@ -49,8 +57,11 @@ class MuOptions:
     gap_rtol: float = 1e-3
     sdp: str = "gap"
     sdp_rtol: float = 1e-4
+    sweep_sdp_rtol: float = 1e-3
     max_sdp: int = 4
     upper_iterations: int = 150
+    grid_effort: float = 0.25
+    max_refine: int = 48
     lmi_rtol: float = 1e-9
     lower_restarts: int = 4
     lower_iterations: int = 60
@@ -63,12 +74,14 @@ class MuOptions:
     def __post_init__(self):
         if self.sdp not in ("gap", "never", "always"):
             raise MuError(f"MuOptions.sdp: found {self.sdp!r}; expected 'gap', 'never' or 'always'.")
-        for name in ("gap_rtol", "sdp_rtol", "lmi_rtol", "peak_rtol"):
+        if not 0 < self.grid_effort <= 1:
+            raise MuError(f"MuOptions.grid_effort: found {self.grid_effort!r}; expected a number in (0, 1].")
+        for name in ("gap_rtol", "sdp_rtol", "sweep_sdp_rtol", "lmi_rtol", "peak_rtol"):
             value = getattr(self, name)
             if not 0 < value < 1:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a number in (0, 1).")
         for name in ("max_sdp", "upper_iterations", "lower_restarts", "lower_iterations",
-                     "search_max_blocks", "search_starts", "peak_candidates"):
+                     "search_max_blocks", "search_starts", "peak_candidates", "max_refine"):
             value = getattr(self, name)
             if not isinstance(value, int) or value < 0:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a non-negative integer.")

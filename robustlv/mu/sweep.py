@@ -9,8 +9,16 @@ flags the intervals where a spike of real mu can hide). Each candidate
 interval between its grid neighbours is zoomed in on by nested dense grids
 (every point with certified bounds) until it is narrower than
 ``peak_rtol * omega``; for purely real structures the frequency is also a
-variable of the local search for a destabilising perturbation. The exact LMI
-is solved at the frequencies whose fast upper bound could hold the peak.
+variable of the local search for a destabilising perturbation.
+
+Effort goes where the peak can be (branch and bound over frequency): every
+frequency gets a cheap certified upper bound, warm started from the scalings
+of the nearest frequency already evaluated; then, highest first, the
+frequencies whose upper bound exceeds both the best lower bound (by
+``gap_rtol``) and every bound already refined get the full fast
+optimisation, and finally the exact LMI. A frequency whose cheap bound is
+below a refined one cannot hold the peak, so its bound is left as it is
+(certified, looser).
 """
 
 from dataclasses import dataclass, replace
@@ -18,16 +26,17 @@ from dataclasses import dataclass, replace
 import control
 import numpy as np
 
-from robustlv.mu.bounds import as_structure, search_starts, stack_bounds
+from robustlv.mu.bounds import as_structure, exact_upper, fast_upper, search_starts, stack_bounds
 from robustlv.mu.lower_search import local_search
 from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response, response_function
 from robustlv.mu.options import MuOptions
-from robustlv.mu.upper_fast import osborne_scaling
+from robustlv.mu.upper_fast import osborne_scaling, warm_start_of
 
 _CHUNK = 64
 _COARSE_STRIDE = 8
 _ZOOM_POINTS = 17
+_REFINE_BATCH = 8
 
 
 @dataclass(frozen=True)
@@ -93,38 +102,82 @@ def _check_omega(omega):
     return omega
 
 
-def _grid_bounds(structure, m, options, progress):
-    """Bounds on the grid: a coarse pass, then the rest warm-started from it.
+class _Points:
+    """Every frequency a sweep evaluated: matrix, bounds, scalings, warm start, effort.
 
-    The real-parameter search is left to :func:`_searched_grid` (``floor`` inf).
+    ``level`` is the effort spent on the upper bound: 0 cheap, 1 the full fast
+    optimisation continued from the cheap one, 2 the exact LMI.
+    """
+
+    def __init__(self, structure):
+        self.structure = structure
+        self.omega, self.matrix, self.upper, self.lower, self.delta = [], [], [], [], []
+        self.d, self.g, self.warm, self.level, self.seeded = [], [], [], [], []
+
+    def add(self, omega, matrix, bounds, level):
+        upper, lower, d, g, delta, reached = bounds
+        for i, w in enumerate(omega):
+            self.omega.append(float(w))
+            self.matrix.append(matrix[i])
+            self.upper.append(float(upper[i]))
+            self.lower.append(float(lower[i]))
+            self.delta.append(delta[i])
+            self.d.append(d[i])
+            self.g.append(g[i])
+            self.warm.append(tuple(part[i] for part in reached))
+            self.level.append(level)
+            self.seeded.append(False)
+
+    def warm_near(self, omega):
+        """Warm start of each frequency from the nearest one evaluated."""
+        known = np.array(self.omega)
+        nearest = np.abs(known[None, :] - np.asarray(omega)[:, None]).argmin(axis=1)
+        return self.warm_of(nearest)
+
+    def warm_of(self, index):
+        return tuple(np.stack([self.warm[i][j] for i in index]) for j in range(len(self.warm[0])))
+
+    def improve(self, i, upper, d, g, warm, level):
+        """Keep the smaller of two certified bounds at point ``i``."""
+        if upper < self.upper[i]:
+            self.upper[i], self.d[i], self.g[i], self.warm[i] = float(upper), d, g, warm
+        self.level[i] = max(self.level[i], level)
+
+
+def _cheap_iterations(options):
+    return max(1, round(options.grid_effort * options.upper_iterations))
+
+
+def _evaluate(points, structure, omega, matrix, options, floor=np.inf, cold=False):
+    """Bounds at new frequencies: cheap, warm started from their nearest neighbours
+    (``cold``: the full fast optimisation from Osborne balancing)."""
+    warm = None if cold or not points.omega else points.warm_near(omega)
+    iterations = options.upper_iterations if warm is None else _cheap_iterations(options)
+    bounds = stack_bounds(structure, matrix, options, warm=warm, floor=floor, iterations=iterations)
+    points.add(omega, matrix, bounds, 0)
+    return bounds
+
+
+def _grid_bounds(points, structure, omega, m, options, progress):
+    """Bounds on the grid: a coarse pass (cold), then the rest warm started from it.
+
+    Returns the index in ``points`` of each grid frequency. The
+    real-parameter search is left to :func:`_searched_grid` (``floor`` inf).
     """
     k = m.shape[0]
-    upper, lower = np.zeros(k), np.zeros(k)
-    delta = np.zeros((k,) + structure.delta_shape, dtype=complex)
     coarse = np.arange(0, k, _COARSE_STRIDE)
     rest = np.setdiff1d(np.arange(k), coarse)
     done = 0
-    warm_all = None
-    for part, start in ((coarse, None), (rest, "warm")):
+    for part in (coarse, rest):
         for lo in range(0, part.size, _CHUNK):
             idx = part[lo:lo + _CHUNK]
-            warm = None
-            if start == "warm" and warm_all is not None:
-                nearest = np.clip(np.round(idx / _COARSE_STRIDE).astype(int), 0, coarse.size - 1)
-                warm = (warm_all[0][nearest], warm_all[1][nearest])
-            up, low, _, _, dl, reached = stack_bounds(structure, m[idx], options, warm=warm,
-                                                      floor=np.inf)
-            upper[idx], lower[idx], delta[idx] = up, low, dl
-            if start is None and reached is not None:
-                if warm_all is None:
-                    warm_all = (np.zeros((coarse.size,) + reached[0].shape[1:]),
-                                np.zeros((coarse.size,) + reached[1].shape[1:]))
-                pos = lo + np.arange(idx.size)
-                warm_all[0][pos], warm_all[1][pos] = reached
+            _evaluate(points, structure, omega[idx], m[idx], options, cold=part is coarse)
             done += idx.size
             if progress is not None:
                 progress(done, k)
-    return upper, lower, delta
+    position = np.empty(k, dtype=int)
+    position[np.concatenate([coarse, rest])] = np.arange(k)
+    return position
 
 
 def _envelope(structure, m):
@@ -180,24 +233,17 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
         matrix_at = None
     m = structure.check_matrix(m, "frequency response")
     fast = replace(options, sdp="never")
-    upper, lower, delta = _grid_bounds(structure, m, fast, progress)
+    points = _Points(structure)
+    grid = _grid_bounds(points, structure, omega, m, fast, progress)
     searched = not structure.is_complex and len(structure.blocks) <= options.search_max_blocks
     if searched:
-        _searched_grid(structure, m, upper, lower, delta, fast)
+        _searched_grid(points, structure, fast)
 
-    ev_omega, ev_upper, ev_lower = [omega], [upper], [lower]
-    best = (lower.max(), omega[np.argmax(lower)], delta[np.argmax(lower)])
-
-    def consider(w, up, low, dl):
-        nonlocal best
-        ev_omega.append(w)
-        ev_upper.append(up)
-        ev_lower.append(low)
-        j = int(np.argmax(low))
-        if low[j] > best[0]:
-            best = (low[j], w[j], dl[j])
-
+    # The grid's peak first: the exact solutions there warm-start the zoom.
+    budget = (options.max_refine, options.max_sdp if options.sdp != "never" else 0)
+    budget = _refine(points, structure, options, max(points.lower), budget)
     if matrix_at is not None:
+        upper, lower = np.array(points.upper)[grid], np.array(points.lower)[grid]
         count = options.peak_candidates
         picks = set(_candidates(upper, count)) | set(_candidates(lower, count))
         if not structure.is_complex:
@@ -207,55 +253,55 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
             hi = omega[min(i + 1, omega.size - 1)]
             if structure.is_real and searched:
                 value, attaining, w_star = _spike(structure, matrix_at, lo, hi, omega[i], options)
-                if value > best[0]:
-                    up, _, _, _, _, _ = stack_bounds(structure, matrix_at(np.array([w_star])), fast,
-                                                     floor=np.inf)
-                    consider(np.array([w_star]), up, np.array([value]), attaining[None])
-            for found in _zoom(structure, matrix_at, lo, hi, fast, options.peak_rtol):
-                consider(*found)
+                if value > max(points.lower):
+                    w = np.array([w_star])
+                    _evaluate(points, structure, w, matrix_at(w), fast)
+                    if value > points.lower[-1]:
+                        points.lower[-1], points.delta[-1] = value, attaining
+            _zoom(points, structure, matrix_at, lo, hi, fast, options.peak_rtol)
+        budget = _refine(points, structure, options, max(points.lower), budget)
         if searched:
-            flat_omega, flat_upper = np.concatenate(ev_omega), np.concatenate(ev_upper)
-            top = int(np.argmax(flat_upper))
-            w_top = np.array([flat_omega[top]])
-            if flat_upper[top] > best[0] * (1 + options.gap_rtol):
-                up, low, _, _, dl, _ = stack_bounds(structure, matrix_at(w_top), fast, floor=best[0])
-                consider(w_top, up, low, dl)
-    all_omega = np.concatenate(ev_omega)
-    all_upper = np.concatenate(ev_upper)
-    all_lower = np.concatenate(ev_lower)
-    if options.sdp != "never":
-        all_upper = _exact_near_peak(structure, m if matrix_at is None else None, matrix_at, omega,
-                                     all_omega, all_upper, all_lower, best[0], options)
-        upper = all_upper[:omega.size]
-    order = np.argsort(all_omega, kind="stable")
+            top = int(np.argmax(points.upper))
+            if points.upper[top] > max(points.lower) * (1 + options.gap_rtol):
+                _search_lower(points, structure, top, fast)
+        _refine(points, structure, options, max(points.lower), budget)
+    all_omega, all_upper, all_lower = (np.array(x) for x in (points.omega, points.upper, points.lower))
+    best = int(np.argmax(all_lower))
     top = int(np.argmax(all_upper))
-    return MuSweep(omega, upper, lower, float(best[0]), float(best[1]), best[2],
-                   float(all_upper[top]), float(all_omega[top]),
+    order = np.argsort(all_omega, kind="stable")
+    return MuSweep(omega, all_upper[grid], all_lower[grid], float(all_lower[best]), float(all_omega[best]),
+                   points.delta[best], float(all_upper[top]), float(all_omega[top]),
                    all_omega[order], all_upper[order], all_lower[order])
 
 
-def _searched_grid(structure, m, upper, lower, delta, options):
+def _search_lower(points, structure, i, options):
+    """Power iteration and local search for a perturbation at point ``i`` (its upper bound kept)."""
+    floor = max(points.lower)
+    _, low, _, _, dl, _ = stack_bounds(structure, points.matrix[i][None], options, floor=floor,
+                                       warm=points.warm_of([i]), iterations=1)
+    if low[0] > points.lower[i]:
+        points.lower[i], points.delta[i] = float(low[0]), dl[0]
+
+
+def _searched_grid(points, structure, options):
     """Local search at the grid points whose upper bound could hold the peak."""
+    upper, lower = np.array(points.upper), np.array(points.lower)
     for i in np.argsort(-upper)[:options.peak_candidates]:
         if upper[i] <= lower.max() * (1 + options.gap_rtol):
             break
-        _, low, _, _, dl, _ = stack_bounds(structure, m[i:i + 1], options, floor=lower.max())
-        if low[0] > lower[i]:
-            lower[i], delta[i] = low[0], dl[0]
+        _search_lower(points, structure, i, options)
 
 
-def _zoom(structure, matrix_at, lo, hi, options, rtol):
+def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
     """Nested dense grids on [lo, hi] around the largest lower (then upper) bound."""
-    found = []
     while True:
         w = np.linspace(lo, hi, _ZOOM_POINTS)
-        up, low, _, _, dl, _ = stack_bounds(structure, matrix_at(w), options, floor=np.inf)
-        found.append((w, up, low, dl))
+        up, low, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options)
         score = low if low.max() > 0 else up
         centre = w[int(np.argmax(score))]
         step = (hi - lo) / (_ZOOM_POINTS - 1)
         if step <= rtol * max(centre, 1e-300):
-            return found
+            return
         lo, hi = max(centre - step, lo), min(centre + step, hi)
 
 
@@ -275,17 +321,59 @@ def _spike(structure, matrix_at, lo, hi, centre, options):
                         omega_bracket=(lo, hi), omega_start=centre)
 
 
-def _exact_near_peak(structure, m_grid, matrix_at, omega, all_omega, all_upper, all_lower,
-                     peak_lower, options):
-    """Exact LMI where the fast upper bound exceeds the peak lower bound by the gap."""
-    could_hold = all_upper > peak_lower * (1 + options.gap_rtol)
-    order = np.flatnonzero(could_hold)
-    order = order[np.argsort(-all_upper[order])][:options.max_sdp]
-    for i in order:
-        matrix = m_grid[i:i + 1] if (m_grid is not None and i < omega.size) else \
-            matrix_at(np.array([all_omega[i]]))
-        exact = replace(options, sdp="always", max_sdp=1)
-        up, _, _, _, _, _ = stack_bounds(structure, matrix, exact)
-        all_upper = all_upper.copy()
-        all_upper[i] = min(all_upper[i], up[0])
-    return all_upper
+def _refine(points, structure, options, peak_lower, budget):
+    """Branch and bound over frequency on the upper bound.
+
+    Repeatedly takes the frequency with the largest upper bound while it
+    exceeds the best lower bound by more than ``gap_rtol``. Once exact
+    solutions exist, it and the other bounds above them are refined from the
+    scalings of the nearest exact solution (near a peak, the fast optimisation
+    can stall at a kink the exact solve got past). The first exact LMI goes to
+    the largest bound, later ones to refined bounds; a cheap bound is refined
+    (with every cheap bound above the largest refined one, highest first, in
+    batches) by the full fast optimisation continued from its own scalings. It stops when the
+    largest bound has had all the effort available.
+    """
+    full = options.upper_iterations
+    refines, exacts = budget
+    floor = peak_lower * (1 + options.gap_rtol)
+    while True:
+        upper, level = np.array(points.upper), np.array(points.level)
+        seeded = np.array(points.seeded)
+        top = int(np.argmax(upper))
+        if upper[top] <= floor:
+            return refines, exacts
+        exact = np.flatnonzero(level == 2)
+        if exact.size and not seeded[top] and level[top] < 2 and refines > 0:
+            settled = upper[exact].max()
+            batch = np.flatnonzero((level < 2) & ~seeded & (upper > settled))
+            batch = batch[np.argsort(-upper[batch])][:min(_REFINE_BATCH, refines)]
+            refines -= batch.size
+            known = np.array(points.omega)[exact]
+            nearest = exact[np.abs(known[None, :] - np.array(points.omega)[batch][:, None]).argmin(axis=1)]
+            _refit(points, structure, batch, points.warm_of(nearest), full, options.lmi_rtol)
+            for i in batch:
+                points.seeded[i] = True
+        elif level[top] < 2 and exacts > 0 and (level[top] == 1 or exact.size == 0 or refines == 0):
+            exacts -= 1
+            mp = structure.pad(points.matrix[top][None])[0]
+            up, d, g = exact_upper(structure, mp, points.d[top], points.g[top], peak_lower, upper[top],
+                                   options.sweep_sdp_rtol, options.lmi_rtol)
+            warm = tuple(part[0] for part in warm_start_of(structure, d[None], g[None]))
+            points.improve(top, up, d, g, warm, 2)
+        elif level[top] == 0 and refines > 0:
+            settled = upper[level > 0].max(initial=floor)
+            batch = np.flatnonzero((level == 0) & (upper > settled))
+            batch = batch[np.argsort(-upper[batch])][:min(_REFINE_BATCH, refines)]
+            refines -= batch.size
+            _refit(points, structure, batch, points.warm_of(batch), full, options.lmi_rtol)
+        else:
+            return refines, exacts
+
+
+def _refit(points, structure, batch, warm, iterations, lmi_rtol):
+    """The full fast optimisation at points ``batch`` from ``warm``; keeps the better bounds."""
+    mp = structure.pad(np.stack([points.matrix[i] for i in batch]))
+    up, d, g, reached = fast_upper(structure, mp, iterations, warm, lmi_rtol)
+    for j, i in enumerate(batch):
+        points.improve(i, up[j], d[j], g[j], tuple(r[j] for r in reached), 1)

@@ -11,11 +11,11 @@ such beta is ``sqrt(lambda_max(H))``, ``H = Mt^H Mt + j (Gt Mt - Mt^H Gt)``.
 The optimisation minimises a smoothed ``lambda_max(H)`` (log-sum-exp of the
 eigenvalues at a temperature lowered in stages from 1e-3 to 1e-6 of
 ``lambda_max``), started from Osborne balancing of the block norms of ``M``
-or from a neighbouring frequency's solution. With diagonal scalings (no
-repeated scalars) each matrix of the stack runs its own BFGS over
-``(log t, Gt)``, ``T = diag(t)``, vectorised across the stack; with
-repeated scalars the update is a gradient step ``T <- expm(K) T`` (``K``
-Hermitian, block-structured) and ``Gt <- Gt - alpha dGt``. Any ``D``, ``G``
+or from a neighbouring frequency's solution. Each matrix of the stack runs
+its own BFGS, vectorised across the stack: over ``(log t, Gt)``,
+``T = diag(t)``, with diagonal scalings (no repeated scalars); with repeated
+scalars over the diagonal scalings first, then over full blocks ``X``,
+``Z`` of ``T = (I + X) T0``, ``Gt = Gt0 + beta_0 (Z + Z^H)``. Any ``D``, ``G``
 gives a valid bound, so the result is an upper bound whatever the
 optimisation reached; it is tight to the extent it converged.
 """
@@ -59,36 +59,6 @@ def osborne_scaling(structure, m, iterations=12):
     return np.exp(log_t)[..., expand]
 
 
-class _Projector:
-    """Projections of a gradient onto the scalings that commute with Delta."""
-
-    def __init__(self, structure):
-        self.scalar_mask = structure.scalar_mask
-        self.real_mask = structure.real_mask
-        self.member = structure.full_membership
-        self.full_sizes = np.maximum(self.member.sum(axis=0), 1)
-
-    def k_step(self, gamma):
-        """Hermitian block part on repeated scalars, ``mean(Re diag) I`` on full blocks."""
-        diag = np.real(np.diagonal(gamma, axis1=-2, axis2=-1))
-        full = (diag @ self.member) / self.full_sizes @ self.member.T
-        k = _herm(gamma) * self.scalar_mask
-        idx = np.arange(k.shape[-1])
-        k[..., idx, idx] += full
-        return k
-
-    def g_step(self, gamma):
-        return _herm(gamma) * self.real_mask
-
-
-def _exp_pair(step):
-    """``expm(K)`` and ``expm(-K)`` for Hermitian ``K`` (steps clipped to e^±5)."""
-    w, v = np.linalg.eigh(step)
-    w = np.clip(w, -5, 5)
-    vh = _ct(v)
-    return (v * np.exp(w)[..., None, :]) @ vh, (v * np.exp(-w)[..., None, :]) @ vh
-
-
 def _hamiltonian(mt, gt, diagonal):
     mth = _ct(mt)
     if diagonal:
@@ -102,50 +72,26 @@ def _smoothed(lam, temperature):
     return top[..., 0] + temperature * np.log(np.exp((lam - top) / temperature[..., None]).sum(-1))
 
 
-def _descent_diagonal(structure, m, t0, g0, iterations, warm_started=False):
-    """BFGS on ``(log t, Gt / beta_0)`` for diagonal scalings; returns ``beta, t, Gt``.
+def _weighted_pairs(mt, gt, temperature, diagonal):
+    """Smoothed ``lambda_max`` of ``H`` and the weighted eigen-pairs of its gradient."""
+    lam, vec = np.linalg.eigh(_hamiltonian(mt, gt, diagonal))
+    f = _smoothed(lam, temperature)
+    weights = np.exp((lam - lam[:, -1:]) / temperature[:, None])
+    weights /= weights.sum(-1, keepdims=True)
+    return f, lam, vec, vec * weights[:, None, :]
 
-    Each matrix of the stack runs its own BFGS with a backtracking (Armijo)
-    line search; matrices whose smoothed objective stops decreasing leave the
-    active set until the next temperature stage.
+
+def _bfgs(evaluate, x, free, iterations, warm_started):
+    """BFGS on the smoothed ``lambda_max``, vectorised over a stack.
+
+    ``evaluate(idx, x, tau)`` returns the objective (relative to the starting
+    ``lambda_max``), its gradient and the eigenvalues for the matrices
+    ``idx`` at parameters ``x`` (k, p) and relative temperature ``tau``.
+    Each matrix runs its own BFGS with a backtracking (Armijo) line search;
+    matrices whose smoothed objective stops decreasing leave the active set
+    until the next temperature stage. Returns ``x`` and the eigenvalues.
     """
-    k, n = m.shape[0], m.shape[-1]
-    real = np.diag(structure.real_mask).astype(float)
-    member = structure.full_membership
-    full_sizes = np.maximum(member.sum(axis=0), 1)
-    scalar = np.diag(structure.scalar_mask).astype(float)
-    free = np.concatenate([np.ones(n), real])
-    has_g = bool(real.any())
-
-    def evaluate(idx, x, temperature):
-        t = t0[idx] * np.exp(x[:, :n])
-        mt = t[:, :, None] * m[idx] / t[:, None, :]
-        gt = x[:, n:] * beta0[idx, None]
-        lam, vec = np.linalg.eigh(_hamiltonian(mt, gt, True))
-        f = _smoothed(lam, temperature)
-        weights = np.exp((lam - lam[:, -1:]) / temperature[:, None])
-        weights /= weights.sum(-1, keepdims=True)
-        vw = vec * weights[:, None, :]
-        u = mt @ vec
-        uw = mt @ vw
-        # d lambda / d log t_i = 2 Re(|u_i|^2 - conj(y_i) v_i) summed over the weighted pairs.
-        grad_t = (uw * np.conj(u)).sum(-1) - ((_ct(mt) @ uw) * np.conj(vec)).sum(-1)
-        if has_g:
-            z = gt[:, :, None] * vw
-            grad_t -= 1j * ((z * np.conj(u)).sum(-1) - ((_ct(mt) @ z) * np.conj(vec)).sum(-1))
-            grad_g = np.real(-2j * (vw * np.conj(u)).sum(-1)) * real * beta0[idx, None]
-        else:
-            grad_g = np.zeros_like(gt)
-        grad_t = 2 * np.real(grad_t)
-        grad_t = grad_t * scalar + (grad_t @ member) / full_sizes @ member.T
-        scale = ref0[idx]
-        return f / scale, np.concatenate([grad_t, grad_g], axis=1) / scale[:, None], lam
-
-    lam0 = np.linalg.eigvalsh(_hamiltonian(t0[:, :, None] * m / t0[:, None, :], np.zeros((k, n)), True))
-    ref0 = np.maximum(np.abs(lam0[:, -1]), 1e-300)
-    beta0 = np.sqrt(ref0)
-    x = np.zeros((k, 2 * n))
-    x[:, n:] = g0 / beta0[:, None] * real
+    k = x.shape[0]
     identity = np.diag(free)
     h_inv = np.tile(identity, (k, 1, 1))
     # A warm start near the optimum skips the smoothest stages; one from a far
@@ -153,10 +99,8 @@ def _descent_diagonal(structure, m, t0, g0, iterations, warm_started=False):
     stages = np.geomspace(1e-4 if warm_started else 1e-3, 1e-6, 3 if warm_started else 4)
     per_stage = max(iterations // len(stages), 1)
     everyone = np.arange(k)
-    lam = lam0
     for tau in stages:
-        temperature = tau * ref0
-        f, grad, lam = evaluate(everyone, x, temperature)
+        f, grad, lam = evaluate(everyone, x, tau)
         active = lam[:, -1] >= 0
         for _ in range(per_stage):
             idx = np.flatnonzero(active)
@@ -175,7 +119,7 @@ def _descent_diagonal(structure, m, t0, g0, iterations, warm_started=False):
             f_new, grad_new, lam_new = f[idx].copy(), grad[idx].copy(), lam[idx].copy()
             for _ in range(8):
                 trial = x[idx[pending]] + step[pending, None] * direction[pending]
-                f_t, g_t, l_t = evaluate(idx[pending], trial, temperature[idx[pending]])
+                f_t, g_t, l_t = evaluate(idx[pending], trial, tau)
                 ok = f_t <= f[idx[pending]] + 1e-4 * step[pending] * slope[pending]
                 good = pending[ok]
                 x_new[good], f_new[good], grad_new[good], lam_new[good] = trial[ok], f_t[ok], g_t[ok], l_t[ok]
@@ -199,49 +143,123 @@ def _descent_diagonal(structure, m, t0, g0, iterations, warm_started=False):
             stalled = (~accepted) | (f[idx] - f_new <= 1e-9 * np.abs(f[idx])) | (lam_new[:, -1] < 0)
             active[idx[stalled]] = False
             x[idx], f[idx], grad[idx], lam[idx] = x_new, f_new, grad_new, lam_new
+    return x, lam
+
+
+def _descent_diagonal(structure, m, t0, g0, iterations, warm_started=False):
+    """BFGS on ``(log t, Gt / beta_0)`` for diagonal scalings; returns ``beta, t, Gt``.
+
+    With repeated scalars this is the bound restricted to diagonal ``D``, ``G``.
+    """
+    k, n = m.shape[0], m.shape[-1]
+    real = np.diag(structure.real_mask).astype(float)
+    member = structure.full_membership
+    full_sizes = np.maximum(member.sum(axis=0), 1)
+    scalar = np.diag(structure.scalar_mask).astype(float)
+    free = np.concatenate([np.ones(n), real])
+    has_g = bool(real.any())
+
+    def evaluate(idx, x, tau):
+        t = t0[idx] * np.exp(x[:, :n])
+        mt = t[:, :, None] * m[idx] / t[:, None, :]
+        gt = x[:, n:] * beta0[idx, None]
+        f, lam, vec, vw = _weighted_pairs(mt, gt, tau * ref0[idx], True)
+        u = mt @ vec
+        uw = mt @ vw
+        # d lambda / d log t_i = 2 Re(|u_i|^2 - conj(y_i) v_i) summed over the weighted pairs.
+        grad_t = (uw * np.conj(u)).sum(-1) - ((_ct(mt) @ uw) * np.conj(vec)).sum(-1)
+        if has_g:
+            z = gt[:, :, None] * vw
+            grad_t -= 1j * ((z * np.conj(u)).sum(-1) - ((_ct(mt) @ z) * np.conj(vec)).sum(-1))
+            grad_g = np.real(-2j * (vw * np.conj(u)).sum(-1)) * real * beta0[idx, None]
+        else:
+            grad_g = np.zeros_like(gt)
+        grad_t = 2 * np.real(grad_t)
+        grad_t = grad_t * scalar + (grad_t @ member) / full_sizes @ member.T
+        scale = ref0[idx]
+        return f / scale, np.concatenate([grad_t, grad_g], axis=1) / scale[:, None], lam
+
+    lam0 = np.linalg.eigvalsh(_hamiltonian(t0[:, :, None] * m / t0[:, None, :], np.zeros((k, n)), True))
+    ref0 = np.maximum(np.abs(lam0[:, -1]), 1e-300)
+    beta0 = np.sqrt(ref0)
+    x = np.zeros((k, 2 * n))
+    x[:, n:] = g0 / beta0[:, None] * real
+    x, lam = _bfgs(evaluate, x, free, iterations, warm_started)
     t = t0 * np.exp(x[:, :n])
     return np.sqrt(np.maximum(lam[:, -1], 0.0)), t, x[:, n:] * beta0[:, None]
 
 
-def _descent_dense(structure, m, t0, iterations):
-    """Gradient descent for repeated scalar blocks (full Hermitian D, G blocks)."""
-    proj = _Projector(structure)
+def _descent_dense(structure, m, t0, g0, iterations, warm_started):
+    """BFGS for repeated scalar blocks (full block-diagonal ``T``, Hermitian ``Gt`` blocks).
+
+    The variables are ``X`` and ``Z`` in ``T = (I + X) T0``, ``Gt = Gt0 +
+    beta_0 (Z + Z^H)``: ``X`` complex on the repeated-scalar blocks (``x I``,
+    ``x`` real, on full blocks), ``Z`` upper triangular on the real blocks.
+    With ``Mt = T M T^-1``, ``u = Mt v``, ``z = Gt v`` for the weighted
+    eigen-pairs ``(w, v)`` of ``H``, the gradient of the smoothed
+    ``lambda_max`` is ``Gamma (I + X)^-H`` in ``X``, with
+    ``Gamma = Phi Mt^H - Mt^H Phi``, ``Phi = 2 (u - j z) w v^H``, and
+    ``Psi + Psi^H``, ``Psi = -2j beta_0 w v u^H``, in ``Z``. Returns
+    ``beta`` and the ``T``, ``Gt`` reached.
+    """
     k, n = m.shape[0], m.shape[-1]
-    mt = t0[..., :, None] * m / t0[..., None, :]
-    t_mat = np.einsum("ki,ij->kij", t0, np.eye(n)).astype(complex)
-    gt = np.zeros((k, n, n), dtype=complex)
-    has_g = bool(structure.real_mask.any())
-    lam, vec = np.linalg.eigh(_hamiltonian(mt, gt, False))
-    ref = np.maximum(np.abs(lam[:, -1]), 1e-300)
-    alpha = np.full(k, 0.3)
-    for tau in np.geomspace(3e-2, 1e-6, max(iterations, 1)):
-        temperature = tau * ref
-        f = _smoothed(lam, temperature)
-        weights = np.exp((lam - lam[:, -1:]) / temperature[:, None])
-        weights /= weights.sum(-1, keepdims=True)
-        vw = vec * weights[:, None, :]
-        u = mt @ vec
+    t0 = np.array(t0, dtype=complex)
+    m0 = t0 @ m @ np.linalg.inv(t0)
+    scalar = np.flatnonzero(structure.scalar_mask.ravel())
+    g_pos = np.flatnonzero(np.triu(structure.real_mask).ravel())
+    member = structure.full_membership
+    ns, nf, ng = scalar.size, member.shape[1], g_pos.size
+    free = np.ones(2 * ns + nf + 2 * ng)
+    eye = np.eye(n)
+
+    def unpack(x, idx):
+        flat = np.zeros((len(idx), n * n), dtype=complex)
+        flat[:, scalar] = x[:, :ns] + 1j * x[:, ns:2 * ns]
+        step_t = flat.reshape(-1, n, n) + eye
+        step_t[:, np.arange(n), np.arange(n)] += x[:, 2 * ns:2 * ns + nf] @ member.T
+        flat = np.zeros((len(idx), n * n), dtype=complex)
+        flat[:, g_pos] = x[:, 2 * ns + nf:2 * ns + nf + ng] + 1j * x[:, 2 * ns + nf + ng:]
+        z = flat.reshape(-1, n, n)
+        gt = g0[idx] + beta0[idx, None, None] * (z + _ct(z))
+        return step_t, gt
+
+    def evaluate(idx, x, tau):
+        step_t, gt = unpack(x, idx)
+        inverse = np.linalg.inv(step_t)
+        mt = step_t @ m0[idx] @ inverse
+        f, lam, vec, vw = _weighted_pairs(mt, gt, tau * ref0[idx], False)
         uw = mt @ vw
+        phi = 2 * (uw - 1j * (gt @ vw)) @ _ct(vec)
         mth = _ct(mt)
-        gamma_k = 2 * (uw @ _ct(u) - (mth @ uw) @ _ct(vec))
-        g_new = gt
-        if has_g:
-            z = gt @ vw
-            gamma_k -= 2j * (z @ _ct(u) - (mth @ z) @ _ct(vec))
-            g_new = gt - alpha[:, None, None] * proj.g_step(-2j * vw @ _ct(u))
-        # Gt is held fixed while T moves (a chart of the scalings), so only Mt changes.
-        step = -alpha[:, None, None] * proj.k_step(gamma_k) / ref[:, None, None]
-        e, e_inv = _exp_pair(step)
-        mt_new = e @ mt @ e_inv
-        lam_new, vec_new = np.linalg.eigh(_hamiltonian(mt_new, g_new, False))
-        better = _smoothed(lam_new, temperature) < f
-        alpha = np.where(better, np.minimum(alpha * 1.5, 5.0), alpha * 0.3)
-        mt[better] = mt_new[better]
-        t_mat[better] = e[better] @ t_mat[better]
-        gt[better] = g_new[better]
-        lam[better], vec[better] = lam_new[better], vec_new[better]
-        ref = np.where(better, np.maximum(np.abs(lam[:, -1]), 1e-300), ref)
-    return np.sqrt(np.maximum(lam[:, -1], 0.0)), _ct(t_mat) @ t_mat, _ct(t_mat) @ gt @ t_mat
+        grad_x = (phi @ mth - mth @ phi) @ _ct(inverse)
+        psi = -2j * beta0[idx, None, None] * vw @ _ct(mt @ vec)
+        grad_z = (psi + _ct(psi)).reshape(len(idx), -1)[:, g_pos]
+        grad_s = grad_x.reshape(len(idx), -1)[:, scalar]
+        grad_f = np.real(np.diagonal(grad_x, axis1=-2, axis2=-1)) @ member
+        grad = np.concatenate([grad_s.real, grad_s.imag, grad_f, grad_z.real, grad_z.imag], axis=1)
+        scale = ref0[idx]
+        return f / scale, grad / scale[:, None], lam
+
+    lam0 = np.linalg.eigvalsh(_hamiltonian(m0, g0, False))
+    ref0 = np.maximum(np.abs(lam0[:, -1]), 1e-300)
+    beta0 = np.sqrt(ref0)
+    x, lam = _bfgs(evaluate, np.zeros((k, free.size)), free, iterations, warm_started)
+    step_t, gt = unpack(x, np.arange(k))
+    return np.sqrt(np.maximum(lam[:, -1], 0.0)), step_t @ t0, gt
+
+
+def warm_start_of(structure, d, g):
+    """The warm start ``(T, Gt)`` of :func:`upper_bound_fast` equivalent to scalings ``D``, ``G`` (k, N, N).
+
+    ``T = L^H`` with ``D = L L^H`` (Cholesky; block-diagonal like ``D``) and
+    ``Gt = L^-1 G L^-H``; diagonals for diagonal scalings.
+    """
+    if structure.diagonal_scalings:
+        t2 = np.real(np.diagonal(d, axis1=-2, axis2=-1))
+        return np.sqrt(t2), np.real(np.diagonal(g, axis1=-2, axis2=-1)) / t2
+    chol = np.linalg.cholesky(0.5 * (d + _ct(d)))
+    inverse = np.linalg.inv(chol)
+    return _ct(chol), _herm(inverse @ g @ _ct(inverse))
 
 
 def upper_bound_fast(structure, m, iterations, warm=None):
@@ -253,11 +271,12 @@ def upper_bound_fast(structure, m, iterations, warm=None):
     m : ndarray (k, N, N)
         Padded matrices (see :meth:`BlockStructure.pad`).
     iterations : int
-        Descent iterations.
-    warm : tuple (t, gt) of ndarray (k, N), optional
-        Diagonal scaling ``T = diag(t)`` and ``Gt`` to start from (the
-        solution at a neighbouring frequency), instead of Osborne balancing.
-        Used for diagonal scalings only.
+        BFGS iterations (with repeated scalars, as many again on diagonal
+        scalings first when starting cold).
+    warm : tuple, optional
+        The ``start`` returned for a neighbouring frequency (or an earlier run
+        at the same one), to start from instead of Osborne balancing; a warm
+        start skips the smoothest temperature stage.
 
     Returns
     -------
@@ -266,19 +285,28 @@ def upper_bound_fast(structure, m, iterations, warm=None):
         checked; see :func:`robustlv.mu.certificate.certify`).
     d, g : ndarray (k, N, N)
         ``D = T^H T`` and ``G = T^H Gt T``.
-    start : tuple (t, gt) or None
-        The diagonal ``T`` and ``Gt`` reached, to warm-start neighbours.
+    start : tuple (t, gt)
+        ``T`` and ``Gt`` reached, to warm-start neighbours: diagonals (k, N)
+        for diagonal scalings, matrices (k, N, N) with repeated scalars.
     """
     n = m.shape[-1]
+    eye = np.eye(n)
     if not structure.diagonal_scalings:
-        beta, d, g = _descent_dense(structure, m, osborne_scaling(structure, m), iterations)
-        return beta, d, g, None
+        if warm is None:
+            # Diagonal scalings first (a cheap, well-conditioned start), then the full blocks.
+            beta, t, gt = _descent_diagonal(structure, m, osborne_scaling(structure, m),
+                                            np.zeros(m.shape[:-1]), iterations)
+            t0, g0 = np.einsum("ki,ij->kij", t, eye), np.einsum("ki,ij->kij", gt, eye)
+        else:
+            t0, g0 = warm
+        beta, t_mat, gt = _descent_dense(structure, m, t0, np.array(g0, dtype=complex), iterations,
+                                         warm is not None)
+        return beta, _ct(t_mat) @ t_mat, _ct(t_mat) @ gt @ t_mat, (t_mat, gt)
     if warm is None:
         t0, g0 = osborne_scaling(structure, m), np.zeros(m.shape[:-1])
     else:
         t0, g0 = warm
     beta, t, gt = _descent_diagonal(structure, m, t0, g0, iterations, warm is not None)
-    eye = np.eye(n)
     d = np.einsum("ki,ij->kij", t**2, eye).astype(complex)
     g = np.einsum("ki,ij->kij", gt * t**2, eye).astype(complex)
     return beta, d, g, (t, gt)

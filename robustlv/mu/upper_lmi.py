@@ -7,10 +7,11 @@ For a fixed ``beta`` the condition
 is a linear matrix inequality in ``D`` (Hermitian, commuting with Delta) and
 ``G`` (Hermitian, non-zero on the real blocks only); ``D >= I`` fixes the
 scale of the homogeneous condition. The smallest feasible ``beta`` (a
-generalised-eigenvalue problem) is found by bisection on ``beta``, and each
-feasible ``D, G`` returned by the solver is re-evaluated exactly by
+generalised-eigenvalue problem) is found by a descending search from the
+feasible top of the bracket, then bisection on ``beta``; each feasible
+``D, G`` returned by the solver is re-evaluated exactly by
 :func:`robustlv.mu.certificate.lmi_beta`, which usually lands below the trial
-``beta`` and shortens the bisection.
+``beta`` and shortens the search.
 """
 
 import warnings
@@ -41,7 +42,7 @@ def _structured_variables(structure):
 
 
 def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=30):
-    """Smallest beta of the D,G-scaling LMI for one padded matrix, by bisection.
+    """Smallest beta of the D,G-scaling LMI for one padded matrix, by a search on beta.
 
     Parameters
     ----------
@@ -52,7 +53,8 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=30):
         Bracket: ``beta_low`` is a lower bound of the optimum (e.g. the mu lower
         bound), ``beta_high`` a feasible value (e.g. the fast upper bound).
     rtol : float
-        Stop when ``beta_high - beta_low <= rtol * beta_high``.
+        Stop when the bracket ``[low, high]`` of the optimum (``high`` the best
+        feasible beta so far) satisfies ``high - low <= rtol * high``.
     max_solves : int
         Most SDP solves.
 
@@ -75,10 +77,14 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=30):
                          [d_var >> np.eye(n), lhs << 0])
     best = (beta_high, None, None)
     low, high = max(beta_low, 0.0), beta_high
+    # A descending search from the feasible top: the first trial, just below it,
+    # settles a fast bound that is already optimal to rtol in one solve; the step
+    # grows while trials stay feasible, and bisection takes over once one fails.
+    step = rtol
     for _ in range(max_solves):
-        if high - low <= rtol * high:
+        if high - low <= rtol * high * (1 + 1e-9):
             break
-        trial = 0.5 * (low + high) if low > 0 else 0.5 * high
+        trial = max(high * (1 - step), 0.5 * (low + high))
         beta2.value = trial**2
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -99,8 +105,10 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=30):
         exact = lmi_beta(m, d_val, g_val)
         if exact < best[0]:
             best = (exact, d_val, g_val)
-        high = min(high, max(exact, trial))
         if exact > trial * (1 + 10 * rtol):
             # The solver called an inaccurate point feasible; treat the trial as infeasible.
             low = trial
+            continue
+        high = min(high, exact)
+        step *= 4
     return best
