@@ -177,17 +177,15 @@ class _RealLoop:
             previous = s
         return None
 
-    def crossing_gradient(self, s, v):
-        """``Re d lambda / d delta_i`` per block of the eigenvalue of largest real part at ``s V``."""
+    def mode_gradients(self, s, v):
+        """Eigenvalues ``lambda_k`` of the loop at ``s V`` and ``Re d lambda_k / d delta_i`` per block (row k)."""
         wire_delta = s * self.wire_values(v)
         ev, left, right = scipy.linalg.eig(self.closed(wire_delta), left=True, right=True)
-        j = int(np.argmax(ev.real))
-        x, y = right[:, j], left[:, j]
         eye = np.eye(self.wires)
-        row = np.linalg.solve((eye - wire_delta[:, None] * self.d).T, np.conj(y) @ self.b)
-        column = np.linalg.solve(eye - self.d * wire_delta[None, :], self.c @ x)
-        per_wire = row * column / np.vdot(y, x)
-        return np.bincount(self.expand, weights=per_wire.real, minlength=self.sizes.size)
+        rows = np.linalg.solve((eye - wire_delta[:, None] * self.d).T, (np.conj(left).T @ self.b).T).T
+        columns = np.linalg.solve(eye - self.d * wire_delta[None, :], self.c @ right)
+        per_wire = np.real(rows * columns.T / np.sum(np.conj(left) * right, axis=0)[:, None])
+        return ev, np.stack([np.bincount(self.expand, weights=g, minlength=self.sizes.size) for g in per_wire])
 
 
 def _mode_vertices(loop, s, v, count):
@@ -198,13 +196,7 @@ def _mode_vertices(loop, s, v, count):
     vertex ``sign(g_k)``, after ``-Re lambda_k / ||g_k||_1``; the modes are
     ranked by that distance.
     """
-    wire_delta = s * loop.wire_values(v)
-    ev, left, right = scipy.linalg.eig(loop.closed(wire_delta), left=True, right=True)
-    eye = np.eye(loop.wires)
-    rows = np.linalg.solve((eye - wire_delta[:, None] * loop.d).T, (np.conj(left).T @ loop.b).T).T
-    columns = np.linalg.solve(eye - loop.d * wire_delta[None, :], loop.c @ right)
-    per_wire = np.real(rows * columns.T / np.sum(np.conj(left) * right, axis=0)[:, None])
-    gradients = np.stack([np.bincount(loop.expand, weights=g, minlength=loop.sizes.size) for g in per_wire])
+    ev, gradients = loop.mode_gradients(s, v)
     norm = np.abs(gradients).sum(axis=1)
     usable = (ev.imag >= 0) & (norm > 0)
     distance = np.where(usable, -ev.real / np.where(norm > 0, norm, 1.0), np.inf)
@@ -262,7 +254,8 @@ class _RealSearch:
             s, v, omega = self.best
             if not np.isfinite(omega):
                 return
-            gradient = self.loop.crossing_gradient(s, v)
+            ev, gradients = self.loop.mode_gradients(s, v)
+            gradient = gradients[int(np.argmax(ev.real))]
             vertex = np.where(gradient != 0, np.sign(gradient), v)
             if np.array_equal(vertex, v) or not self.consider(vertex):
                 return
@@ -289,7 +282,7 @@ def _real_bound(structure, loop, matrix_at, search):
     s, v, omega = search.best
     real_structure = BlockStructure.from_blocks([RealScalar(int(r)) for r in loop.sizes])
     start = np.diag(s * loop.wire_values(v)).astype(complex)
-    if np.isfinite(omega) and omega > 0:
+    if 0 < omega < np.inf:
         _, polished, _ = local_search(real_structure, matrix_at, [start],
                                       omega_bracket=(0.98 * omega, 1.02 * omega), omega_start=omega)
     else:
@@ -579,11 +572,14 @@ def _performance_bound(structure, loop, matrix_at, grid, m_grid, search, real, s
 
 def _polished_performance(structure, loop, matrix_at, delta, omega):
     """The local search on ``(delta, omega)`` from a balance; kept when its real blocks leave the loop stable."""
-    bracket = (0.98 * omega, 1.02 * omega) if omega > 0 else None
-    _, polished, w = local_search(structure, matrix_at, [delta], omega_bracket=bracket, omega_start=omega)
+    if 0 < omega < np.inf:
+        _, polished, w = local_search(structure, matrix_at, [delta], omega_bracket=(0.98 * omega, 1.02 * omega),
+                                      omega_start=omega)
+    else:
+        _, polished, w = local_search(structure, lambda _omega: matrix_at(omega), [delta])
+        w = omega
     if polished is None:
         return []
-    w = omega if w is None else w
     n = loop.wires
     wire_delta = np.real(np.diag(polished)[:n])
     if np.linalg.eigvals(loop.closed(wire_delta)).real.max() >= 0.0:
