@@ -93,7 +93,8 @@ class RayBound:
     direction : ndarray (n_real,)
         ``v_i`` of the real blocks, ``max |v_i| = 1``: ``delta`` is ``diag(v_i I) / lower``
         on the real blocks (robust stability), or ``s diag(v_i I)`` with ``s <= 1 / lower``
-        (robust performance).
+        and the loop closed by it stable (robust performance); zero when ``lower`` is 0 or
+        is the nominal performance (real blocks at 0).
     """
 
     lower: float
