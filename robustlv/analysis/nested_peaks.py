@@ -1,4 +1,9 @@
-"""Robust stability and robust performance sweeps made consistent with each other.
+"""Robust stability and robust performance peaks: sharpened by the ray search, consistent with each other.
+
+A sweep's lower bound comes from frequency-domain searches at a few frequencies; the ray search of
+the state-space model (:func:`robustlv.mu.ray_lower_bound`) sees every frequency at once, so
+:func:`with_ray_bound` takes its perturbation when it is larger and evaluates the upper bound
+at its frequency.
 
 The robust-stability problem is the principal sub-problem of the robust-performance one: with
 ``M = [[M11, M12], [M21, M22]]`` and ``Delta_RP = diag(Delta, Delta_p)``, ``Delta_p = 0`` gives
@@ -17,7 +22,7 @@ import dataclasses
 
 import numpy as np
 
-from robustlv.mu import BlockStructure, frequency_response, mu
+from robustlv.mu import BlockStructure, frequency_response, mu, ray_lower_bound
 
 
 def with_frequencies(sweep, system, blocks, omegas, options):
@@ -40,6 +45,17 @@ def with_frequencies(sweep, system, blocks, omegas, options):
         delta = bounds.delta if bounds.delta.ndim == 3 else bounds.delta[None]
         changes.update(peak_lower=float(lower[best]), peak_omega=float(omegas[best]), peak_delta=delta[best])
     return dataclasses.replace(sweep, **changes)
+
+
+def with_ray_bound(sweep, system, blocks, options):
+    """``sweep`` with the ray search's lower bound when it is larger (finite frequencies only), and the upper
+    bound evaluated at that frequency."""
+    bound = ray_lower_bound(system, blocks, omega=sweep.omega, starts=[sweep.peak_delta], seed=options.seed)
+    if not (bound.lower > sweep.peak_lower and np.isfinite(bound.omega)):
+        return sweep
+    sweep = dataclasses.replace(sweep, peak_lower=float(bound.lower), peak_omega=float(bound.omega),
+                                peak_delta=bound.delta)
+    return with_frequencies(sweep, system, blocks, [bound.omega], options)
 
 
 def padded_delta(delta, shape):

@@ -35,7 +35,7 @@ import dataclasses
 import numpy as np
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
-from robustlv.analysis.nested_peaks import nested_sweeps
+from robustlv.analysis.nested_peaks import nested_sweeps, with_ray_bound
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, performance_scaling
 from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck, SliceRobustness
 from robustlv.analysis.worst_case import performance_gain, worst_case
@@ -138,8 +138,8 @@ def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_M
     structure = [RealScalar(b.size) for b in blocks]
     rs_system = subsystem(system, wp, zp)
     rp_structure = structure + [ComplexFull(1, 1)]
-    rs_sweep = mu_sweep(rs_system, structure, omega, options=options)
-    rp_sweep = mu_sweep(system, rp_structure, omega, options=options)
+    rs_sweep = with_ray_bound(mu_sweep(rs_system, structure, omega, options=options), rs_system, structure, options)
+    rp_sweep = with_ray_bound(mu_sweep(system, rp_structure, omega, options=options), system, rp_structure, options)
     rs_sweep, rp_sweep = nested_sweeps(rs_sweep, rp_sweep, rs_system, system, structure, rp_structure, options)
 
     def gain(rebuilt, frequency):
