@@ -37,6 +37,7 @@ _CHUNK = 64
 _COARSE_STRIDE = 8
 _ZOOM_POINTS = 17
 _REFINE_BATCH = 8
+_SEED_RTOL = 1e-2
 
 
 @dataclass(frozen=True)
@@ -293,10 +294,15 @@ def _searched_grid(points, structure, options):
 
 
 def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
-    """Nested dense grids on [lo, hi] around the largest lower (then upper) bound."""
+    """Nested dense grids on [lo, hi] around the largest lower (then upper) bound.
+
+    The first grid starts cold, the nested ones from their nearest neighbours.
+    """
+    cold = True
     while True:
         w = np.linspace(lo, hi, _ZOOM_POINTS)
-        up, low, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options)
+        up, low, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
+        cold = False
         score = low if low.max() > 0 else up
         centre = w[int(np.argmax(score))]
         step = (hi - lo) / (_ZOOM_POINTS - 1)
@@ -325,14 +331,17 @@ def _refine(points, structure, options, peak_lower, budget):
     """Branch and bound over frequency on the upper bound.
 
     Repeatedly takes the frequency with the largest upper bound while it
-    exceeds the best lower bound by more than ``gap_rtol``. Once exact
-    solutions exist, it and the other bounds above them are refined from the
-    scalings of the nearest exact solution (near a peak, the fast optimisation
-    can stall at a kink the exact solve got past). The first exact LMI goes to
-    the largest bound, later ones to refined bounds; a cheap bound is refined
-    (with every cheap bound above the largest refined one, highest first, in
-    batches) by the full fast optimisation continued from its own scalings. It stops when the
-    largest bound has had all the effort available.
+    exceeds the best lower bound by more than ``gap_rtol``. Near an exact
+    solution (within ``_SEED_RTOL`` in frequency) it and the other bounds
+    above the exact ones are refined from the scalings of that solution (the
+    fast optimisation can stall at a kink the exact solve got past). The
+    first exact LMI goes to the largest bound, later ones to refined bounds. A
+    cheap bound is refined, with every cheap bound above the largest refined
+    one (highest first, in batches), by the full fast optimisation from a
+    cold start (a warm start from a neighbour whose worst direction differs
+    can stall). It stops when the largest bound has had all the effort
+    available: ``budget`` ``(refinements, exact solves)``, of which the rest
+    is returned.
     """
     full = options.upper_iterations
     refines, exacts = budget
@@ -344,14 +353,18 @@ def _refine(points, structure, options, peak_lower, budget):
         if upper[top] <= floor:
             return refines, exacts
         exact = np.flatnonzero(level == 2)
-        if exact.size and not seeded[top] and level[top] < 2 and refines > 0:
-            settled = upper[exact].max()
-            batch = np.flatnonzero((level < 2) & ~seeded & (upper > settled))
+        omega = np.array(points.omega)
+        near = np.zeros(level.size, dtype=bool)
+        nearest = np.zeros(level.size, dtype=int)
+        if exact.size:
+            distance = np.abs(omega[:, None] - omega[exact][None, :])
+            nearest = exact[distance.argmin(axis=1)]
+            near = distance.min(axis=1) <= _SEED_RTOL * omega[nearest]
+        if near[top] and not seeded[top] and level[top] < 2 and refines > 0:
+            batch = np.flatnonzero((level < 2) & ~seeded & near & (upper > upper[exact].max()))
             batch = batch[np.argsort(-upper[batch])][:min(_REFINE_BATCH, refines)]
             refines -= batch.size
-            known = np.array(points.omega)[exact]
-            nearest = exact[np.abs(known[None, :] - np.array(points.omega)[batch][:, None]).argmin(axis=1)]
-            _refit(points, structure, batch, points.warm_of(nearest), full, options.lmi_rtol)
+            _refit(points, structure, batch, points.warm_of(nearest[batch]), full, options.lmi_rtol)
             for i in batch:
                 points.seeded[i] = True
         elif level[top] < 2 and exacts > 0 and (level[top] == 1 or exact.size == 0 or refines == 0):
@@ -366,13 +379,13 @@ def _refine(points, structure, options, peak_lower, budget):
             batch = np.flatnonzero((level == 0) & (upper > settled))
             batch = batch[np.argsort(-upper[batch])][:min(_REFINE_BATCH, refines)]
             refines -= batch.size
-            _refit(points, structure, batch, points.warm_of(batch), full, options.lmi_rtol)
+            _refit(points, structure, batch, None, full, options.lmi_rtol)
         else:
             return refines, exacts
 
 
 def _refit(points, structure, batch, warm, iterations, lmi_rtol):
-    """The full fast optimisation at points ``batch`` from ``warm``; keeps the better bounds."""
+    """The full fast optimisation at points ``batch`` from ``warm`` (None: cold); keeps the better bounds."""
     mp = structure.pad(np.stack([points.matrix[i] for i in batch]))
     up, d, g, reached = fast_upper(structure, mp, iterations, warm, lmi_rtol)
     for j, i in enumerate(batch):
