@@ -47,10 +47,11 @@ def with_frequencies(sweep, system, blocks, omegas, options):
     return dataclasses.replace(sweep, **changes)
 
 
-def with_ray_bound(sweep, system, blocks, options):
+def with_ray_bound(sweep, system, blocks, options, starts=()):
     """``sweep`` with the ray search's lower bound when it is larger (finite frequencies only), and the upper
-    bound evaluated at that frequency."""
-    bound = ray_lower_bound(system, blocks, omega=sweep.omega, starts=[sweep.peak_delta], seed=options.seed)
+    bound evaluated at that frequency; ``starts`` are further perturbations to start the search from."""
+    bound = ray_lower_bound(system, blocks, omega=sweep.omega, starts=[sweep.peak_delta, *starts],
+                            seed=options.seed)
     if not (bound.lower > sweep.peak_lower and np.isfinite(bound.omega)):
         return sweep
     sweep = dataclasses.replace(sweep, peak_lower=float(bound.lower), peak_omega=float(bound.omega),

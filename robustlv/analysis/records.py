@@ -76,7 +76,8 @@ class WorstCase:
     verified : bool
         The rebuilt vehicle confirms the bound: unstable from a scale within
         the axis non-linearity of 1 (stability), or a performance gain at least
-        ``mu_lower`` within it (performance).
+        ``mu_lower`` within it or a loss of stability at ``Delta`` scaled by 1 + that
+        tolerance (performance).
     """
 
     kind: str

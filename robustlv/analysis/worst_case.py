@@ -10,9 +10,10 @@ system around it:
 
 * robust stability: the rebuilt loop along the ray ``s Delta`` must lose
   stability at a scale ``s`` no larger than 1 (to the LFT's non-linearity);
-* robust performance: the rebuilt loop at ``Delta`` must be stable with a
-  scaled gust-to-incidence gain at ``w*`` of at least ``mu_lower`` (to the
-  same tolerance), i.e. it misses the requirement scaled by ``1 / mu``.
+* robust performance: the rebuilt loop at ``Delta`` must have a scaled
+  gust-to-incidence gain at ``w*`` of at least ``mu_lower`` (to the same
+  tolerance), i.e. miss the requirement scaled by ``1 / mu``, or lose
+  stability at ``Delta`` scaled by ``1 + tolerance``.
 """
 
 import numpy as np
@@ -133,7 +134,9 @@ def worst_case(kind, sweep, ifl, blocks, loop, rebuild, performance=None):
         pole = largest_pole_real(rebuilt)
         scale = None
         gain = performance(rebuilt, sweep.peak_omega) if pole < 0 else np.inf
-        verified = gain >= sweep.peak_lower * (1.0 - tol)
+        # A worst case next to the stability crossing (its gain grows without bound there) may cross on the
+        # rebuilt vehicle only a little further out: losing stability within the tolerance also breaks it.
+        verified = gain >= sweep.peak_lower * (1.0 - tol) or pole_at(1.0 + tol) >= 0.0
     return WorstCase(kind=kind, frequency_rad_s=float(sweep.peak_omega), size=1.0 / sweep.peak_lower,
                      parameters=physical(ifl, deltas), lft_pole_real=float(lft_pole), rebuilt_pole_real=pole,
                      destabilising_scale=scale, performance_gain=gain, verified=bool(verified))
