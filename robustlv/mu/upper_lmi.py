@@ -7,11 +7,19 @@ For a fixed ``beta`` the condition
 is a linear matrix inequality in ``D`` (Hermitian, commuting with Delta) and
 ``G`` (Hermitian, non-zero on the real blocks only); ``D >= I`` fixes the
 scale of the homogeneous condition. The smallest feasible ``beta`` (a
-generalised-eigenvalue problem) is found by a descending search from the
-feasible top of the bracket, then bisection on ``beta``; each feasible
-``D, G`` returned by the solver is re-evaluated exactly by
-:func:`robustlv.mu.certificate.lmi_beta`, which usually lands below the trial
-``beta`` and shortens the search.
+generalised-eigenvalue problem) is approached from above: each solve asks
+for ``beta`` a relative ``rtol`` below the best so far and maximises the
+margin of the LMI there,
+
+    minimise s  subject to  M^H D M + j (G M - M^H G) - beta^2 D <= s I,
+                            I <= D <= kappa I,
+
+and the ``D, G`` it returns are re-evaluated exactly by
+:func:`robustlv.mu.certificate.lmi_beta`, which lands below the trial by an
+amount that grows with the margin (a Dinkelbach-type step; usually two or
+three solves reach the optimum). It stops when a solve cannot improve the
+best bound by ``rtol`` (``s > 0`` or no gain) or the trial reaches the lower
+end of the bracket.
 """
 
 import warnings
@@ -41,74 +49,68 @@ def _structured_variables(structure):
         (g if len(g_terms) != 1 else g_terms[0])
 
 
-def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=30):
-    """Smallest beta of the D,G-scaling LMI for one padded matrix, by a search on beta.
+def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kappa=1e3):
+    """Smallest beta of the D,G-scaling LMI for one padded matrix, approached from above.
 
     Parameters
     ----------
     structure : BlockStructure
     m : ndarray (N, N)
-        Padded matrix.
+        Padded matrix, best already scaled by a good ``D`` (then the optimum
+        is near ``D = I`` and well inside ``D <= kappa I``).
     beta_low, beta_high : float
-        Bracket: ``beta_low`` is a lower bound of the optimum (e.g. the mu lower
-        bound), ``beta_high`` a feasible value (e.g. the fast upper bound).
+        Bracket: no trial goes below ``beta_low`` (e.g. a mu lower bound);
+        ``beta_high`` is a feasible value (e.g. the fast upper bound).
     rtol : float
-        Stop when the bracket ``[low, high]`` of the optimum (``high`` the best
-        feasible beta so far) satisfies ``high - low <= rtol * high``.
+        Relative improvement each solve asks for; the search stops when a
+        solve does not deliver it.
     max_solves : int
         Most SDP solves.
+    kappa : float
+        Bound of ``D`` that keeps the margin finite.
 
     Returns
     -------
     beta : float
         ``lmi_beta`` of the best scalings found (not yet eigenvalue-checked).
     d, g : ndarray (N, N) or None
-        The scalings, or None when no solve was feasible below ``beta_high``.
+        The scalings, or None when no solve improved on ``beta_high``.
     """
     n = structure.padded_size
     d_var, g_var = _structured_variables(structure)
     beta2 = cp.Parameter(nonneg=True)
+    margin = cp.Variable()
     mh = m.conj().T
     lhs = mh @ d_var @ m - beta2 * d_var
     if g_var is not None:
         lhs = lhs + 1j * (g_var @ m - mh @ g_var)
     lhs = 0.5 * (lhs + lhs.H)
-    problem = cp.Problem(cp.Minimize(cp.real(cp.trace(d_var))),
-                         [d_var >> np.eye(n), lhs << 0])
+    eye = np.eye(n)
+    problem = cp.Problem(cp.Minimize(margin), [d_var >> eye, d_var << kappa * eye, lhs << margin * eye])
     best = (beta_high, None, None)
-    low, high = max(beta_low, 0.0), beta_high
-    # A descending search from the feasible top: the first trial, just below it,
-    # settles a fast bound that is already optimal to rtol in one solve; the step
-    # grows while trials stay feasible, and bisection takes over once one fails.
-    step = rtol
     for _ in range(max_solves):
-        if high - low <= rtol * high * (1 + 1e-9):
+        trial = best[0] * (1 - rtol)
+        if trial <= beta_low:
             break
-        trial = max(high * (1 - step), 0.5 * (low + high))
         beta2.value = trial**2
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             try:
                 problem.solve(solver=cp.CLARABEL)
             except cp.SolverError:
-                low = trial
-                continue
-        if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or d_var.value is None:
-            low = trial
-            continue
+                break
+        if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or d_var.value is None \
+                or margin.value > 0:
+            break
         d_val = 0.5 * (d_var.value + d_var.value.conj().T)
         g_val = np.zeros((n, n), dtype=complex) if g_var is None \
             else 0.5 * (g_var.value + g_var.value.conj().T)
         if np.linalg.eigvalsh(d_val)[0] <= 0:
-            low = trial
-            continue
+            break
         exact = lmi_beta(m, d_val, g_val)
-        if exact < best[0]:
-            best = (exact, d_val, g_val)
-        if exact > trial * (1 + 10 * rtol):
-            # The solver called an inaccurate point feasible; treat the trial as infeasible.
-            low = trial
-            continue
-        high = min(high, exact)
-        step *= 4
+        if exact > trial:
+            if exact < best[0]:
+                best = (exact, d_val, g_val)
+            break
+        best = (exact, d_val, g_val)
     return best
