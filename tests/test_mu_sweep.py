@@ -53,3 +53,18 @@ def test_frequency_response_data_gives_grid_peak():
     # One full block: mu = sigma_max at every frequency (Packard & Doyle 1993).
     assert np.allclose(sweep.upper, sigma, rtol=1e-6)
     assert sweep.peak_omega == omega[np.argmax(sigma)]
+
+
+def test_branch_and_bound_peak_as_tight_as_full_effort_everywhere():
+    # Independent path: mu() with the full effort at every frequency the sweep evaluated;
+    # the sweep spends it only where the peak can be, so its peak must be as tight, and
+    # every cheap bound must still lie above the lower bound found there.
+    system = _stable_system(3, states=8, outputs=4, inputs=4)
+    blocks = [RealScalar(2), RealScalar(1), ComplexScalar(1)]
+    omega = np.logspace(-1, 1, 30)
+    sweep = mu_sweep(system, blocks, omega, options=MuOptions(sdp="never"))
+    reference = np.moveaxis(system.frequency_response(sweep.evaluated_omega).complex, -1, 0)
+    pointwise = mu(reference, blocks, options=MuOptions(sdp="never"))
+    assert sweep.peak_upper <= pointwise.upper.max() * (1 + 1e-3)
+    assert np.all(sweep.evaluated_upper >= pointwise.lower * (1 - 1e-9))
+    assert sweep.peak_upper >= pointwise.lower.max() * (1 - 1e-9)

@@ -12,7 +12,7 @@ for ``beta`` a relative ``rtol`` below the best so far and maximises the
 margin of the LMI there,
 
     minimise s  subject to  M^H D M + j (G M - M^H G) - beta^2 D <= s I,
-                            I <= D <= kappa I,
+                            I <= D <= kappa I,  -kappa I <= G <= kappa I,
 
 and the ``D, G`` it returns are re-evaluated exactly by
 :func:`robustlv.mu.certificate.lmi_beta`, which lands below the trial by an
@@ -67,7 +67,7 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kapp
     max_solves : int
         Most SDP solves.
     kappa : float
-        Bound of ``D`` that keeps the margin finite.
+        Bound of ``D`` and ``G`` that keeps the margin finite.
 
     Returns
     -------
@@ -77,6 +77,10 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kapp
         The scalings, or None when no solve improved on ``beta_high``.
     """
     n = structure.padded_size
+    # mu is homogeneous in M: solving for M / sigma_max(M) keeps the margin of order one.
+    scale = max(np.linalg.norm(m, 2), 1e-300)
+    m = m / scale
+    beta_low, beta_high = beta_low / scale, beta_high / scale
     d_var, g_var = _structured_variables(structure)
     beta2 = cp.Parameter(nonneg=True)
     margin = cp.Variable()
@@ -86,7 +90,10 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kapp
         lhs = lhs + 1j * (g_var @ m - mh @ g_var)
     lhs = 0.5 * (lhs + lhs.H)
     eye = np.eye(n)
-    problem = cp.Problem(cp.Minimize(margin), [d_var >> eye, d_var << kappa * eye, lhs << margin * eye])
+    bounded = [d_var >> eye, d_var << kappa * eye]
+    if g_var is not None:
+        bounded += [g_var << kappa * eye, g_var >> -kappa * eye]
+    problem = cp.Problem(cp.Minimize(margin), bounded + [lhs << margin * eye])
     best = (beta_high, None, None)
     for _ in range(max_solves):
         trial = best[0] * (1 - rtol)
@@ -113,4 +120,5 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kapp
                 best = (exact, d_val, g_val)
             break
         best = (exact, d_val, g_val)
-    return best
+    beta, d_best, g_best = best
+    return beta * scale, d_best, None if g_best is None else g_best * scale
