@@ -51,7 +51,10 @@ class MuOptions:
     peak_rtol : float
         Relative tolerance on the peak frequency of a sweep.
     peak_candidates : int
-        Number of grid intervals a sweep refines when searching for the peak.
+        Number of grid intervals a sweep refines when searching for the peak
+        (0: no search between grid points and no local search for the lower
+        bound at the largest upper bound, only the branch and bound of the
+        upper bound over the frequencies evaluated).
     """
 
     gap_rtol: float = 1e-3

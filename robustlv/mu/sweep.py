@@ -261,7 +261,7 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
                         points.lower[-1], points.delta[-1] = value, attaining
             _zoom(points, structure, matrix_at, lo, hi, fast, options.peak_rtol)
         budget = _refine(points, structure, options, max(points.lower), budget)
-        if searched:
+        if searched and count > 0:
             top = int(np.argmax(points.upper))
             if points.upper[top] > max(points.lower) * (1 + options.gap_rtol):
                 _search_lower(points, structure, top, fast)

@@ -42,31 +42,40 @@ def _timed(func):
 
 
 CURVE = MuOptions(sdp="never", peak_candidates=0)
+"""The whole curve, tight where the peak can be (branch and bound) and certified everywhere."""
+TIGHT = MuOptions(sdp="never", peak_candidates=0, grid_effort=1.0)
+"""The whole curve with the full effort at every frequency."""
 
 
 def mixed_against_ab13md(stride=10):
-    """AB13MD needs 0.5-30 s per matrix on this system, so it runs on every
-    ``stride``-th frequency; robustlv runs on that same sub-grid (the ratio)
-    and on the full grid."""
+    """AB13MD can take seconds per matrix, so it runs on every ``stride``-th
+    frequency; robustlv runs on that same sub-grid (the ratio) and on the
+    full grid (400 frequencies against AB13MD's time extrapolated)."""
     blocks = [RealScalar(1)] * 15 + [ComplexScalar(1)]
     system = _stable(30, 16, 16, seed=1)
     omega = np.logspace(-2, 2, 400)
     sub = omega[::stride]
-    curve, t_full = _timed(lambda: mu_sweep(system, blocks, omega, options=CURVE))
-    sub_curve, t_sub = _timed(lambda: mu_sweep(system, blocks, sub, options=CURVE))
     reference, t_ab = _timed(lambda: _ab13md_curve(frequency_response(system, sub), blocks))
-    peak, t_peak = _timed(lambda: mu_sweep(system, blocks, omega))
     print("16x16, 15 real + 1 complex scalar, random stable 30-state system")
-    print(f"  robustlv upper+lower curve, 400 frequencies   {t_full:8.2f} s")
-    print(f"  robustlv upper+lower curve, {sub.size} frequencies    {t_sub:8.2f} s")
-    print(f"  ab13md upper curve, same {sub.size} frequencies       {t_ab:8.2f} s")
-    print(f"  time ratio robustlv/ab13md ({sub.size} frequencies)   {t_sub / t_ab:8.4f}   (target <= 0.1)")
-    print(f"  time ratio robustlv(400)/ab13md(400, extrapolated x{stride}) {t_full / (stride * t_ab):8.4f}")
-    print(f"  max upper_robustlv/upper_ab13md  {np.max(sub_curve.upper / reference):.6f}"
-          f"  (full grid at the same points: {np.max(curve.upper[::stride] / reference):.6f})")
-    print(f"  median lower/upper (400)  {np.median(curve.lower / curve.upper):.4f}")
-    print(f"  certified peak, 400 frequencies: {t_peak:.2f} s; upper {peak.peak_upper:.6g} at "
-          f"{peak.peak_upper_omega:.6g} rad/s, lower {peak.peak_lower:.6g} at {peak.peak_omega:.6g} rad/s")
+    print(f"  ab13md upper curve, {sub.size} frequencies                  {t_ab:8.2f} s")
+    for name, options in (("branch and bound", CURVE), ("full effort everywhere", TIGHT)):
+        curve, t_full = _timed(lambda: mu_sweep(system, blocks, omega, options=options))
+        sub_curve, t_sub = _timed(lambda: mu_sweep(system, blocks, sub, options=options))
+        print(f"  robustlv curve ({name})")
+        print(f"    upper+lower, 400 frequencies  {t_full:8.2f} s   ratio to ab13md(400, extrapolated "
+              f"x{stride}) {t_full / (stride * t_ab):8.4f}   (target <= 0.1)")
+        print(f"    upper+lower, {sub.size} frequencies   {t_sub:8.2f} s   ratio to ab13md({sub.size}) "
+              f"{t_sub / t_ab:8.4f}")
+        print(f"    peak upper robustlv/ab13md: 400-grid {curve.peak_upper / reference.max():.6f}, "
+              f"{sub.size}-grid {sub_curve.peak_upper / reference.max():.6f}")
+        print(f"    max upper_robustlv/upper_ab13md at the {sub.size} points: {sub.size}-grid "
+              f"{np.max(sub_curve.upper / reference):.6f}, 400-grid {np.max(curve.upper[::stride] / reference):.6f}")
+        print(f"    median lower/upper (400)  {np.median(curve.lower / curve.upper):.4f}")
+    peak, t_peak = _timed(lambda: mu_sweep(system, blocks, omega))
+    print(f"  time to a certified peak (default options, 400 frequencies, exact LMI at the peak): {t_peak:.2f} s, "
+          f"ratio to ab13md(400, extrapolated) {t_peak / (stride * t_ab):.4f}")
+    print(f"    upper {peak.peak_upper:.6g} at {peak.peak_upper_omega:.6g} rad/s, lower {peak.peak_lower:.6g} "
+          f"at {peak.peak_omega:.6g} rad/s; ab13md's largest on its grid {reference.max():.6g}")
 
 
 def complex_against_dkpy(frequencies=20):
@@ -86,7 +95,7 @@ def complex_against_dkpy(frequencies=20):
 
 
 def growth():
-    print("growth (mixed: half real, half complex scalars), time of the upper+lower curve")
+    print("growth (mixed: half real, half complex scalars), time of the upper+lower curve (branch and bound)")
     for size in (8, 16, 32):
         blocks = [RealScalar(1)] * (size // 2) + [ComplexScalar(1)] * (size - size // 2)
         system = _stable(30, size, size, seed=size)
