@@ -25,6 +25,11 @@ class MuOptions:
         The same in a sweep (its exact solves only settle the peak).
     max_sdp : int
         Most exact solves a sweep does.
+    sdp_max_size : int
+        Largest padded size of ``M`` for which a sweep solves the exact LMI
+        (the interior-point time grows with the sixth power of it: about 0.3 s
+        a solve at 16, 20 s at 33); above it a sweep spends ten times
+        ``upper_iterations`` of the fast optimisation instead.
     upper_iterations : int
         Iterations of the fast D,G optimisation (BFGS).
     grid_effort : float
@@ -62,6 +67,7 @@ class MuOptions:
     sdp_rtol: float = 1e-4
     sweep_sdp_rtol: float = 1e-3
     max_sdp: int = 4
+    sdp_max_size: int = 24
     upper_iterations: int = 150
     grid_effort: float = 0.25
     max_refine: int = 48
@@ -84,7 +90,7 @@ class MuOptions:
             if not 0 < value < 1:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a number in (0, 1).")
         for name in ("max_sdp", "upper_iterations", "lower_restarts", "lower_iterations",
-                     "search_max_blocks", "search_starts", "peak_candidates", "max_refine"):
+                     "search_max_blocks", "search_starts", "peak_candidates", "max_refine", "sdp_max_size"):
             value = getattr(self, name)
             if not isinstance(value, int) or value < 0:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a non-negative integer.")

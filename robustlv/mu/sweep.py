@@ -38,6 +38,7 @@ _COARSE_STRIDE = 8
 _ZOOM_POINTS = 17
 _REFINE_BATCH = 8
 _SEED_RTOL = 1e-2
+_DEEP = 10
 
 
 @dataclass(frozen=True)
@@ -339,7 +340,10 @@ def _refine(points, structure, options, peak_lower, budget):
     cheap bound is refined, with every cheap bound above the largest refined
     one (highest first, in batches), by the full fast optimisation from a
     cold start (a warm start from a neighbour whose worst direction differs
-    can stall). It stops when the largest bound has had all the effort
+    can stall). Above ``options.sdp_max_size`` the exact LMI is replaced by
+    ``_DEEP`` times the iterations continued from the bound's own scalings
+    (the solver's time grows too fast with the size). It stops when the
+    largest bound has had all the effort
     available: ``budget`` ``(refinements, exact solves)``, of which the rest
     is returned.
     """
@@ -369,11 +373,14 @@ def _refine(points, structure, options, peak_lower, budget):
                 points.seeded[i] = True
         elif level[top] < 2 and exacts > 0 and (level[top] == 1 or exact.size == 0 or refines == 0):
             exacts -= 1
-            mp = structure.pad(points.matrix[top][None])[0]
-            up, d, g = exact_upper(structure, mp, points.d[top], points.g[top], peak_lower, upper[top],
-                                   options.sweep_sdp_rtol, options.lmi_rtol)
-            warm = tuple(part[0] for part in warm_start_of(structure, d[None], g[None]))
-            points.improve(top, up, d, g, warm, 2)
+            mp = structure.pad(points.matrix[top][None])
+            if structure.padded_size <= options.sdp_max_size:
+                up, d, g = exact_upper(structure, mp[0], points.d[top], points.g[top], peak_lower, upper[top],
+                                       options.sweep_sdp_rtol, options.lmi_rtol)
+                warm = tuple(part[0] for part in warm_start_of(structure, d[None], g[None]))
+                points.improve(top, up, d, g, warm, 2)
+            else:
+                _refit(points, structure, [top], points.warm_of([top]), _DEEP * full, options.lmi_rtol, 2)
         elif level[top] == 0 and refines > 0:
             settled = upper[level > 0].max(initial=floor)
             batch = np.flatnonzero((level == 0) & (upper > settled))
@@ -384,9 +391,9 @@ def _refine(points, structure, options, peak_lower, budget):
             return refines, exacts
 
 
-def _refit(points, structure, batch, warm, iterations, lmi_rtol):
-    """The full fast optimisation at points ``batch`` from ``warm`` (None: cold); keeps the better bounds."""
+def _refit(points, structure, batch, warm, iterations, lmi_rtol, level=1):
+    """The fast optimisation at points ``batch`` from ``warm`` (None: cold); keeps the better bounds."""
     mp = structure.pad(np.stack([points.matrix[i] for i in batch]))
     up, d, g, reached = fast_upper(structure, mp, iterations, warm, lmi_rtol)
     for j, i in enumerate(batch):
-        points.improve(i, up[j], d[j], g[j], tuple(r[j] for r in reached), 1)
+        points.improve(i, up[j], d[j], g[j], tuple(r[j] for r in reached), level)

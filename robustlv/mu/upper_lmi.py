@@ -31,22 +31,31 @@ from robustlv.mu.blocks import ComplexFull, RealScalar
 from robustlv.mu.certificate import lmi_beta
 
 
-def _structured_variables(structure):
-    """``D`` and ``G`` of the padded problem as cvxpy expressions ``sum_b P_b X_b P_b^T``."""
+def _structured_variables(structure, kappa):
+    """``D`` and ``G`` of the padded problem as cvxpy expressions ``sum_b P_b X_b P_b^T``,
+    with the constraints ``I <= D_b <= kappa I``, ``-kappa I <= G_b <= kappa I`` block by block
+    (small cones, rather than cones of the size of ``M``)."""
     n = structure.padded_size
-    d_terms, g_terms = [], []
+    d_terms, g_terms, bounds = [], [], []
     for block, offset, size in zip(structure.blocks, structure.padded_offsets, structure.padded_sizes):
-        select = np.zeros((n, int(size)))
-        select[offset:offset + size, :] = np.eye(int(size))
+        size = int(size)
+        select = np.zeros((n, size))
+        select[offset:offset + size, :] = np.eye(size)
+        eye = np.eye(size)
         if isinstance(block, ComplexFull):
-            d_terms.append(cp.Variable(nonneg=True) * (select @ select.T))
+            scalar = cp.Variable()
+            d_terms.append(scalar * (select @ select.T))
+            bounds += [scalar >= 1, scalar <= kappa]
         else:
-            d_terms.append(select @ cp.Variable((int(size), int(size)), hermitian=True) @ select.T)
+            d_block = cp.Variable((size, size), hermitian=True)
+            d_terms.append(select @ d_block @ select.T)
+            bounds += [d_block >> eye, d_block << kappa * eye]
         if isinstance(block, RealScalar):
-            g_terms.append(select @ cp.Variable((int(size), int(size)), hermitian=True) @ select.T)
-    g = cp.sum(g_terms) if g_terms else None
-    return cp.sum(d_terms) if len(d_terms) > 1 else d_terms[0], \
-        (g if len(g_terms) != 1 else g_terms[0])
+            g_block = cp.Variable((size, size), hermitian=True)
+            g_terms.append(select @ g_block @ select.T)
+            bounds += [g_block << kappa * eye, g_block >> -kappa * eye]
+    g = (cp.sum(g_terms) if len(g_terms) > 1 else g_terms[0]) if g_terms else None
+    return cp.sum(d_terms) if len(d_terms) > 1 else d_terms[0], g, bounds
 
 
 def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kappa=1e3):
@@ -81,7 +90,7 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kapp
     scale = max(np.linalg.norm(m, 2), 1e-300)
     m = m / scale
     beta_low, beta_high = beta_low / scale, beta_high / scale
-    d_var, g_var = _structured_variables(structure)
+    d_var, g_var, bounded = _structured_variables(structure, kappa)
     beta2 = cp.Parameter(nonneg=True)
     margin = cp.Variable()
     mh = m.conj().T
@@ -89,11 +98,7 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kapp
     if g_var is not None:
         lhs = lhs + 1j * (g_var @ m - mh @ g_var)
     lhs = 0.5 * (lhs + lhs.H)
-    eye = np.eye(n)
-    bounded = [d_var >> eye, d_var << kappa * eye]
-    if g_var is not None:
-        bounded += [g_var << kappa * eye, g_var >> -kappa * eye]
-    problem = cp.Problem(cp.Minimize(margin), bounded + [lhs << margin * eye])
+    problem = cp.Problem(cp.Minimize(margin), bounded + [lhs << margin * np.eye(n)])
     best = (beta_high, None, None)
     for _ in range(max_solves):
         trial = best[0] * (1 - rtol)
