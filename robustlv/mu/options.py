@@ -70,7 +70,7 @@ class MuOptions:
     sdp_max_size: int = 24
     upper_iterations: int = 150
     grid_effort: float = 0.25
-    max_refine: int = 48
+    max_refine: int = 128
     lmi_rtol: float = 1e-9
     lower_restarts: int = 4
     lower_iterations: int = 60

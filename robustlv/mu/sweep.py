@@ -37,6 +37,7 @@ _CHUNK = 64
 _COARSE_STRIDE = 8
 _ZOOM_POINTS = 17
 _REFINE_BATCH = 8
+_SEED_BATCH = 32
 _SEED_RTOL = 1e-2
 _DEEP = 10
 
@@ -241,9 +242,11 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
     if searched:
         _searched_grid(points, structure, fast)
 
-    # The grid's peak first: the exact solutions there warm-start the zoom.
-    budget = (options.max_refine, options.max_sdp if options.sdp != "never" else 0)
-    budget = _refine(points, structure, options, max(points.lower), budget)
+    # The grid's peak first (half the exact solves): its solutions warm-start the zoom.
+    exacts = options.max_sdp if options.sdp != "never" else None
+    budget = _refine(points, structure, options, max(points.lower),
+                     (options.max_refine, None if exacts is None else exacts // 2))
+    budget = (budget[0], None if exacts is None else budget[1] + exacts - exacts // 2)
     if matrix_at is not None:
         upper, lower = np.array(points.upper)[grid], np.array(points.lower)[grid]
         count = options.peak_candidates
@@ -341,11 +344,11 @@ def _refine(points, structure, options, peak_lower, budget):
     one (highest first, in batches), by the full fast optimisation from a
     cold start (a warm start from a neighbour whose worst direction differs
     can stall). Above ``options.sdp_max_size`` the exact LMI is replaced by
-    ``_DEEP`` times the iterations continued from the bound's own scalings
-    (the solver's time grows too fast with the size). It stops when the
-    largest bound has had all the effort
+    ``_DEEP`` times the iterations from a cold start
+    (the solver's time grows too fast with the size), counted as a
+    refinement. It stops when the largest bound has had all the effort
     available: ``budget`` ``(refinements, exact solves)``, of which the rest
-    is returned.
+    is returned; ``exact solves`` None is the fast bound only.
     """
     full = options.upper_iterations
     refines, exacts = budget
@@ -366,21 +369,23 @@ def _refine(points, structure, options, peak_lower, budget):
             near = distance.min(axis=1) <= _SEED_RTOL * omega[nearest]
         if near[top] and not seeded[top] and level[top] < 2 and refines > 0:
             batch = np.flatnonzero((level < 2) & ~seeded & near & (upper > upper[exact].max()))
-            batch = batch[np.argsort(-upper[batch])][:min(_REFINE_BATCH, refines)]
+            batch = batch[np.argsort(-upper[batch])][:min(_SEED_BATCH, refines)]
             refines -= batch.size
             _refit(points, structure, batch, points.warm_of(nearest[batch]), full, options.lmi_rtol)
             for i in batch:
                 points.seeded[i] = True
-        elif level[top] < 2 and exacts > 0 and (level[top] == 1 or exact.size == 0 or refines == 0):
+        elif level[top] < 2 and structure.padded_size > options.sdp_max_size and refines > 0 \
+                and exacts is not None:
+            refines -= 1
+            _refit(points, structure, [top], None, _DEEP * full, options.lmi_rtol, 2)
+        elif level[top] < 2 and exacts and structure.padded_size <= options.sdp_max_size \
+                and (level[top] == 1 or exact.size == 0 or refines == 0):
             exacts -= 1
-            mp = structure.pad(points.matrix[top][None])
-            if structure.padded_size <= options.sdp_max_size:
-                up, d, g = exact_upper(structure, mp[0], points.d[top], points.g[top], peak_lower, upper[top],
-                                       options.sweep_sdp_rtol, options.lmi_rtol)
-                warm = tuple(part[0] for part in warm_start_of(structure, d[None], g[None]))
-                points.improve(top, up, d, g, warm, 2)
-            else:
-                _refit(points, structure, [top], points.warm_of([top]), _DEEP * full, options.lmi_rtol, 2)
+            mp = structure.pad(points.matrix[top][None])[0]
+            up, d, g = exact_upper(structure, mp, points.d[top], points.g[top], peak_lower, upper[top],
+                                   options.sweep_sdp_rtol, options.lmi_rtol)
+            warm = tuple(part[0] for part in warm_start_of(structure, d[None], g[None]))
+            points.improve(top, up, d, g, warm, 2)
         elif level[top] == 0 and refines > 0:
             settled = upper[level > 0].max(initial=floor)
             batch = np.flatnonzero((level == 0) & (upper > settled))
