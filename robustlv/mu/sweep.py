@@ -16,9 +16,11 @@ frequency gets a cheap certified upper bound, warm started from the scalings
 of the nearest frequency already evaluated; then, highest first, the
 frequencies whose upper bound exceeds both the best lower bound (by
 ``gap_rtol``) and every bound already refined get the full fast
-optimisation, and finally the exact LMI. A frequency whose cheap bound is
-below a refined one cannot hold the peak, so its bound is left as it is
-(certified, looser).
+optimisation, and finally the exact LMI, whose solution then warm-starts the
+frequencies next to it. This runs on the grid first (so the zoom starts from
+good scalings) and again over every frequency evaluated. A frequency whose
+cheap bound is below a refined one cannot hold the peak, so its bound is
+left as it is (certified, looser).
 """
 
 from dataclasses import dataclass, replace
@@ -109,11 +111,11 @@ class _Points:
     """Every frequency a sweep evaluated: matrix, bounds, scalings, warm start, effort.
 
     ``level`` is the effort spent on the upper bound: 0 cheap, 1 the full fast
-    optimisation continued from the cheap one, 2 the exact LMI.
+    optimisation (cold, or from a nearby exact solution: then ``seeded``), 2
+    the exact LMI (or, above ``sdp_max_size``, ten times the fast iterations).
     """
 
-    def __init__(self, structure):
-        self.structure = structure
+    def __init__(self):
         self.omega, self.matrix, self.upper, self.lower, self.delta = [], [], [], [], []
         self.d, self.g, self.warm, self.level, self.seeded = [], [], [], [], []
 
@@ -236,7 +238,7 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
         matrix_at = None
     m = structure.check_matrix(m, "frequency response")
     fast = replace(options, sdp="never")
-    points = _Points(structure)
+    points = _Points()
     grid = _grid_bounds(points, structure, omega, m, fast, progress)
     searched = not structure.is_complex and len(structure.blocks) <= options.search_max_blocks
     if searched:
