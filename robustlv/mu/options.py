@@ -83,7 +83,8 @@ class MuOptions:
     def __post_init__(self):
         if self.sdp not in ("gap", "never", "always"):
             raise MuError(f"MuOptions.sdp: found {self.sdp!r}; expected 'gap', 'never' or 'always'.")
-        if not 0 < self.grid_effort <= 1:
+        if isinstance(self.grid_effort, bool) or not isinstance(self.grid_effort, (int, float)) \
+                or not 0 < self.grid_effort <= 1:
             raise MuError(f"MuOptions.grid_effort: found {self.grid_effort!r}; expected a number in (0, 1].")
         for name in ("gap_rtol", "sdp_rtol", "sweep_sdp_rtol", "lmi_rtol", "peak_rtol"):
             value = getattr(self, name)
