@@ -1,21 +1,33 @@
-"""Robustness of the bundled vehicle at max-Q (T80) against the reference document, section 4.
+"""Robustness of the bundled vehicle against the reference document, section 4.
 
 Sources: the "Robustness at max-Q (T80)" table of the reference figures
 (nominal performance, robust stability and robust performance below 1 in
-pitch and lateral), and the rebuilt (non-LFT) vehicle for the worst cases and
-the sampling check. The full analyses take minutes on two cores: marked slow.
+pitch and lateral, with the detailed max-Q parameter set), and the rebuilt
+(non-LFT) vehicle for the worst cases, the sampling check and the
+one-at-a-time check of every slice. The full mu analyses take minutes on two
+cores: marked slow.
 """
 
 import numpy as np
 import pytest
 
 from robustlv.analysis import analyse_slice
+from robustlv.analysis.loop import control_layer_close
+from robustlv.analysis.robustness import one_at_a_time_check
+from robustlv.control.plant import analysis_vehicle
 from robustlv.data import load_case
 from robustlv.errors import RobustlvError
+from robustlv.uncertainty import dataset_at, extract_ifl
 
 from conftest import CLASSIC_CASE, MINI_CASE
 
 OMEGA = np.logspace(-1, np.log10(200), 60)
+SLICES = ["T10", "T30", "T60", "T80", "T100", "T120", "T140", "T166", "T180", "T280", "T350", "T420", "T490"]
+MAX_Q_PARAMETERS = {
+    "mass", "cg_x", "iyy", "izz", "qbar", "cz_alpha", "cm_alpha", "cy_beta", "cn_beta", "thrust",
+    "lox_mass", "lh2_mass", "lox_frequency", "lh2_frequency", "lox_damping", "lh2_damping", "lox_x", "lh2_x",
+    "bending1_frequency", "bending1_frequency_yaw", "bending1_damping", "bending1_imu_slope",
+    "bending1_imu_slope_yaw", "rocking_frequency"}
 
 
 @pytest.fixture(scope="module")
@@ -27,6 +39,35 @@ def test_unstable_nominal_loop_is_refused():
     """Source: robustlv error contract; the mini case's first bending mode is not stabilised by its FCS."""
     with pytest.raises(RobustlvError, match="nominal closed loop"):
         analyse_slice(load_case(MINI_CASE).slice("T10"), omega=OMEGA, samples=0)
+
+
+def test_max_q_set_is_the_detailed_set():
+    """Source: reference document 4.3: the max-Q analysis varies mass, CG, inertias, Q-bar, aerodynamics,
+    thrust, slosh mass, frequency, damping and position, bending frequency, damping and slope, and rocking."""
+    names = {p.name for p in load_case(CLASSIC_CASE).slice("T80").uncertainty_set.parameters}
+    assert names == MAX_Q_PARAMETERS
+
+
+# T350: the LOX mode is phase-unstable as the reference has it (section 5; robustlv.sim's T350 tests rely on
+# it) and keeps 0.0004 of its 0.002 tank damping, so +5 % LOX frequency or -0.5 ft CG alone destabilise it; the
+# reference clears that slice by the non-linear (pendulum) simulation, not by the linear analysis.
+PHASE_UNSTABLE_SLOSH = pytest.mark.xfail(strict=True, reason="T350 LOX slosh mode phase-unstable (reference 5)")
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=PHASE_UNSTABLE_SLOSH) if n == "T350" else n for n in SLICES])
+def test_no_parameter_alone_destabilises(name):
+    """Source: reference document 4.2, step 2, on the rebuilt (non-LFT) vehicle: each parameter of the slice's
+    set alone at either end of its range, closed by the nominal FCS, keeps every pole in the left half-plane
+    (as the slice verdict reads it: a non-negative real part is a destabilising end)."""
+    dataset = load_case(CLASSIC_CASE).slice(name)
+    close = control_layer_close(dataset)
+    ifl = extract_ifl(dataset, dataset.uncertainty_set)
+
+    def rebuild(deltas):
+        return close(analysis_vehicle(dataset_at(dataset, ifl.parameters, deltas)), (), ())
+
+    check = one_at_a_time_check(ifl, rebuild)
+    assert not check.destabilising, {end: check.max_pole_real[end] for end in check.destabilising}
 
 
 @pytest.mark.slow
