@@ -68,3 +68,24 @@ def test_branch_and_bound_peak_as_tight_as_full_effort_everywhere():
     assert sweep.peak_upper <= pointwise.upper.max() * (1 + 1e-3)
     assert np.all(sweep.evaluated_upper >= pointwise.lower * (1 - 1e-9))
     assert sweep.peak_upper >= pointwise.lower.max() * (1 - 1e-9)
+
+
+def test_known_lower_bound_is_verified_before_it_is_kept():
+    """Source: analytic damping crossing of ``x'' + 2 zeta w (1 + k delta) x' + w^2 x``: mu = k at w, delta = -1/k.
+
+    A claim at the wrong frequency (where no real perturbation makes ``I - M Delta`` singular) must not raise
+    the bound.
+    """
+    import control
+    from robustlv.mu import RealScalar
+    w, zeta, k = 5.0, 0.002, 0.5
+    system = control.ss([[0, 1], [-w**2, -2 * zeta * w]], [[0], [1]], [[0, -2 * zeta * w * k]], [[0]])
+    omega = np.logspace(-1, 2, 30)
+    options = MuOptions(sdp="never", peak_candidates=0)
+    plain = mu_sweep(system, [RealScalar(1)], omega, options=options)
+    assert plain.peak_lower < 0.1   # the curve alone misses the zero-width spike
+    right = mu_sweep(system, [RealScalar(1)], omega, options=options, known_lower=(k, w, np.array([[-1 / k]])))
+    assert abs(right.peak_lower - k) < 1e-9 and right.peak_omega == w and right.peak_upper >= k
+    wrong = mu_sweep(system, [RealScalar(1)], omega, options=options,
+                     known_lower=(k, 1.01 * w, np.array([[-1 / k]])))
+    assert wrong.peak_lower < 0.1

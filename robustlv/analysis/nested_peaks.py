@@ -2,8 +2,7 @@
 
 A sweep's lower bound comes from frequency-domain searches at a few frequencies; the ray search of
 the state-space model (:func:`robustlv.mu.ray_lower_bound`) sees every frequency at once, so
-:func:`with_ray_bound` takes its perturbation when it is larger and evaluates the upper bound
-at its frequency.
+:func:`ray_seeded_sweep` runs it first and hands its perturbation to the sweep.
 
 The robust-stability problem is the principal sub-problem of the robust-performance one: with
 ``M = [[M11, M12], [M21, M22]]`` and ``Delta_RP = diag(Delta, Delta_p)``, ``Delta_p = 0`` gives
@@ -22,7 +21,7 @@ import dataclasses
 
 import numpy as np
 
-from robustlv.mu import BlockStructure, frequency_response, mu, ray_lower_bound
+from robustlv.mu import BlockStructure, frequency_response, mu, mu_sweep, ray_lower_bound
 
 
 def with_frequencies(sweep, system, blocks, omegas, options):
@@ -47,16 +46,16 @@ def with_frequencies(sweep, system, blocks, omegas, options):
     return dataclasses.replace(sweep, **changes)
 
 
-def with_ray_bound(sweep, system, blocks, options, starts=()):
-    """``sweep`` with the ray search's lower bound when it is larger (finite frequencies only), and the upper
-    bound evaluated at that frequency; ``starts`` are further perturbations to start the search from."""
-    bound = ray_lower_bound(system, blocks, omega=sweep.omega, starts=[sweep.peak_delta, *starts],
-                            seed=options.seed)
-    if not (bound.lower > sweep.peak_lower and np.isfinite(bound.omega)):
-        return sweep
-    sweep = dataclasses.replace(sweep, peak_lower=float(bound.lower), peak_omega=float(bound.omega),
-                                peak_delta=bound.delta)
-    return with_frequencies(sweep, system, blocks, [bound.omega], options)
+def ray_seeded_sweep(system, blocks, omega, options, starts=()):
+    """:func:`robustlv.mu.mu_sweep` of ``system`` seeded with the ray search's lower bound.
+
+    The ray search runs first (``starts``: perturbations to start it from), and its
+    perturbation, verified again by the sweep, prunes the sweep's peak search and is
+    its peak lower bound when larger than the sweep's own.
+    """
+    bound = ray_lower_bound(system, blocks, omega=omega, starts=starts, seed=options.seed)
+    known = (bound.lower, bound.omega, bound.delta) if bound.lower > 0 else None
+    return mu_sweep(system, blocks, omega, options=options, known_lower=known)
 
 
 def padded_delta(delta, shape):

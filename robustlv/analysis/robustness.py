@@ -35,7 +35,7 @@ import dataclasses
 import numpy as np
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
-from robustlv.analysis.nested_peaks import nested_sweeps, padded_delta, with_ray_bound
+from robustlv.analysis.nested_peaks import nested_sweeps, padded_delta, ray_seeded_sweep
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, performance_scaling
 from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck, SliceRobustness
 from robustlv.analysis.worst_case import performance_gain, worst_case
@@ -138,11 +138,10 @@ def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_M
     structure = [RealScalar(b.size) for b in blocks]
     rs_system = subsystem(system, wp, zp)
     rp_structure = structure + [ComplexFull(1, 1)]
-    rs_sweep = with_ray_bound(mu_sweep(rs_system, structure, omega, options=options), rs_system, structure, options)
+    rs_sweep = ray_seeded_sweep(rs_system, structure, omega, options)
     # The RS worst case, with no performance perturbation, starts the RP search near the stability crossing.
     rs_start = padded_delta(rs_sweep.peak_delta, BlockStructure.from_blocks(rp_structure).delta_shape)
-    rp_sweep = with_ray_bound(mu_sweep(system, rp_structure, omega, options=options), system, rp_structure, options,
-                              starts=[rs_start])
+    rp_sweep = ray_seeded_sweep(system, rp_structure, omega, options, starts=[rs_start])
     rs_sweep, rp_sweep = nested_sweeps(rs_sweep, rp_sweep, rs_system, system, structure, rp_structure, options)
 
     def gain(rebuilt, frequency):

@@ -29,6 +29,7 @@ import control
 import numpy as np
 
 from robustlv.mu.bounds import as_structure, exact_upper, fast_upper, search_starts, stack_bounds
+from robustlv.mu.lower import verified_lower
 from robustlv.mu.lower_search import local_search
 from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response, response_function
@@ -198,7 +199,7 @@ def _candidates(values, count):
     return [int(i) for i in order if values[i] > 0]
 
 
-def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
+def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None, known_lower=None):
     """Bounds of mu at every frequency of a grid, and the peak between grid points.
 
     Parameters
@@ -213,6 +214,12 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
     options : MuOptions
     progress : callable(done, total), optional
         Called as the grid is processed.
+    known_lower : tuple (lower, omega, delta), optional
+        A perturbation found elsewhere (e.g. by
+        :func:`robustlv.mu.ray_lower_bound`): it is verified at ``omega``
+        (``det(I - M(j omega) delta) = 0``), and its bound, if larger than the
+        sweep's own, is the peak lower bound and prunes the peak search from the
+        start. Models only (not frequency-response data).
 
     Returns
     -------
@@ -240,6 +247,8 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
     fast = replace(options, sdp="never")
     points = _Points()
     grid = _grid_bounds(points, structure, omega, m, fast, progress)
+    if known_lower is not None and matrix_at is not None and np.isfinite(known_lower[1]):
+        _add_known(points, structure, matrix_at, known_lower, fast)
     searched = not structure.is_complex and len(structure.blocks) <= options.search_max_blocks
     if searched:
         _searched_grid(points, structure, fast)
@@ -279,6 +288,17 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None):
     return MuSweep(omega, all_upper[grid], all_lower[grid], float(all_lower[best]), float(all_omega[best]),
                    points.delta[best], float(all_upper[top]), float(all_omega[top]),
                    all_omega[order], all_upper[order], all_lower[order])
+
+
+def _add_known(points, structure, matrix_at, known, options):
+    """Bounds at the known perturbation's frequency, with its verified lower bound where that is larger."""
+    _, w_known, delta = known
+    w = np.array([float(w_known)])
+    matrix = matrix_at(w)
+    _evaluate(points, structure, w, matrix, options)
+    value, attaining = verified_lower(structure, matrix, np.asarray(delta, dtype=complex)[None])
+    if value[0] > points.lower[-1]:
+        points.lower[-1], points.delta[-1] = float(value[0]), attaining[0]
 
 
 def _search_lower(points, structure, i, options):
