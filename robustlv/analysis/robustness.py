@@ -53,11 +53,13 @@ GRID_HIGH_RAD_S = 200.0
 """Default grid: 400 log-spaced points from 0.1 to 200 rad/s (slosh 3-5, crossover ~10, rocking ~50 rad/s),
 extended to twice the highest flex-mode frequency of the slice; every grid also gets 0 rad/s."""
 
-ANALYSIS_MU_OPTIONS = MuOptions(sdp="never", upper_iterations=30, lower_iterations=30, lower_restarts=1,
-                                peak_candidates=1, peak_rtol=1e-3)
-"""Effort of the analysis sweeps: fast D,G upper bounds (each still certified by its LMI eigenvalue check),
-one restart of the lower bound, and the peak refined around the single best grid interval to 0.1 % in
-frequency."""
+ANALYSIS_MU_OPTIONS = MuOptions(sdp="never", upper_iterations=40, lower_iterations=30, lower_restarts=1,
+                                peak_candidates=0, search_max_blocks=0)
+"""Effort of the analysis sweeps: fast D,G upper bounds (each still certified by its LMI eigenvalue check), refined by
+branch and bound where they could hold the peak, and the frequency-domain lower bound by one power iteration only:
+the peak's lower bound and its frequency come from the ray search of the state-space model, which sees every
+frequency (:func:`robustlv.analysis.nested_peaks.ray_seeded_sweep`), so the sweep neither zooms between grid points
+nor runs its own local searches."""
 
 SAMPLE_RADIUS_MAX = 2.0
 """Largest |delta| the sampling check draws (twice the stated variation) when mu is far below 1."""

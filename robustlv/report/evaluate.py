@@ -11,19 +11,15 @@ import pathlib
 import tempfile
 
 from robustlv.analysis import analyse_slice, frequency_grid
+from robustlv.analysis.robustness import ANALYSIS_MU_OPTIONS
 from robustlv.control.slice_analysis import analyze_slice, slice_loops, write_slice_plots
 from robustlv.errors import RobustlvError
-from robustlv.mu import MuOptions
 from robustlv.mu.errors import MuError
 from robustlv.vehicle import build_model
 
-REPORT_POINTS = 150
-"""Frequency points of a report's mu sweeps: the sweep refines the peak between grid points, so a report
-grid only has to be fine enough to bracket it."""
-
-REPORT_MU_OPTIONS = MuOptions(upper_iterations=40, peak_candidates=1, max_sdp=2)
-"""Effort of a report's sweeps: every upper bound is still certified by its LMI and every lower bound attained
-by a perturbation; less effort only leaves a wider gap between them (reported per slice)."""
+REPORT_POINTS = 100
+"""Frequency points of a report's mu sweeps: the peaks come from the ray search of the state-space model and the
+upper bound is refined there, so the grid only draws the curves (30 points a decade from 0.1 to 200 rad/s)."""
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -52,7 +48,7 @@ class SliceOutcome:
     error: str | None
 
 
-def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True, points=REPORT_POINTS, options=REPORT_MU_OPTIONS):
+def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True, points=REPORT_POINTS, options=ANALYSIS_MU_OPTIONS):
     """Analyse one slice for the report (see :class:`SliceOutcome`) on ``points`` frequencies."""
     model = build_model(dataset)
     size = {"states": model.nstates, "inputs": model.ninputs, "outputs": model.noutputs}
