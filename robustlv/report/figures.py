@@ -17,8 +17,10 @@ def png_bytes(fig):
     return buffer.getvalue()
 
 
-def mu_plot(omega, upper, lower, title, *, peak=None, limit=1.0):
-    """mu upper and lower bounds versus frequency (rad/s), the limit line, and the refined peak."""
+def mu_plot(omega, upper, lower, title, *, peak=None, worst=None, limit=1.0):
+    """mu upper and lower bounds versus frequency (rad/s), the limit line, the refined peak of the upper bound
+    (``peak``: frequency, value) and the worst-case perturbation's lower bound (``worst``: frequency, value),
+    which the ray search finds off the grid."""
     fig = Figure(figsize=(6.4, 3.6))
     ax = fig.add_subplot()
     ax.semilogx(omega, upper, "-", color="#1f4e9c", label="upper bound (certified)")
@@ -26,6 +28,9 @@ def mu_plot(omega, upper, lower, title, *, peak=None, limit=1.0):
     ax.axhline(limit, color="k", lw=0.8, ls=":")
     if peak is not None:
         ax.plot([peak[0]], [peak[1]], "o", color="#1f4e9c", ms=5, label=f"peak {peak[1]:.3f} at {peak[0]:.3g} rad/s")
+    if worst is not None:
+        ax.plot([worst[0]], [worst[1]], "v", color="#c0392b", ms=6,
+                label=f"worst case {worst[1]:.3f} at {worst[0]:.3g} rad/s")
     ax.set_xlabel("frequency (rad/s)")
     ax.set_ylabel("mu")
     ax.set_title(title, fontsize=10)

@@ -52,6 +52,13 @@ def _flight_table(outcome):
     return table(("quantity", "value"), rows)
 
 
+def _worst_point(worst_case, peak):
+    """(frequency, lower bound) of a worst case to mark on its mu plot; None when there is none."""
+    if worst_case is None or not np.isfinite(worst_case.frequency_rad_s):
+        return None
+    return worst_case.frequency_rad_s, peak.lower
+
+
 def _robustness_section(outcome):
     r = outcome.robustness
     named = features(outcome)
@@ -73,12 +80,14 @@ def _robustness_section(outcome):
     for axis, result in r.axes.items():
         c = result.robust_stability
         body.append(figure(mu_plot(c.omega, c.upper, c.lower, f"{outcome.dataset.name} {axis}: robust stability mu",
-                                   peak=(result.rs_peak.frequency_rad_s, result.rs_peak.upper)),
+                                   peak=(result.rs_peak.frequency_rad_s, result.rs_peak.upper),
+                                   worst=_worst_point(result.rs_worst_case, result.rs_peak)),
                            f"{axis} robust stability: mu bounds over frequency (rad/s)"))
         c = result.robust_performance
         body.append(figure(mu_plot(c.omega, c.upper, c.lower,
                                    f"{outcome.dataset.name} {axis}: robust performance mu",
-                                   peak=(result.rp_peak.frequency_rad_s, result.rp_peak.upper)),
+                                   peak=(result.rp_peak.frequency_rad_s, result.rp_peak.upper),
+                                   worst=_worst_point(result.rp_worst_case, result.rp_peak)),
                            f"{axis} robust performance: mu bounds over frequency (rad/s)"))
         c = result.nominal_performance
         body.append(figure(sigma_plot(c.omega, c.upper, f"{outcome.dataset.name} {axis}: nominal performance"),
