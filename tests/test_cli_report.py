@@ -64,6 +64,13 @@ def test_check_fails_a_slice_that_cannot_be_analysed(mini_case, tmp_path, capsys
     assert 'tests="6" failures="6"' in xml and 'name="T10.pitch.rp"' in xml
 
 
+def test_check_names_a_variation_scaled_past_the_valid_range(mini_case, capsys):
+    """Source: the schema's range of the field (a mass through zero cannot be modelled); the slice fails."""
+    assert main(["check", str(mini_case), "--scale-uncertainty", "1000", "--jobs", "1"]) == 1
+    out = capsys.readouterr().out
+    assert "not analysed" in out and "valid range" in out and "uncertain parameter" in out
+
+
 def test_check_refuses_bad_criteria(mini_case, capsys):
     with pytest.raises(SystemExit) as info:
         main(["check", str(mini_case), "--criteria", "rs,xx"])
@@ -108,7 +115,7 @@ def test_check_on_the_bundled_max_q_slice_passes(classic_case, capsys):
 @pytest.mark.slow
 def test_check_fails_when_the_max_q_uncertainty_is_scaled_up(classic_case, capsys):
     assert main(["check", str(classic_case), "--slices", "T80", "--criteria", "rs",
-                 "--scale-uncertainty", "20"]) == 1
+                 "--scale-uncertainty", "2"]) == 1
     summary_line = capsys.readouterr().out.strip().splitlines()[-1]
     assert "failed (T80" in summary_line and ("pitch" in summary_line or "lateral" in summary_line)
 

@@ -65,30 +65,33 @@ def _select(obj, sel, where):
     return [int(sel)]
 
 
-def _apply(obj, tokens, fn, where):
+def _apply(obj, tokens, fn, where, meta=None):
+    """Apply ``fn(value, where, meta)`` at every value ``tokens`` reach; ``meta`` is the metadata of the record
+    field that holds the value (its ``spec``: unit and range), shared by the elements of a sequence field."""
     if not tokens:
-        return fn(obj, where)
+        return fn(obj, where, meta)
     kind, value = tokens[0]
     if kind == "attr":
         if not dataclasses.is_dataclass(obj):
             raise PathError(f"{where} is a value, not a table, so '.{value}' does not apply")
-        names = [f.name for f in dataclasses.fields(obj)]
-        if value not in names:
-            close = difflib.get_close_matches(value, names, n=1)
+        fields = {f.name: f for f in dataclasses.fields(obj)}
+        if value not in fields:
+            close = difflib.get_close_matches(value, list(fields), n=1)
             hint = f" (did you mean '{close[0]}'?)" if close else ""
             raise PathError(f"{where or 'the dataset'} has no field '{value}'{hint}")
-        inner = _apply(getattr(obj, value), tokens[1:], fn, f"{where}.{value}" if where else value)
+        inner = _apply(getattr(obj, value), tokens[1:], fn, f"{where}.{value}" if where else value,
+                       fields[value].metadata)
         return dataclasses.replace(obj, **{value: inner})
     keys = _select(obj, value, where)
     if isinstance(obj, dict):
         out = dict(obj)
         for key in keys:
-            out[key] = _apply(obj[key], tokens[1:], fn, f"{where}[{key}]")
+            out[key] = _apply(obj[key], tokens[1:], fn, f"{where}[{key}]", meta)
         return out
     items = list(obj)
     for index in keys:
         label = value if value != "*" else index
-        items[index] = _apply(obj[index], tokens[1:], fn, f"{where}[{label}]")
+        items[index] = _apply(obj[index], tokens[1:], fn, f"{where}[{label}]", meta)
     return tuple(items)
 
 
@@ -96,8 +99,21 @@ def get_values(record, path):
     """``[(concrete_path, value), ...]`` of every value ``path`` reaches (several with ``[*]``)."""
     found = []
 
-    def keep(value, where):
+    def keep(value, where, meta):
         found.append((where, value))
+        return value
+
+    _apply(record, parse(path), keep, "")
+    return found
+
+
+def value_ranges(record, path):
+    """``[(concrete_path, metadata), ...]``: the field metadata (``spec``: unit, low, high, ...) of every value
+    ``path`` reaches, in the order of :func:`get_values`."""
+    found = []
+
+    def keep(value, where, meta):
+        found.append((where, dict(meta or {})))
         return value
 
     _apply(record, parse(path), keep, "")
@@ -106,7 +122,7 @@ def get_values(record, path):
 
 def replace_values(record, path, fn):
     """A new record with every value at ``path`` replaced by ``fn(old_value)``."""
-    return _apply(record, parse(path), lambda value, where: fn(value), "")
+    return _apply(record, parse(path), lambda value, where, meta: fn(value), "")
 
 
 def check_uncertainty_fields(dataset, uncertainty_set, file):

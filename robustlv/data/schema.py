@@ -138,12 +138,18 @@ def _scalar(value, tp, meta, file, key):
         number = float(value)
         if not math.isfinite(number):
             raise DatasetError(file, key, _found(value), ("a finite number " + _range_words(meta)).strip())
+    allowed = out_of_range(number, meta)
+    if allowed:
+        raise DatasetError(file, key, _found(value), "a number " + allowed)
+    return number
+
+
+def out_of_range(number, meta):
+    """The range a field's ``meta`` (its :func:`spec`) allows, in words, when ``number`` is outside it; else None."""
     low, high = meta.get("low"), meta.get("high")
     below = low is not None and (number <= low if meta["low_open"] else number < low)
     above = high is not None and (number >= high if meta["high_open"] else number > high)
-    if below or above:
-        raise DatasetError(file, key, _found(value), "a number " + _range_words(meta))
-    return number
+    return _range_words(meta) if below or above else None
 
 
 def convert(value, tp, meta, file, key):

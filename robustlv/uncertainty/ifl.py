@@ -35,7 +35,8 @@ import dataclasses
 
 import numpy as np
 
-from robustlv.data.paths import get_values, parse, replace_values
+from robustlv.data.paths import get_values, parse, replace_values, value_ranges
+from robustlv.data.schema import out_of_range
 from robustlv.errors import RobustlvError
 from robustlv.uncertainty.axes import COUPLED, LATERAL, PITCH, entry_axes, signal_axes
 from robustlv.uncertainty.lft import upper_lft
@@ -214,6 +215,17 @@ def _skew(name, plus, minus):
     return skews[0]
 
 
+def _check_in_range(dataset, parameter, delta):
+    """Refuse a variation that takes a field outside its valid range (a mass or an inertia through zero)."""
+    for (where, meta), value in zip(value_ranges(dataset, parameter.field), parameter.values_at(delta)):
+        allowed = out_of_range(value, meta)
+        if allowed:
+            raise RobustlvError(
+                f"slice {dataset.name}, uncertain parameter '{parameter.name}': found its variation (as scaled) "
+                f"taking {where} to {value:.6g} at delta {delta:+g}; expected values {allowed}, the field's valid "
+                "range (reduce the variation or the uncertainty scale factor).")
+
+
 def dataset_at(dataset, parameters, deltas):
     """The dataset with each parameter moved to its value at the given normalised delta.
 
@@ -302,6 +314,7 @@ def extract_ifl(dataset, uncertainty_set=None, *, build=None, convention=REPEATE
             dropped=(), wire_axes=(), nonlinearity=0.0, change_norm=0.0, columns=None, rows=None)
         changes = []
         for delta in (1.0, -1.0):
+            _check_in_range(dataset, probe, delta)
             model = build(dataset_at(dataset, [probe], {spec_.name: delta}), **build_options)
             same_signals(nominal, model, f"slice {dataset.name}, parameter '{spec_.name}' at delta {delta:+g}")
             changes.append(stacked(model) - p0)
