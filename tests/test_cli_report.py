@@ -59,7 +59,7 @@ def test_check_fails_a_slice_that_cannot_be_analysed(mini_case, tmp_path, capsys
     junit = tmp_path / "mu.xml"
     assert main(["check", str(mini_case), "--slices", "T10", "--junit", str(junit), "--jobs", "1"]) == 1
     out = capsys.readouterr().out
-    assert "T10    not analysed" in out and "0 passed, 6 failed (T10 lateral, T10 pitch)" in out
+    assert "T10    not analysed" in out and "0 passed, 0 waived, 6 failed (T10 lateral, T10 pitch)" in out
     xml = junit.read_text()
     assert 'tests="6" failures="6"' in xml and 'name="T10.pitch.rp"' in xml
 
@@ -107,9 +107,21 @@ def classic_case(tmp_path):
     return target
 
 
-@pytest.mark.slow
-def test_check_on_the_bundled_max_q_slice_passes(classic_case, capsys):
-    assert main(["check", str(classic_case), "--slices", "T80"]) == 0
+def test_check_on_the_bundled_case_passes(classic_case, tmp_path, capsys):
+    """Every slice and axis passes on its certified upper bound except T350's RS and RP, which its design waives
+    (as in the reference's T350 analysis, cleared by non-linear slosh simulation)."""
+    junit = tmp_path / "mu.xml"
+    assert main(["check", str(classic_case), "--junit", str(junit)]) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out[-1] == "74 passed, 4 waived, 0 failed"
+    waived = [line for line in out if "WAIVED" in line]
+    assert len(waived) == 4 and all(line.startswith("T350") for line in waived)
+    assert 'failures="0"' in junit.read_text() and 'skipped="4"' in junit.read_text()
+
+
+def test_check_strict_ignores_the_waivers(classic_case, capsys):
+    assert main(["check", str(classic_case), "--slices", "T350", "--strict"]) == 1
+    assert capsys.readouterr().out.strip().splitlines()[-1] == "2 passed, 0 waived, 4 failed (T350 lateral, T350 pitch)"
 
 
 @pytest.mark.slow

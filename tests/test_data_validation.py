@@ -160,3 +160,11 @@ def test_zero_velocity_with_aero_on(mini_case):
     err = error_of(mini_case)
     assert err.key == "flight.velocity_ft_s" and "(aerodynamics on)" in str(err)
     assert not math.isnan(float(err.found.split()[0]))
+
+
+def test_design_waiver_of_an_unknown_criterion(mini_case):
+    path = mini_case / "design/T10.toml"
+    path.write_text(path.read_text() + '\n[[waivers]]\naxes = ["pitch"]\ncriteria = ["rs", "gm"]\n'
+                    'reason = "accepted by simulation"\nevidence = "a test"\n')
+    err = error_of(mini_case)
+    assert err.key == "waivers[0].criteria" and "'gm'" in err.found and "np, rs, rp" in err.expected

@@ -1,8 +1,10 @@
 """``robustlv check CASE``: a CI gate per slice, axis and criterion on certified mu bounds.
 
 Exit 0 when every check passes (each pass is proven by a certified upper
-bound below the limit), 1 when any fails (proven by an attained lower bound,
-or not proven either way when the bounds straddle the limit), 2 on bad input.
+bound below the limit) or is waived by the slice's design (its reason is
+printed; --strict ignores waivers), 1 when any fails (proven by an attained
+lower bound, or not proven either way when the bounds straddle the limit), 2
+on bad input.
 """
 
 import argparse
@@ -12,7 +14,7 @@ from robustlv.cli.report_cmd import add_common_options, positive_float, slice_li
 from robustlv.data import load_case, write_atomic
 from robustlv.errors import RobustlvError
 from robustlv.report.run import run_slices
-from robustlv.report.verdict import Check, junit_xml
+from robustlv.report.verdict import WAIVED, Check, junit_xml
 from robustlv.report.write import select_slices
 
 AXES, CRITERIA = ("pitch", "lateral"), ("np", "rs", "rp")
@@ -34,6 +36,8 @@ def add_parser(sub):
     parser.add_argument("--scale-uncertainty", type=positive_float, default=1.0, metavar="K",
                         help="multiply every variation of the uncertainty sets by K")
     parser.add_argument("--junit", metavar="FILE", help="also write JUnit XML to FILE")
+    parser.add_argument("--strict", action="store_true",
+                        help="ignore the designs' waivers: every check must pass on its bounds")
     add_common_options(parser)
     parser.set_defaults(run=run)
 
@@ -64,7 +68,7 @@ def run(args):
             continue
         for c in slice_checks:
             if c.axis in args.axes and c.criterion in args.criteria:
-                c = dataclasses.replace(c, limit=args.limit)
+                c = dataclasses.replace(c, limit=args.limit, waiver=None if args.strict else c.waiver)
                 checks.append(c)
                 lines.append(c.line())
     print("\n".join(lines))
@@ -76,5 +80,7 @@ def run(args):
             raise RobustlvError(f"{args.junit}: found a file that cannot be written ({exc.strerror}); "
                                 "expected a writable path for --junit.") from None
     axes = sorted({f"{c.slice} {c.axis}" for c in failed})
-    print(f"{len(checks) - len(failed)} passed, {len(failed)} failed" + (f" ({', '.join(axes)})" if axes else ""))
+    waived = sum(c.status == WAIVED for c in checks)
+    print(f"{len(checks) - len(failed) - waived} passed, {waived} waived, {len(failed)} failed"
+          + (f" ({', '.join(axes)})" if axes else ""))
     return 1 if failed else 0

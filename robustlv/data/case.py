@@ -22,7 +22,7 @@ import dataclasses
 import difflib
 import pathlib
 
-from robustlv.data.design import ControlDesign
+from robustlv.data.design import ControlDesign, check_waivers
 from robustlv.data.schema import from_toml, spec
 from robustlv.data.slice import SliceDataset, check_flex_modes
 from robustlv.data.tables import AeroTable, MassTable, SloshTable, Trajectory
@@ -128,6 +128,9 @@ def load_slice(path, root):
     if dataset.design:
         design_path = referenced_file(path, "design", dataset.design, root)
         extra["control_design"] = load_record(ControlDesign, design_path, root)
+        wrong = check_waivers(extra["control_design"])
+        if wrong:
+            raise DatasetError(design_path, *wrong)
     dataset = dataclasses.replace(dataset, **extra)
     for key, found, expected in check_flex_modes(dataset):
         raise DatasetError(path, key, found, expected)

@@ -63,6 +63,25 @@ class FcsSettings:
                                       "divides its outputs by", default=0.068, low=0, low_open=True)
 
 
+WAIVER_AXES = ("pitch", "lateral")
+WAIVER_CRITERIA = ("np", "rs", "rp")
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Waiver:
+    """A robustness check the design owner accepts failing, and why (e.g. cleared by non-linear simulation).
+
+    ``robustlv check`` and the report still compute and show the bounds; a
+    failing check covered by a waiver reads WAIVED with the reason, and
+    ``robustlv check --strict`` ignores waivers.
+    """
+
+    axes: tuple[str, ...] = spec("-", "axes the waiver covers (pitch, lateral)")
+    criteria: tuple[str, ...] = spec("-", "criteria it covers (np, rs, rp)")
+    reason: str = spec("-", "why the failing check is accepted")
+    evidence: str = spec("-", "where the acceptance is shown (an analysis, a simulation, a test)")
+
+
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class ControlDesign:
     """The control design of one slice."""
@@ -71,3 +90,25 @@ class ControlDesign:
     pitch: AxisDesign = spec("-", "pitch LQR design")
     lateral: AxisDesign = spec("-", "lateral (roll and yaw) LQR design")
     fcs: FcsSettings = spec("-", "analysis-phase FCS settings", default=FcsSettings())
+    waivers: tuple[Waiver, ...] = spec("-", "robustness checks accepted failing, with the reason", default=())
+
+    def waiver_for(self, axis, criterion):
+        """The reason of the waiver covering ``axis`` and ``criterion``, or None."""
+        for waiver in self.waivers:
+            if axis in waiver.axes and criterion in waiver.criteria:
+                return waiver.reason
+        return None
+
+
+def check_waivers(design):
+    """``(key, found, expected)`` of the first waiver naming an unknown axis or criterion, or an empty reason."""
+    for k, waiver in enumerate(design.waivers):
+        for key, names, allowed in (("axes", waiver.axes, WAIVER_AXES), ("criteria", waiver.criteria,
+                                                                          WAIVER_CRITERIA)):
+            wrong = [n for n in names if n not in allowed]
+            if wrong or not names:
+                return (f"waivers[{k}].{key}", repr(list(names)),
+                        f"a non-empty list of names among {', '.join(allowed)}")
+        if not waiver.reason.strip():
+            return f"waivers[{k}].reason", '""', "the reason the failing check is accepted"
+    return None

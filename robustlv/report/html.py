@@ -19,6 +19,7 @@ th { background: #eef0f6; }
 td.text, th.text { text-align: left; }
 td.pass { background: #dff3df; font-weight: bold; }
 td.fail { background: #f8d7d7; font-weight: bold; }
+td.waived { background: #fbeec1; font-weight: bold; }
 td.open { background: #fff2cc; font-weight: bold; }
 figure { display: inline-block; margin: .5em 1em .5em 0; }
 figure img { max-width: 560px; border: 1px solid #ddd; }

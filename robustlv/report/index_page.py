@@ -8,6 +8,15 @@ HEADERS = ("slice", "axis", "time (s)", "Q-bar (psf)", "NP peak", "NP at (rad/s)
            "crossover (rad/s)", "verdict")
 
 
+def axis_verdict(axis):
+    """PASS when every certified upper bound is below 1, WAIVED when each criterion that is not is waived by the
+    design, else FAIL."""
+    if axis["robust"]:
+        return "PASS"
+    failing = [c for c in ("np", "rs", "rp") if not (axis[c]["peak" if c == "np" else "upper"] < 1.0)]
+    return "WAIVED" if failing and all(c in axis.get("waived", {}) for c in failing) else "FAIL"
+
+
 def index_page(case_name, summaries, version):
     """HTML text of ``index.html`` from the per-slice summaries (``summary.json``'s ``slices``)."""
     rows, classes, links = [], [], []
@@ -19,13 +28,13 @@ def index_page(case_name, summaries, version):
             continue
         for axis, a in s["axes"].items():
             m = a["margins"] or {}
-            verdict = "PASS" if a["robust"] else "FAIL"
+            verdict = axis_verdict(a)
             rows.append((name, axis, fmt(s["time_s"], 4), fmt(s["qbar_psf"], 4), fmt(a["np"]["peak"], 3),
                          fmt(a["np"]["freq_rad_s"], 3), fmt(a["rs"]["upper"], 3), fmt(a["rs"]["lower"], 3),
                          fmt(a["rs"]["freq_rad_s"], 3), fmt(a["rp"]["upper"], 3), fmt(a["rp"]["lower"], 3),
                          fmt(a["rp"]["freq_rad_s"], 3), fmt(m.get("gain_db"), 3), fmt(m.get("phase_deg"), 3),
                          fmt(m.get("crossover_rad_s"), 3), verdict))
-            classes.append([None] * 15 + ["pass" if a["robust"] else "fail"])
+            classes.append([None] * 15 + [verdict.lower()])
             links.append(f"{name}.html")
     times = [s["time_s"] for s in summaries.values()]
     series = {}
@@ -38,7 +47,8 @@ def index_page(case_name, summaries, version):
                       "the scaled gust response), robust stability (RS) and robust performance (RP) mu peaks, "
                       "upper bounds certified by D,G-scaling LMIs and lower bounds attained by a perturbation; "
                       "rigid-body margins of the weakest loop of the axis. PASS: every certified upper bound "
-                      "below 1."),
+                      "below 1; WAIVED: a failing criterion the slice's design accepts, with its reason on "
+                      "the slice's page."),
             link_table(HEADERS, rows, links, classes=classes),
             figure(peaks_versus_time(times, series, f"{case_name}: peak NP sigma and mu upper bounds"),
                    "peaks versus flight time (s); 1 is the limit")]

@@ -15,7 +15,8 @@ def slice_job(case_root, name, scale_uncertainty, with_page, points):
     case = load_case(case_root)
     outcome = evaluate_slice(case.slice(name), scale_uncertainty=scale_uncertainty, plots=with_page, points=points)
     summary = slice_summary(outcome.dataset, outcome.robustness, outcome.loops, outcome.error)
-    checks = checks_of(name, outcome.robustness) if outcome.robustness is not None else []
+    checks = checks_of(name, outcome.robustness, design=outcome.dataset.control_design) \
+        if outcome.robustness is not None else []
     html = slice_page(outcome, case.name) if with_page else None
     return name, summary, checks, html
 

@@ -5,20 +5,23 @@ import numpy as np
 from robustlv.control.modes import mode_frequencies
 from robustlv.report.figures import mu_plot, sigma_plot
 from robustlv.report.html import esc, figure, fmt, heading, page, paragraph, table
-from robustlv.report.verdict import PASS, Check
+from robustlv.report.verdict import PASS, WAIVED, Check
 
 LOOP_PLOTS = (("roll", "roll loop"), ("pitch", "pitch loop"), ("yaw", "yaw loop"))
+VERDICT_CLASS = {PASS: "pass", WAIVED: "waived"}
+"""CSS class of a verdict cell (every other verdict is a fail)."""
 CRITERIA = (("np", "nominal performance"), ("rs", "robust stability"), ("rp", "robust performance"))
 
 
-def checks_of(name, robustness, limit=1.0):
-    """:class:`Check` per axis and criterion of one slice's robustness."""
+def checks_of(name, robustness, limit=1.0, design=None):
+    """:class:`Check` per axis and criterion of one slice's robustness, with the ``design``'s waivers."""
     out = []
     for axis, result in robustness.axes.items():
         peaks = {"np": result.np_peak, "rs": result.rs_peak, "rp": result.rp_peak}
         for criterion, peak in peaks.items():
             out.append(Check(slice=name, axis=axis, criterion=criterion, upper=peak.upper, lower=peak.lower,
-                             freq_rad_s=peak.frequency_rad_s, limit=limit))
+                             freq_rad_s=peak.frequency_rad_s, limit=limit,
+                             waiver=None if design is None else design.waiver_for(axis, criterion)))
     return out
 
 
@@ -64,12 +67,15 @@ def _robustness_section(outcome):
     named = features(outcome)
     labels = dict(CRITERIA)
     rows, classes = [], []
-    for check in checks_of(outcome.dataset.name, r):
+    waived = []
+    for check in checks_of(outcome.dataset.name, r, design=outcome.dataset.control_design):
         result = r.axes[check.axis]
         rows.append((f"{check.axis} {labels[check.criterion]}", fmt(check.upper, 4), fmt(check.lower, 4),
                      fmt(check.freq_rad_s, 4), explain(check.freq_rad_s, named),
                      f"{len(result.parameters)} / {sum(result.block_sizes)}", check.status))
-        classes.append([None] * 6 + ["pass" if check.status == PASS else "fail"])
+        classes.append([None] * 6 + [VERDICT_CLASS.get(check.status, "fail")])
+        if check.status == WAIVED and check.waiver not in waived:
+            waived.append(check.waiver)
     body = [heading("Robustness"),
             paragraph(f"Uncertainty scaled by {r.scale_uncertainty:g}; performance: gust {r.gust_ft_s:g} ft/s in, "
                       f"incidence divided by {r.incidence_max_rad:g} rad out. Upper bounds are certified by "
@@ -77,6 +83,7 @@ def _robustness_section(outcome):
                       "the certified upper bound is below 1."),
             table(("axis and criterion", "peak upper", "peak lower", "at (rad/s)", "explained by",
                    "parameters / wires", "verdict"), rows, classes=classes)]
+    body += [paragraph(f"WAIVED by the design: {reason}") for reason in waived]
     for axis, result in r.axes.items():
         c = result.robust_stability
         body.append(figure(mu_plot(c.omega, c.upper, c.lower, f"{outcome.dataset.name} {axis}: robust stability mu",

@@ -52,8 +52,12 @@ def margins_summary(margins, axis):
             "loop": weakest}
 
 
-def axis_summary(result, margins):
-    """One axis of a slice: NP, RS and RP peaks, margins and worst cases."""
+def axis_summary(result, margins, design=None):
+    """One axis of a slice: NP, RS and RP peaks, margins, worst cases, and the design's waivers of its failing
+    criteria (criterion to reason)."""
+    peaks = {"np": result.np_peak, "rs": result.rs_peak, "rp": result.rp_peak}
+    waived = {c: design.waiver_for(result.axis, c) for c, peak in peaks.items()
+              if design is not None and not peak.upper < 1.0 and design.waiver_for(result.axis, c)}
     return {
         "np": {"peak": number(result.np_peak.upper), "freq_rad_s": number(result.np_peak.frequency_rad_s)},
         "rs": {"upper": number(result.rs_peak.upper), "lower": number(result.rs_peak.lower),
@@ -65,6 +69,7 @@ def axis_summary(result, margins):
                        "rp": worst_case_summary(result.rp_worst_case)},
         "parameters": list(result.parameters),
         "robust": bool(result.robust),
+        "waived": waived,
     }
 
 
@@ -80,4 +85,5 @@ def slice_summary(dataset, robustness, loop_analysis, error=None):
             "sampling": None if robustness.sampling is None else {
                 "samples": robustness.sampling.samples, "all_stable": bool(robustness.sampling.all_stable),
                 "max_pole_real": number(robustness.sampling.max_pole_real)},
-            "axes": {name: axis_summary(axis, margins) for name, axis in robustness.axes.items()}}
+            "axes": {name: axis_summary(axis, margins, dataset.control_design)
+                     for name, axis in robustness.axes.items()}}

@@ -3,12 +3,15 @@
 A pass needs the certified upper bound below the limit (then the pass is a
 proof); a fail is proven when the attained lower bound reaches the limit; when
 the bounds straddle the limit the check fails, saying it is not proven either way.
+A check that does not pass but that the slice's design waives (its owner accepts
+it, with a reason, e.g. cleared by non-linear simulation) is WAIVED: shown with
+its bounds and reason, let through by the gate, skipped in JUnit.
 """
 
 import dataclasses
 from xml.sax.saxutils import escape, quoteattr
 
-PASS, FAIL, STRADDLE = "PASS", "FAIL", "FAIL (bounds straddle the limit)"
+PASS, FAIL, STRADDLE, WAIVED = "PASS", "FAIL", "FAIL (bounds straddle the limit)", "WAIVED"
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -22,9 +25,11 @@ class Check:
     lower: float
     freq_rad_s: float
     limit: float
+    waiver: str | None = None
 
     @property
-    def status(self):
+    def verdict(self):
+        """PASS, FAIL or STRADDLE from the bounds alone."""
         if self.upper < self.limit:
             return PASS
         if self.lower >= self.limit:
@@ -32,17 +37,25 @@ class Check:
         return STRADDLE
 
     @property
+    def status(self):
+        """The verdict, or WAIVED when it is not a pass and the design's owner has accepted that."""
+        return WAIVED if self.verdict != PASS and self.waiver else self.verdict
+
+    @property
     def passed(self):
-        return self.status == PASS
+        """True for a pass and for a waived check (the CI gate lets both through)."""
+        return self.status in (PASS, WAIVED)
 
     def line(self):
         """One human line: value, bounds, frequency and the verdict with its reason."""
-        if self.status == PASS:
+        if self.verdict == PASS:
             why = f"certified upper bound {self.upper:.4f} < {self.limit:g}"
-        elif self.status == FAIL:
+        elif self.verdict == FAIL:
             why = f"attained lower bound {self.lower:.4f} >= {self.limit:g} (a perturbation inside the set breaks it)"
         else:
             why = f"lower {self.lower:.4f} < {self.limit:g} <= upper {self.upper:.4f}: neither proven"
+        if self.status == WAIVED:
+            why = f"{why}; waived by the design: {self.waiver}"
         return (f"{self.slice:<6} {self.axis:<8} {self.criterion.upper():<3} {self.upper:8.4f} "
                 f"[{self.lower:.4f}, {self.upper:.4f}] at {self.freq_rad_s:8.3f} rad/s  {self.status}: {why}")
 
@@ -50,13 +63,17 @@ class Check:
 def junit_xml(case_name, checks):
     """JUnit XML text: one test case per check, a failure element for each check that did not pass."""
     failures = sum(not c.passed for c in checks)
+    skipped = sum(c.status == WAIVED for c in checks)
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
              f"<testsuites><testsuite name={quoteattr('robustlv check ' + case_name)} tests=\"{len(checks)}\" "
-             f"failures=\"{failures}\" errors=\"0\">"]
+             f"failures=\"{failures}\" errors=\"0\" skipped=\"{skipped}\">"]
     for c in checks:
         name = quoteattr(f"{c.slice}.{c.axis}.{c.criterion}")
         classname = quoteattr(f"robustlv.{case_name}.{c.slice}")
-        if c.passed:
+        if c.status == WAIVED:
+            lines.append(f"<testcase classname={classname} name={name}><skipped message={quoteattr('waived')}>"
+                         f"{escape(c.line())}</skipped></testcase>")
+        elif c.passed:
             lines.append(f"<testcase classname={classname} name={name}/>")
         else:
             lines.append(f"<testcase classname={classname} name={name}><failure message={quoteattr(c.status)}>"
