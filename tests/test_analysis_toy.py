@@ -43,7 +43,7 @@ def nominal_result():
 def scaled_result():
     dataset = mini_t10()
     return analyse_slice(dataset, build=toy_build, close=toy_close_for(dataset), omega=OMEGA, samples=0,
-                         scale_uncertainty=40.0)
+                         scale_uncertainty=30.0)
 
 
 def test_lower_lft_matches_python_control_feedback():
@@ -117,14 +117,14 @@ def test_scaled_up_set_loses_robust_stability_on_the_rebuilt_vehicle(scaled_resu
     assert worst.verified and worst.rebuilt_pole_real > 0
     assert all(abs(p.delta) <= 1.0 for p in worst.parameters)
     cm = next(p for p in worst.parameters if p.name == "cm_alpha")
-    # cm_alpha moves by delta times 40 x 20 % of its nominal value
-    assert cm.value[0] == pytest.approx(cm.nominal[0] * (1 + 8.0 * cm.delta), rel=1e-12)
+    # cm_alpha moves by delta times 30 x 20 % of its nominal value
+    assert cm.value[0] == pytest.approx(cm.nominal[0] * (1 + 6.0 * cm.delta), rel=1e-12)
 
 
 def test_one_at_a_time_ends_agree_with_mu_verdict(nominal_result, scaled_result):
     """Source: the rebuilt toy vehicle at each parameter end; robust stability certified (mu_upper < 1) means no
-    end destabilises; at 40 times the set the lower cm_alpha end (-700 % of nominal, the moment slope reversed
-    against the LQR gains) does on its own."""
+    end destabilises; at 30 times the set (the most that keeps the thrust positive) the lower cm_alpha end (-500 %
+    of nominal, the moment slope reversed against the LQR gains) does on its own."""
     assert nominal_result.axes[PITCH].rs_peak.upper < 1 and not nominal_result.one_at_a_time.destabilising
     assert ("cm_alpha", -1.0) in scaled_result.one_at_a_time.destabilising
     assert not scaled_result.robust
