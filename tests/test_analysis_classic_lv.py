@@ -4,8 +4,8 @@ Sources: the "Robustness at max-Q (T80)" table of the reference figures
 (nominal performance, robust stability and robust performance below 1 in
 pitch and lateral, with the detailed max-Q parameter set), and the rebuilt
 (non-LFT) vehicle for the worst cases, the sampling check and the
-one-at-a-time check of every slice. The full mu analyses take minutes on two
-cores: marked slow.
+one-at-a-time check of every slice. The T80 analysis (ray search, sweeps on 60
+points, worst cases, sampling) takes about 15 s and runs once for the module.
 """
 
 import numpy as np
@@ -70,7 +70,6 @@ def test_no_parameter_alone_destabilises(name):
     assert not check.destabilising, {end: check.max_pole_real[end] for end in check.destabilising}
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("axis", ["pitch", "lateral"])
 def test_max_q_meets_np_rs_rp(max_q, axis):
     """Source: reference figures, robustness at max-Q: NP, RS and RP below 1, pitch and lateral."""
@@ -80,7 +79,6 @@ def test_max_q_meets_np_rs_rp(max_q, axis):
     assert result.rp_peak.upper < 1.0
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("axis", ["pitch", "lateral"])
 def test_max_q_worst_cases_hold_on_the_rebuilt_vehicle(max_q, axis):
     """Source: the rebuilt vehicle at the lower bounds' worst-case parameters (scaled to 1 / mu)."""
@@ -89,13 +87,11 @@ def test_max_q_worst_cases_hold_on_the_rebuilt_vehicle(max_q, axis):
         assert worst is not None and worst.verified, worst
 
 
-@pytest.mark.slow
 def test_max_q_sampling_inside_certified_region_is_stable(max_q):
     """Source: the rebuilt vehicle closed at random parameters inside |delta| < 1 / mu_upper."""
     assert max_q.sampling.all_stable, max_q.sampling
 
 
-@pytest.mark.slow
 def test_max_q_set_scaled_past_robust_stability_destabilises_rebuilt_vehicle(max_q):
     """Source: the rebuilt vehicle at the worst case of the set scaled to 1.5 / mu_upper of pitch RS."""
     factor = 1.5 / max_q.axes["pitch"].rs_peak.upper

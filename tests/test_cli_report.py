@@ -124,7 +124,6 @@ def test_check_strict_ignores_the_waivers(classic_case, capsys):
     assert capsys.readouterr().out.strip().splitlines()[-1] == "2 passed, 0 waived, 4 failed (T350 lateral, T350 pitch)"
 
 
-@pytest.mark.slow
 def test_check_fails_when_the_max_q_uncertainty_is_scaled_up(classic_case, capsys):
     assert main(["check", str(classic_case), "--slices", "T80", "--criteria", "rs",
                  "--scale-uncertainty", "2"]) == 1
