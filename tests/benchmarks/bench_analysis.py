@@ -7,9 +7,10 @@ Measures, in one run on this machine:
   worst cases rebuilt and verified, sampling check), and of all 13 slices;
 * the peer: slycot ``ab13md`` (SLICOT's mixed-mu upper bound, no lower bound,
   no peak search, no certificate) on the same RS and RP frequency responses
-  of T80, one call per frequency, warm-started along the grid. ab13md takes
-  real blocks of size 1 only, so each wire is its own real scalar there (the
-  reference tool's convention, a looser bound than robustlv's repeated blocks).
+  of T80, one call per frequency, warm-started along the grid (on every
+  STRIDE-th frequency, its time scaled to the grid: seconds per matrix). ab13md takes real blocks of
+  size 1 only, so each wire is its own real scalar there (the reference
+  tool's convention, a looser bound than robustlv's repeated blocks).
 
 Run: ``python tests/benchmarks/bench_analysis.py`` (add ``--all`` for every slice).
 """
@@ -34,6 +35,8 @@ from robustlv.uncertainty import AXES, extract_ifl, scaled_channels, subsystem
 from robustlv.control.plant import analysis_vehicle
 
 CASE = "cases/classic_lv"
+STRIDE = 40
+"""ab13md takes seconds per matrix at the max-Q size, so it runs on every STRIDE-th frequency, its time scaled."""
 
 
 def ab13md_sweep(response, sizes, kinds):
@@ -79,12 +82,15 @@ def main():
     start = time.perf_counter()
     result = analyse_slice(t80)
     ours = time.perf_counter() - start
-    peer, peer_peaks = peer_time(t80)
+    grid = frequency_grid(t80)
+    sub, peer_peaks = peer_time(t80, grid[::STRIDE])
+    peer = sub * (grid.size + 1) / (grid[::STRIDE].size + 1)
     print(f"T80 analyse_slice (400 + 1 frequencies, both axes, NP/RS/RP, worst cases, sampling): {ours:.2f} s")
-    print(f"T80 slycot ab13md upper bounds only, same RS and RP responses:                      {peer:.2f} s")
+    print(f"T80 slycot ab13md upper bounds only, same RS and RP responses:                      {peer:.2f} s "
+          f"(measured {sub:.1f} s on every {STRIDE}th frequency)")
     print(f"ratio robustlv / ab13md: {ours / peer:.2f}")
     for axis, a in result.axes.items():
-        print(f"  {axis}: RS upper {a.rs_peak.upper:.4f} (ab13md grid max {peer_peaks[2 * AXES.index(axis)]:.4f}), "
+        print(f"  {axis}: RS upper {a.rs_peak.upper:.4f} (ab13md sub-grid max {peer_peaks[2 * AXES.index(axis)]:.4f}), "
               f"RP upper {a.rp_peak.upper:.4f} (ab13md {peer_peaks[2 * AXES.index(axis) + 1]:.4f})")
     if "--all" in sys.argv:
         start = time.perf_counter()

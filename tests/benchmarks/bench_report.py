@@ -8,7 +8,8 @@ Measures, in one run on this machine:
 * the peer: slycot ``ab13md`` upper bounds alone (no lower bound, no peak
   search, no certificate, no pages) on the max-Q slice's four RS and RP
   responses over the same report grid (see bench_analysis.py), one slice
-  of the thirteen.
+  of the thirteen; ab13md takes seconds per matrix at this size, so it runs
+  on every ``STRIDE``-th frequency and its time is scaled to the grid.
 
 Run: ``python tests/benchmarks/bench_report.py`` (prints; asserts nothing).
 """
@@ -29,6 +30,7 @@ from robustlv.data import load_case  # noqa: E402
 from robustlv.report.evaluate import REPORT_POINTS  # noqa: E402
 
 TARGET_S = 60.0
+STRIDE = 25
 
 
 def report_time(folder):
@@ -44,13 +46,15 @@ def main():
         wall, code, stderr = report_time(pathlib.Path(folder) / "report")
         pages = sorted(p.name for p in (pathlib.Path(folder) / "report").glob("*.html"))
     t80 = load_case(CASE).slice("T80")
-    peer, _ = peer_time(t80, frequency_grid(t80, points=REPORT_POINTS))
+    grid = frequency_grid(t80, points=REPORT_POINTS)
+    sub, _ = peer_time(t80, grid[::STRIDE])
+    peer = sub * (grid.size + 1) / (grid[::STRIDE].size + 1)
     print(f"robustlv report {CASE} (13 slices, {os.cpu_count()} cores): {wall:.1f} s, exit {code}, "
           f"{len(pages)} pages (target {TARGET_S:.0f} s: {'met' if wall < TARGET_S else 'missed'})")
     if code not in (0, 1):
         print(stderr)
     print(f"peer: slycot ab13md upper bounds of T80's RS and RP, both axes, same {REPORT_POINTS + 1} frequencies: "
-          f"{peer:.1f} s")
+          f"{peer:.1f} s (measured {sub:.1f} s on every {STRIDE}th frequency)")
     print(f"ratio full report (13 slices) / ab13md (upper bounds of one slice): {wall / peer:.2f}")
 
 
