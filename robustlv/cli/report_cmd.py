@@ -4,7 +4,7 @@ import argparse
 import sys
 
 from robustlv.report.evaluate import REPORT_POINTS
-from robustlv.report.index_page import axis_verdict
+from robustlv.report.verdict import FAIL
 from robustlv.report.write import write_report
 
 
@@ -58,8 +58,7 @@ def positive_float(text):
 def run(args):
     summary = write_report(args.case, args.out, slices=args.slices, scale_uncertainty=args.scale_uncertainty,
                            workers=args.jobs, points=args.points)
-    failed = [name + (" (waived)" if s["axes"] and all(axis_verdict(a) == "WAIVED" for a in s["axes"].values()
-                                                       if not a["robust"]) else "")
+    failed = [name + (" (waived)" if s["axes"] and all(a["verdict"] != FAIL for a in s["axes"].values()) else "")
               for name, s in summary["slices"].items() if not s["robust"]]
     print(f"wrote {args.out}/index.html ({len(summary['slices'])} slices; "
           f"{len(failed)} not robust{': ' + ', '.join(failed) if failed else ''})", file=sys.stderr)

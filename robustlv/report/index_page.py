@@ -8,15 +8,6 @@ HEADERS = ("slice", "axis", "time (s)", "Q-bar (psf)", "NP peak", "NP at (rad/s)
            "crossover (rad/s)", "verdict")
 
 
-def axis_verdict(axis):
-    """PASS when every certified upper bound is below 1, WAIVED when each criterion that is not is waived by the
-    design, else FAIL."""
-    if axis["robust"]:
-        return "PASS"
-    failing = [c for c in ("np", "rs", "rp") if not (axis[c]["peak" if c == "np" else "upper"] < 1.0)]
-    return "WAIVED" if failing and all(c in axis.get("waived", {}) for c in failing) else "FAIL"
-
-
 def index_page(case_name, summaries, version):
     """HTML text of ``index.html`` from the per-slice summaries (``summary.json``'s ``slices``)."""
     rows, classes, links = [], [], []
@@ -28,7 +19,7 @@ def index_page(case_name, summaries, version):
             continue
         for axis, a in s["axes"].items():
             m = a["margins"] or {}
-            verdict = axis_verdict(a)
+            verdict = a["verdict"]
             rows.append((name, axis, fmt(s["time_s"], 4), fmt(s["qbar_psf"], 4), fmt(a["np"]["peak"], 3),
                          fmt(a["np"]["freq_rad_s"], 3), fmt(a["rs"]["upper"], 3), fmt(a["rs"]["lower"], 3),
                          fmt(a["rs"]["freq_rad_s"], 3), fmt(a["rp"]["upper"], 3), fmt(a["rp"]["lower"], 3),

@@ -6,7 +6,8 @@ import sys
 
 from robustlv.data import load_case
 from robustlv.report.evaluate import REPORT_POINTS, evaluate_slice
-from robustlv.report.slice_page import checks_of, slice_page
+from robustlv.report.slice_page import slice_page
+from robustlv.report.verdict import checks_of
 from robustlv.report.summary import slice_summary
 
 

@@ -5,24 +5,12 @@ import numpy as np
 from robustlv.control.modes import mode_frequencies
 from robustlv.report.figures import mu_plot, sigma_plot
 from robustlv.report.html import esc, figure, fmt, heading, page, paragraph, table
-from robustlv.report.verdict import PASS, WAIVED, Check
+from robustlv.report.verdict import PASS, WAIVED, checks_of
 
 LOOP_PLOTS = (("roll", "roll loop"), ("pitch", "pitch loop"), ("yaw", "yaw loop"))
 VERDICT_CLASS = {PASS: "pass", WAIVED: "waived"}
 """CSS class of a verdict cell (every other verdict is a fail)."""
 CRITERIA = (("np", "nominal performance"), ("rs", "robust stability"), ("rp", "robust performance"))
-
-
-def checks_of(name, robustness, limit=1.0, design=None):
-    """:class:`Check` per axis and criterion of one slice's robustness, with the ``design``'s waivers."""
-    out = []
-    for axis, result in robustness.axes.items():
-        peaks = {"np": result.np_peak, "rs": result.rs_peak, "rp": result.rp_peak}
-        for criterion, peak in peaks.items():
-            out.append(Check(slice=name, axis=axis, criterion=criterion, upper=peak.upper, lower=peak.lower,
-                             freq_rad_s=peak.frequency_rad_s, limit=limit,
-                             waiver=None if design is None else design.waiver_for(axis, criterion)))
-    return out
 
 
 def features(outcome):

@@ -14,6 +14,8 @@ Non-finite numbers (an infinite gain margin) are written as null.
 
 import math
 
+from robustlv.report.verdict import WAIVED, axis_verdict, checks_of
+
 AXIS_LOOPS = {"pitch": ("pitch",), "lateral": ("roll", "yaw")}
 
 
@@ -52,12 +54,10 @@ def margins_summary(margins, axis):
             "loop": weakest}
 
 
-def axis_summary(result, margins, design=None):
-    """One axis of a slice: NP, RS and RP peaks, margins, worst cases, and the design's waivers of its failing
-    criteria (criterion to reason)."""
-    peaks = {"np": result.np_peak, "rs": result.rs_peak, "rp": result.rp_peak}
-    waived = {c: design.waiver_for(result.axis, c) for c, peak in peaks.items()
-              if design is not None and not peak.upper < 1.0 and design.waiver_for(result.axis, c)}
+def axis_summary(result, margins, checks):
+    """One axis of a slice: NP, RS and RP peaks, margins, worst cases, its verdict from ``checks`` (the axis's
+    :class:`~robustlv.report.verdict.Check` list) and the design's waivers of its failing criteria (criterion to
+    reason)."""
     return {
         "np": {"peak": number(result.np_peak.upper), "freq_rad_s": number(result.np_peak.frequency_rad_s)},
         "rs": {"upper": number(result.rs_peak.upper), "lower": number(result.rs_peak.lower),
@@ -69,7 +69,8 @@ def axis_summary(result, margins, design=None):
                        "rp": worst_case_summary(result.rp_worst_case)},
         "parameters": list(result.parameters),
         "robust": bool(result.robust),
-        "waived": waived,
+        "verdict": axis_verdict(checks),
+        "waived": {c.criterion: c.waiver for c in checks if c.status == WAIVED},
     }
 
 
@@ -80,10 +81,11 @@ def slice_summary(dataset, robustness, loop_analysis, error=None):
     if error is not None:
         return {**out, "error": error, "robust": False, "axes": {}}
     margins = loop_analysis.rigid_margins if loop_analysis is not None else None
+    checks = checks_of(dataset.name, robustness, design=dataset.control_design)
     return {**out, "error": None, "robust": bool(robustness.robust),
             "scale_uncertainty": number(robustness.scale_uncertainty),
             "sampling": None if robustness.sampling is None else {
                 "samples": robustness.sampling.samples, "all_stable": bool(robustness.sampling.all_stable),
                 "max_pole_real": number(robustness.sampling.max_pole_real)},
-            "axes": {name: axis_summary(axis, margins, dataset.control_design)
+            "axes": {name: axis_summary(axis, margins, [c for c in checks if c.axis == name])
                      for name, axis in robustness.axes.items()}}

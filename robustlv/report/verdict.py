@@ -80,3 +80,23 @@ def junit_xml(case_name, checks):
                          f"{escape(c.line())}</failure></testcase>")
     lines.append("</testsuite></testsuites>")
     return "\n".join(lines) + "\n"
+
+
+def checks_of(name, robustness, limit=1.0, design=None):
+    """:class:`Check` per axis and criterion of one slice's robustness, with the ``design``'s waivers."""
+    out = []
+    for axis, result in robustness.axes.items():
+        peaks = {"np": result.np_peak, "rs": result.rs_peak, "rp": result.rp_peak}
+        for criterion, peak in peaks.items():
+            out.append(Check(slice=name, axis=axis, criterion=criterion, upper=peak.upper, lower=peak.lower,
+                             freq_rad_s=peak.frequency_rad_s, limit=limit,
+                             waiver=None if design is None else design.waiver_for(axis, criterion)))
+    return out
+
+
+def axis_verdict(checks):
+    """PASS when every check passes on its bounds, WAIVED when the others are all waived, else FAIL."""
+    statuses = {c.status for c in checks}
+    if statuses <= {PASS}:
+        return PASS
+    return WAIVED if statuses <= {PASS, WAIVED} else FAIL
