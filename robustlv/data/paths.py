@@ -95,29 +95,27 @@ def _apply(obj, tokens, fn, where, meta=None):
     return tuple(items)
 
 
-def get_values(record, path):
-    """``[(concrete_path, value), ...]`` of every value ``path`` reaches (several with ``[*]``)."""
+def _collect(record, path, pick):
+    """``[(concrete_path, pick(value, meta)), ...]`` over every value ``path`` reaches."""
     found = []
 
     def keep(value, where, meta):
-        found.append((where, value))
+        found.append((where, pick(value, meta)))
         return value
 
     _apply(record, parse(path), keep, "")
     return found
+
+
+def get_values(record, path):
+    """``[(concrete_path, value), ...]`` of every value ``path`` reaches (several with ``[*]``)."""
+    return _collect(record, path, lambda value, meta: value)
 
 
 def value_ranges(record, path):
     """``[(concrete_path, metadata), ...]``: the field metadata (``spec``: unit, low, high, ...) of every value
     ``path`` reaches, in the order of :func:`get_values`."""
-    found = []
-
-    def keep(value, where, meta):
-        found.append((where, dict(meta or {})))
-        return value
-
-    _apply(record, parse(path), keep, "")
-    return found
+    return _collect(record, path, lambda value, meta: dict(meta or {}))
 
 
 def replace_values(record, path, fn):
