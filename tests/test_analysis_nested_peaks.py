@@ -37,10 +37,13 @@ def test_rp_sweep_that_missed_the_spike_gets_the_rs_peak():
     rs2, rp2 = nested_sweeps(rs, rp, rs_system, rp_system, RS_BLOCKS, RP_BLOCKS, OPTIONS)
     assert rp2.peak_lower >= rs2.peak_lower and rp2.peak_upper >= rp2.peak_lower
     assert abs(rp2.peak_omega - W0) < 1e-2 * W0
-    # The padded perturbation is the analytic one, delta = -1/w on the damping wire and none on performance.
-    np.testing.assert_allclose(rp2.peak_delta, np.diag([-1 / WEIGHT, 0.0]), atol=1e-6)
+    # The perturbation at w0 is the padded analytic one (delta = -1/w on the damping wire, none on
+    # performance) or an RP perturbation found there that is at least as large; either way it is singular.
+    assert rp2.peak_lower >= WEIGHT - 1e-9
     m = frequency_response(rp_system, [rp2.peak_omega])[0]
     assert abs(np.linalg.det(np.eye(2) - m @ rp2.peak_delta)) < 1e-8
+    norm = max(abs(rp2.peak_delta[0, 0]), abs(rp2.peak_delta[1, 1]))
+    assert abs(norm * rp2.peak_lower - 1) < 1e-9
     assert rp2.evaluated_omega.size == rp.evaluated_omega.size + 1
     assert np.all(np.diff(rp2.evaluated_omega) > 0)
 

@@ -121,20 +121,22 @@ def exact_upper(structure, mp, d, g, lower, upper, sdp_rtol, lmi_rtol):
     return upper, d, g
 
 
-def stack_bounds(structure, m, options, warm=None, floor=0.0, iterations=None):
+def stack_bounds(structure, m, options, warm=None, floor=0.0, iterations=None, lower_warm=None):
     """Bounds for a stack (k, n, m) of original-size matrices; see :func:`mu`.
 
     ``warm`` is a warm start of the fast upper bound, ``iterations`` its
-    iterations (``options.upper_iterations`` by default). The real-parameter search and the exact LMI
+    iterations (``options.upper_iterations`` by default), ``lower_warm`` one of
+    the power iteration (see :func:`robustlv.mu.lower.lower_bound`). The real-parameter search and the exact LMI
     run only where the gap exceeds ``options.gap_rtol`` and the fast upper
     bound exceeds ``floor`` (in a sweep, the best lower bound so far:
     elsewhere the peak cannot be). Returns the bounds, padded ``D``, ``G``,
-    the perturbations and the warm start reached.
+    the perturbations, the upper bound's warm start reached and the power
+    iteration's state.
     """
     mp = structure.pad(m)
     iterations = options.upper_iterations if iterations is None else iterations
     upper, d, g, reached = fast_upper(structure, mp, iterations, warm, options.lmi_rtol)
-    lower, delta = lower_bound(structure, m, upper, options)
+    lower, delta, state = lower_bound(structure, m, upper, options, lower_warm)
     gap = (upper - lower > options.gap_rtol * upper) & (upper > floor)
     if not structure.is_complex and len(structure.blocks) <= options.search_max_blocks:
         rng = np.random.default_rng(options.seed)
@@ -151,7 +153,7 @@ def stack_bounds(structure, m, options, warm=None, floor=0.0, iterations=None):
         for i in order:
             upper[i], d[i], g[i] = exact_upper(structure, mp[i], d[i], g[i], lower[i], upper[i],
                                                options.sdp_rtol, options.lmi_rtol)
-    return upper, lower, d, g, delta, reached
+    return upper, lower, d, g, delta, reached, state
 
 
 def mu(matrix, blocks, *, options=MuOptions()):
@@ -204,7 +206,7 @@ def mu(matrix, blocks, *, options=MuOptions()):
     stack = array[None] if single else array
     if stack.shape[0] == 0:
         raise MuError("M: found an empty stack (k = 0); expected at least one matrix.")
-    upper, lower, d, g, delta, _ = stack_bounds(structure, stack, options)
+    upper, lower, d, g, delta, _, _ = stack_bounds(structure, stack, options)
     d_left, d_right, g_orig = structure.unpad_scalings(d, g)
     if single:
         return MuBounds(float(upper[0]), float(lower[0]), d_left[0], d_right[0], g_orig[0],

@@ -86,6 +86,8 @@ def power_iteration(structure, m, b, w, q, iterations):
         The block-structured direction ``Q`` (``||Q_i|| <= 1``).
     estimate : ndarray (B,)
         ``|a^H M Q a|``, the eigenvalue of ``M Q`` the iteration converged to.
+    state : tuple (b, w, q)
+        The vectors and real parameters reached, to start a neighbour from.
     """
     blk = _Blocks(structure)
     mh = _ct(m)
@@ -122,17 +124,20 @@ def power_iteration(structure, m, b, w, q, iterations):
     rank_one = w_hat[..., :, None] * np.conj(a_hat)[..., None, :]
     q_matrix = np.where(same_block & full_index[:, None], rank_one, q_matrix)
     estimate = np.abs(np.sum(np.conj(a) * (m @ (q_matrix @ a[..., None]))[..., 0], axis=-1))
-    return q_matrix, estimate
+    return q_matrix, estimate, (b, w, q)
 
 
-def realise(structure, m, q_matrix, grid, bisections=18):
+def realise(structure, m, q_matrix, grid, iterations=12, rtol=1e-6):
     """Perturbations ``s (Q_real + z Q_complex)`` making ``I - M Delta`` singular.
 
     For each matrix, finds the smallest ``s`` of an increasing ``grid`` (B, P)
-    (refined by bisection) with
-    ``rho((I - s M Q_real)^-1 s M Q_complex) >= 1``, and ``z`` the inverse of
-    the eigenvalue of largest modulus, so that ``|z| <= 1`` and
-    ``det(I - s M Q_real - z s M Q_complex) = 0``.
+    with ``rho(s) = rho((I - s M Q_real)^-1 s M Q_complex) >= 1``, scanning the
+    grid and dropping each matrix once bracketed, then the crossing
+    ``rho(s) = 1`` inside its bracket by the Illinois variant of regula falsi
+    on ``log rho`` against ``log s`` (a bisection step where ``rho`` is not
+    finite), to ``rtol`` relative in ``s``. ``z`` is the inverse of the
+    eigenvalue of largest modulus at the upper end of the bracket, so that
+    ``|z| <= 1`` and ``det(I - s M Q_real - z s M Q_complex) = 0``.
 
     Returns
     -------
@@ -147,9 +152,9 @@ def realise(structure, m, q_matrix, grid, bisections=18):
     n = m.shape[-1]
     eye = np.eye(n)
 
-    def spectral(s):
-        lhs = eye - s[:, None, None] * a_mat
-        rhs = s[:, None, None] * b_mat
+    def spectral(rows, s):
+        lhs = eye - s[:, None, None] * a_mat[rows]
+        rhs = s[:, None, None] * b_mat[rows]
         with np.errstate(all="ignore"):
             try:
                 c = np.linalg.solve(lhs, rhs)
@@ -157,20 +162,47 @@ def realise(structure, m, q_matrix, grid, bisections=18):
                 c = np.stack([np.linalg.lstsq(x, y, rcond=None)[0] for x, y in zip(lhs, rhs)])
             return np.linalg.eigvals(np.where(np.isfinite(c), c, 0.0))
 
-    s_low = grid[:, 0]
-    points = grid.shape[1]
-    above = np.zeros(grid.shape, dtype=bool)
-    for j in range(points):
-        above[:, j] = np.abs(spectral(grid[:, j])).max(axis=-1) >= 1.0
-    found = above.any(axis=1)
-    first = np.argmax(above, axis=1)
-    high = grid[np.arange(len(grid)), first]
-    low = np.where(first > 0, grid[np.arange(len(grid)), np.maximum(first - 1, 0)], 0.5 * s_low)
-    for _ in range(bisections):
-        mid = 0.5 * (low + high)
-        hit = np.abs(spectral(mid)).max(axis=-1) >= 1.0
-        high, low = np.where(hit, mid, high), np.where(hit, low, mid)
-    ev = spectral(high)
+    def log_radius(rows, s):
+        with np.errstate(divide="ignore"):
+            return np.log(np.abs(spectral(rows, s)).max(axis=-1))
+
+    count = grid.shape[0]
+    low, high = 0.5 * grid[:, 0], np.full(count, np.nan)
+    g_low, g_high = np.full(count, np.nan), np.full(count, np.nan)
+    pending = np.arange(count)
+    for j in range(grid.shape[1]):
+        if pending.size == 0:
+            break
+        g = log_radius(pending, grid[pending, j])
+        hit = g >= 0
+        high[pending[hit]], g_high[pending[hit]] = grid[pending[hit], j], g[hit]
+        low[pending[~hit]], g_low[pending[~hit]] = grid[pending[~hit], j], g[~hit]
+        pending = pending[~hit]
+    found = np.isfinite(high)
+    first = np.flatnonzero(found & np.isnan(g_low))
+    if first.size:
+        g_low[first] = log_radius(first, low[first])
+    rows = np.flatnonzero(found)
+    side = np.zeros(count, dtype=int)
+    for _ in range(iterations):
+        rows = rows[high[rows] - low[rows] > rtol * high[rows]]
+        if rows.size == 0:
+            break
+        lo, hi, glo, ghi = np.log(low[rows]), np.log(high[rows]), g_low[rows], g_high[rows]
+        with np.errstate(all="ignore"):
+            secant = hi - ghi * (hi - lo) / (ghi - glo)
+        inside = np.isfinite(secant) & (secant > lo) & (secant < hi)
+        s = np.exp(np.where(inside, secant, 0.5 * (lo + hi)))
+        g = log_radius(rows, s)
+        hit = g >= 0
+        up, down = rows[hit], rows[~hit]
+        # Illinois: halve the function value kept at an end retained twice running.
+        g_low[up[side[up] == 1]] *= 0.5
+        g_high[down[side[down] == -1]] *= 0.5
+        high[up], g_high[up], side[up] = s[hit], g[hit], 1
+        low[down], g_low[down], side[down] = s[~hit], g[~hit], -1
+    high = np.where(found, high, grid[:, -1])
+    ev = spectral(np.arange(count), high)
     top = ev[np.arange(len(ev)), np.argmax(np.abs(ev), axis=-1)]
     z = np.where(np.abs(top) >= 1.0, 1.0 / np.where(top == 0, 1.0, top), 0.0)
     delta = high[:, None, None] * (q_real + z[:, None, None] * q_cplx)
@@ -216,8 +248,14 @@ def verified_lower(structure, m, delta, real_tol=1e-9):
     return lower, attaining
 
 
-def lower_bound(structure, m_orig, upper, options):
+def lower_bound(structure, m_orig, upper, options, warm=None):
     """Mixed-mu lower bound and its perturbation for a stack of matrices.
+
+    The power iteration starts from the top singular pair of ``M`` (exact for
+    one full block), from ``warm`` when given (the state reached at a
+    neighbouring frequency: the iteration then starts next to a fixed point)
+    and from ``options.lower_restarts`` random vectors and parameters; with
+    ``warm`` half as many random restarts (rounded down).
 
     Parameters
     ----------
@@ -228,6 +266,9 @@ def lower_bound(structure, m_orig, upper, options):
         Certified upper bounds (bracket the search: no ``||Delta|| < 1/upper``
         can make ``I - M Delta`` singular).
     options : MuOptions
+    warm : tuple (b, w, q), optional
+        Starting vectors (k, N), (k, N) and real parameters (k, n_blocks),
+        e.g. the ``state`` returned for a neighbouring frequency.
 
     Returns
     -------
@@ -235,37 +276,73 @@ def lower_bound(structure, m_orig, upper, options):
     delta : ndarray (k, m, n)
         Verified perturbations: ``det(I - M delta) = 0`` (to rounding) and
         ``||delta|| = 1 / lower`` (zero where ``lower`` is 0).
+    state : tuple (b, w, q)
+        The power iteration's state of the start that gave ``lower``.
     """
     k = m_orig.shape[0]
     m = structure.pad(m_orig)
     n = m.shape[-1]
-    rng = np.random.default_rng(options.seed)
-    starts = 1 + options.lower_restarts
-    # Deterministic start: the top singular pair of M (exact for one full block).
-    u, _, vh = np.linalg.svd(m)
-    b0, u0 = np.conj(vh[:, 0, :]), u[:, :, 0]
-    b = np.concatenate([b0] + [rng.standard_normal((k, n)) + 1j * rng.standard_normal((k, n))
-                               for _ in range(starts - 1)])
-    w = np.concatenate([u0] + [rng.standard_normal((k, n)) + 1j * rng.standard_normal((k, n))
-                               for _ in range(starts - 1)])
     nb = len(structure.blocks)
-    q = np.concatenate([np.ones((k, nb))] + [rng.uniform(-1, 1, (k, nb)) for _ in range(starts - 1)])
+    rng = np.random.default_rng(options.seed)
+    u, _, vh = np.linalg.svd(m)
+    b_starts, w_starts, q_starts = [np.conj(vh[:, 0, :])], [u[:, :, 0]], [np.ones((k, nb))]
+    restarts = options.lower_restarts
+    if warm is not None:
+        b_starts.append(np.asarray(warm[0], dtype=complex))
+        w_starts.append(np.asarray(warm[1], dtype=complex))
+        q_starts.append(np.asarray(warm[2], dtype=float))
+        restarts //= 2
+    for _ in range(restarts):
+        b_starts.append(rng.standard_normal((k, n)) + 1j * rng.standard_normal((k, n)))
+        w_starts.append(rng.standard_normal((k, n)) + 1j * rng.standard_normal((k, n)))
+        q_starts.append(rng.uniform(-1, 1, (k, nb)))
+    starts = len(b_starts)
     stack = np.concatenate([m] * starts)
-    q_matrix, estimate = power_iteration(structure, stack, b, w, q, options.lower_iterations)
-    delta_p = q_matrix
-    if not structure.is_complex and not structure.is_real:
-        safe_upper = np.maximum(np.concatenate([upper] * starts), 1e-300)
-        # No ||Delta|| < 1 / upper can be destabilising; search up to 1000 / upper,
-        # densely up to 1.5 / estimate where the power iteration points.
-        s_low = 1.0 / safe_upper
-        s_mid = np.clip(1.5 / np.maximum(estimate, 1e-300), s_low * 1.01, s_low * 500)
-        grid = np.concatenate([np.geomspace(s_low, s_mid, 10, axis=-1),
-                               np.geomspace(s_mid * 1.2, 1e3 * s_low, 6, axis=-1)], axis=1)
-        delta_p = realise(structure, stack, q_matrix, grid)
-    delta = structure.unpad_delta(delta_p)
-    values, attaining = verified_lower(structure, np.concatenate([m_orig] * starts), delta)
-    values = values.reshape(starts, k)
-    best = np.argmax(values, axis=0)
-    lower = values[best, np.arange(k)]
-    delta_best = attaining.reshape((starts, k) + attaining.shape[1:])[best, np.arange(k)]
-    return lower, delta_best
+    q_matrix, estimate, state = power_iteration(structure, stack, np.concatenate(b_starts),
+                                                np.concatenate(w_starts), np.concatenate(q_starts),
+                                                options.lower_iterations)
+    if structure.is_complex or structure.is_real:
+        delta = structure.unpad_delta(q_matrix)
+        values, attaining = verified_lower(structure, np.concatenate([m_orig] * starts), delta)
+        values = values.reshape(starts, k)
+        best = np.argmax(values, axis=0)
+        lower = values[best, np.arange(k)]
+        delta_best = attaining.reshape((starts, k) + attaining.shape[1:])[best, np.arange(k)]
+    else:
+        lower, delta_best, best = _realised(structure, m, m_orig, q_matrix, estimate, upper, starts)
+    pick = best * k + np.arange(k)
+    return lower, delta_best, tuple(part[pick] for part in state)
+
+
+def _realised(structure, m, m_orig, q_matrix, estimate, upper, starts):
+    """Mixed structures: each start's direction made exactly destabilising by :func:`realise`.
+
+    Its claim ``1 / ||delta||`` ranks the starts; the best claim is verified,
+    and where it fails verification every start is. Returns the verified
+    bounds, perturbations and the start each came from.
+    """
+    k = m_orig.shape[0]
+    shape = structure.delta_shape
+    stack = np.concatenate([m] * starts)
+    # No ||Delta|| < 1 / upper can be destabilising; search up to 1000 / upper,
+    # first just past 1 / estimate, where the power iteration points.
+    s_low = 1.0 / np.maximum(np.concatenate([upper] * starts), 1e-300)
+    s_mid = np.clip(1.02 / np.maximum(estimate, 1e-300), s_low * 1.01, s_low * 500)
+    grid = np.concatenate([s_low[:, None], s_mid[:, None],
+                           np.geomspace(s_mid * 1.2, 1e3 * s_low, 6, axis=-1)], axis=1)
+    delta = structure.unpad_delta(realise(structure, stack, q_matrix, grid)).reshape((starts, k) + shape)
+    norms = structure.block_norm(delta.reshape((-1,) + shape)).reshape(starts, k)
+    claims = np.where(norms > 0, 1.0 / np.where(norms > 0, norms, 1.0), 0.0)
+    best = np.argmax(claims, axis=0)
+    every = np.arange(k)
+    lower, delta_best = verified_lower(structure, m_orig, delta[best, every])
+    retry = np.flatnonzero(lower < (1 - 1e-6) * claims[best, every])
+    if retry.size:
+        values, attaining = verified_lower(structure, np.concatenate([m_orig[retry]] * starts),
+                                           delta[:, retry].reshape((-1,) + shape))
+        values = values.reshape(starts, retry.size)
+        again = np.argmax(values, axis=0)
+        lower[retry] = values[again, np.arange(retry.size)]
+        delta_best[retry] = attaining.reshape((starts, retry.size) + shape)[again, np.arange(retry.size)]
+        best[retry] = again
+    return lower, delta_best, best

@@ -69,11 +69,11 @@ class MuOptions:
     max_sdp: int = 4
     sdp_max_size: int = 24
     upper_iterations: int = 150
-    grid_effort: float = 0.25
+    grid_effort: float = 0.4
     max_refine: int = 128
     lmi_rtol: float = 1e-9
     lower_restarts: int = 4
-    lower_iterations: int = 60
+    lower_iterations: int = 40
     search_max_blocks: int = 16
     search_starts: int = 2
     seed: int = 0

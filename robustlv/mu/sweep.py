@@ -119,9 +119,10 @@ class _Points:
     def __init__(self):
         self.omega, self.matrix, self.upper, self.lower, self.delta = [], [], [], [], []
         self.d, self.g, self.warm, self.level, self.seeded = [], [], [], [], []
+        self.state = []
 
     def add(self, omega, matrix, bounds, level):
-        upper, lower, d, g, delta, reached = bounds
+        upper, lower, d, g, delta, reached, state = bounds
         for i, w in enumerate(omega):
             self.omega.append(float(w))
             self.matrix.append(matrix[i])
@@ -131,23 +132,28 @@ class _Points:
             self.d.append(d[i])
             self.g.append(g[i])
             self.warm.append(tuple(part[i] for part in reached))
+            self.state.append(tuple(part[i] for part in state))
             self.level.append(level)
             self.seeded.append(False)
 
     def warm_near(self, omega):
-        """Warm start of each frequency from the nearest one evaluated."""
+        """Warm starts (upper bound, power iteration) of each frequency from the nearest one evaluated."""
         known = np.array(self.omega)
         nearest = np.abs(known[None, :] - np.asarray(omega)[:, None]).argmin(axis=1)
-        return self.warm_of(nearest)
+        return self.warm_of(nearest), _stacked(self.state, nearest)
 
     def warm_of(self, index):
-        return tuple(np.stack([self.warm[i][j] for i in index]) for j in range(len(self.warm[0])))
+        return _stacked(self.warm, index)
 
     def improve(self, i, upper, d, g, warm, level):
         """Keep the smaller of two certified bounds at point ``i``."""
         if upper < self.upper[i]:
             self.upper[i], self.d[i], self.g[i], self.warm[i] = float(upper), d, g, warm
         self.level[i] = max(self.level[i], level)
+
+
+def _stacked(per_point, index):
+    return tuple(np.stack([per_point[i][j] for i in index]) for j in range(len(per_point[0])))
 
 
 def _cheap_iterations(options):
@@ -157,32 +163,39 @@ def _cheap_iterations(options):
 def _evaluate(points, structure, omega, matrix, options, floor=np.inf, cold=False):
     """Bounds at new frequencies: cheap, warm started from their nearest neighbours
     (``cold``: the full fast optimisation from Osborne balancing)."""
-    warm = None if cold or not points.omega else points.warm_near(omega)
+    warm, state = (None, None) if cold or not points.omega else points.warm_near(omega)
     iterations = options.upper_iterations if warm is None else _cheap_iterations(options)
-    bounds = stack_bounds(structure, matrix, options, warm=warm, floor=floor, iterations=iterations)
+    bounds = stack_bounds(structure, matrix, options, warm=warm, floor=floor, iterations=iterations,
+                          lower_warm=state)
     points.add(omega, matrix, bounds, 0)
     return bounds
 
 
 def _grid_bounds(points, structure, omega, m, options, progress):
-    """Bounds on the grid: a coarse pass (cold), then the rest warm started from it.
+    """Bounds on the grid: a coarse pass (cold), then passes that halve the stride.
 
-    Returns the index in ``points`` of each grid frequency. The
-    real-parameter search is left to :func:`_searched_grid` (``floor`` inf).
+    Each later pass takes the frequencies halfway between those already
+    evaluated, warm started from their nearest neighbour, so a warm start is
+    never more than the current stride away. Returns the index in ``points``
+    of each grid frequency. The real-parameter search is left to
+    :func:`_searched_grid` (``floor`` inf).
     """
     k = m.shape[0]
-    coarse = np.arange(0, k, _COARSE_STRIDE)
-    rest = np.setdiff1d(np.arange(k), coarse)
-    done = 0
-    for part in (coarse, rest):
+    done_mask = np.zeros(k, dtype=bool)
+    order = []
+    stride = _COARSE_STRIDE
+    while not done_mask.all():
+        part = np.flatnonzero(~done_mask & (np.arange(k) % stride == 0))
         for lo in range(0, part.size, _CHUNK):
             idx = part[lo:lo + _CHUNK]
-            _evaluate(points, structure, omega[idx], m[idx], options, cold=part is coarse)
-            done += idx.size
+            _evaluate(points, structure, omega[idx], m[idx], options, cold=stride == _COARSE_STRIDE)
+            order.append(idx)
             if progress is not None:
-                progress(done, k)
+                progress(sum(x.size for x in order), k)
+        done_mask[part] = True
+        stride = max(stride // 2, 1)
     position = np.empty(k, dtype=int)
-    position[np.concatenate([coarse, rest])] = np.arange(k)
+    position[np.concatenate(order)] = np.arange(k)
     return position
 
 
@@ -304,7 +317,7 @@ def _add_known(points, structure, matrix_at, known, options):
 def _search_lower(points, structure, i, options):
     """Power iteration and local search for a perturbation at point ``i`` (its upper bound kept)."""
     floor = max(points.lower)
-    _, low, _, _, dl, _ = stack_bounds(structure, points.matrix[i][None], options, floor=floor,
+    _, low, _, _, dl, _, _ = stack_bounds(structure, points.matrix[i][None], options, floor=floor,
                                        warm=points.warm_of([i]), iterations=1)
     if low[0] > points.lower[i]:
         points.lower[i], points.delta[i] = float(low[0]), dl[0]
@@ -327,7 +340,7 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
     cold = True
     while True:
         w = np.linspace(lo, hi, _ZOOM_POINTS)
-        up, low, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
+        up, low, _, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
         cold = False
         score = low if low.max() > 0 else up
         centre = w[int(np.argmax(score))]

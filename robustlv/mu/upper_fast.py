@@ -60,11 +60,13 @@ def osborne_scaling(structure, m, iterations=12):
 
 
 def _hamiltonian(mt, gt, diagonal):
+    """``H = Mt^H Mt + j (Gt Mt - Mt^H Gt)``, Hermitian to rounding (the
+    eigensolvers read its lower triangle)."""
     mth = _ct(mt)
     if diagonal:
         gm = gt[..., :, None] * mt
-        return _herm(mth @ mt + 1j * (gm - _ct(gm)))
-    return _herm(mth @ mt + 1j * (gt @ mt - mth @ gt))
+        return mth @ mt + 1j * (gm - _ct(gm))
+    return mth @ mt + 1j * (gt @ mt - mth @ gt)
 
 
 def _smoothed(lam, temperature):
@@ -72,22 +74,36 @@ def _smoothed(lam, temperature):
     return top[..., 0] + temperature * np.log(np.exp((lam - top) / temperature[..., None]).sum(-1))
 
 
+def _smoothed_value(mt, gt, temperature, diagonal):
+    """Smoothed ``lambda_max`` of ``H`` and its eigenvalues (no eigenvectors: a line-search trial)."""
+    lam = np.linalg.eigvalsh(_hamiltonian(mt, gt, diagonal))
+    return _smoothed(lam, temperature), lam
+
+
 def _weighted_pairs(mt, gt, temperature, diagonal):
-    """Smoothed ``lambda_max`` of ``H`` and the weighted eigen-pairs of its gradient."""
+    """Smoothed ``lambda_max`` of ``H`` and the weighted eigen-pairs of its gradient.
+
+    Only the top eigen-pairs whose weight exceeds 1e-16 somewhere in the
+    stack are returned (the others do not change the gradient).
+    """
     lam, vec = np.linalg.eigh(_hamiltonian(mt, gt, diagonal))
     f = _smoothed(lam, temperature)
     weights = np.exp((lam - lam[:, -1:]) / temperature[:, None])
     weights /= weights.sum(-1, keepdims=True)
+    keep = max(int((weights > 1e-16).sum(axis=-1).max()), 1)
+    vec, weights = vec[..., -keep:], weights[..., -keep:]
     return f, lam, vec, vec * weights[:, None, :]
 
 
 def _bfgs(evaluate, x, free, iterations, warm_started):
     """BFGS on the smoothed ``lambda_max``, vectorised over a stack.
 
-    ``evaluate(idx, x, tau)`` returns the objective (relative to the starting
-    ``lambda_max``), its gradient and the eigenvalues for the matrices
-    ``idx`` at parameters ``x`` (k, p) and relative temperature ``tau``.
-    Each matrix runs its own BFGS with a backtracking (Armijo) line search;
+    ``evaluate(idx, x, tau, gradient)`` returns the objective (relative to the
+    starting ``lambda_max``), its gradient (None unless ``gradient``) and the
+    eigenvalues for the matrices ``idx`` at parameters ``x`` (k, p) and
+    relative temperature ``tau``. Each matrix runs its own BFGS with a
+    backtracking (Armijo) line search on values only (eigenvalues, no
+    eigenvectors), the gradient taken once a step is accepted;
     matrices whose smoothed objective stops decreasing leave the active set
     until the next temperature stage. Returns ``x`` and the eigenvalues.
     """
@@ -100,7 +116,7 @@ def _bfgs(evaluate, x, free, iterations, warm_started):
     per_stage = max(iterations // len(stages), 1)
     everyone = np.arange(k)
     for tau in stages:
-        f, grad, lam = evaluate(everyone, x, tau)
+        f, grad, lam = evaluate(everyone, x, tau, True)
         active = lam[:, -1] >= 0
         for _ in range(per_stage):
             idx = np.flatnonzero(active)
@@ -119,15 +135,17 @@ def _bfgs(evaluate, x, free, iterations, warm_started):
             f_new, grad_new, lam_new = f[idx].copy(), grad[idx].copy(), lam[idx].copy()
             for _ in range(8):
                 trial = x[idx[pending]] + step[pending, None] * direction[pending]
-                f_t, g_t, l_t = evaluate(idx[pending], trial, tau)
+                f_t, _, l_t = evaluate(idx[pending], trial, tau, False)
                 ok = f_t <= f[idx[pending]] + 1e-4 * step[pending] * slope[pending]
                 good = pending[ok]
-                x_new[good], f_new[good], grad_new[good], lam_new[good] = trial[ok], f_t[ok], g_t[ok], l_t[ok]
+                x_new[good], f_new[good], lam_new[good] = trial[ok], f_t[ok], l_t[ok]
                 accepted[good] = True
                 pending = pending[~ok]
                 if pending.size == 0:
                     break
                 step[pending] *= 0.25
+            if accepted.any():
+                _, grad_new[accepted], _ = evaluate(idx[accepted], x_new[accepted], tau, True)
             s_vec = x_new - x[idx]
             y_vec = grad_new - grad[idx]
             sy = np.einsum("ki,ki->k", s_vec, y_vec)
@@ -140,7 +158,7 @@ def _bfgs(evaluate, x, free, iterations, warm_started):
                      + (rho**2 * yhy + rho)[:, None, None] * s_vec[:, :, None] * s_vec[:, None, :])
             h_inv[idx] = np.where(update[:, None, None], new_h, h)
             # lambda_max < 0 certifies beta = 0 (real mu of a matrix with no real eigen-direction).
-            stalled = (~accepted) | (f[idx] - f_new <= 1e-9 * np.abs(f[idx])) | (lam_new[:, -1] < 0)
+            stalled = (~accepted) | (f[idx] - f_new <= 1e-6 * np.abs(f[idx])) | (lam_new[:, -1] < 0)
             active[idx[stalled]] = False
             x[idx], f[idx], grad[idx], lam[idx] = x_new, f_new, grad_new, lam_new
     return x, lam
@@ -159,10 +177,14 @@ def _descent_diagonal(structure, m, t0, g0, iterations, warm_started=False):
     free = np.concatenate([np.ones(n), real])
     has_g = bool(real.any())
 
-    def evaluate(idx, x, tau):
+    def evaluate(idx, x, tau, gradient):
         t = t0[idx] * np.exp(x[:, :n])
         mt = t[:, :, None] * m[idx] / t[:, None, :]
         gt = x[:, n:] * beta0[idx, None]
+        scale = ref0[idx]
+        if not gradient:
+            f, lam = _smoothed_value(mt, gt, tau * scale, True)
+            return f / scale, None, lam
         f, lam, vec, vw = _weighted_pairs(mt, gt, tau * ref0[idx], True)
         u = mt @ vec
         uw = mt @ vw
@@ -176,7 +198,6 @@ def _descent_diagonal(structure, m, t0, g0, iterations, warm_started=False):
             grad_g = np.zeros_like(gt)
         grad_t = 2 * np.real(grad_t)
         grad_t = grad_t * scalar + (grad_t @ member) / full_sizes @ member.T
-        scale = ref0[idx]
         return f / scale, np.concatenate([grad_t, grad_g], axis=1) / scale[:, None], lam
 
     lam0 = np.linalg.eigvalsh(_hamiltonian(t0[:, :, None] * m / t0[:, None, :], np.zeros((k, n)), True))
@@ -223,10 +244,14 @@ def _descent_dense(structure, m, t0, g0, iterations, warm_started):
         gt = g0[idx] + beta0[idx, None, None] * (z + _ct(z))
         return step_t, gt
 
-    def evaluate(idx, x, tau):
+    def evaluate(idx, x, tau, gradient):
         step_t, gt = unpack(x, idx)
         inverse = np.linalg.inv(step_t)
         mt = step_t @ m0[idx] @ inverse
+        scale = ref0[idx]
+        if not gradient:
+            f, lam = _smoothed_value(mt, gt, tau * scale, False)
+            return f / scale, None, lam
         f, lam, vec, vw = _weighted_pairs(mt, gt, tau * ref0[idx], False)
         uw = mt @ vw
         phi = 2 * (uw - 1j * (gt @ vw)) @ _ct(vec)
@@ -237,7 +262,6 @@ def _descent_dense(structure, m, t0, g0, iterations, warm_started):
         grad_s = grad_x.reshape(len(idx), -1)[:, scalar]
         grad_f = np.real(np.diagonal(grad_x, axis1=-2, axis2=-1)) @ member
         grad = np.concatenate([grad_s.real, grad_s.imag, grad_f, grad_z.real, grad_z.imag], axis=1)
-        scale = ref0[idx]
         return f / scale, grad / scale[:, None], lam
 
     lam0 = np.linalg.eigvalsh(_hamiltonian(m0, g0, False))
