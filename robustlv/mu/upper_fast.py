@@ -23,6 +23,7 @@ optimisation reached; it is tight to the extent it converged.
 import numpy as np
 
 from robustlv.mu.certificate import _herm
+from robustlv.mu.quasi_newton import inverse_hessian
 
 
 def _ct(x):
@@ -105,11 +106,12 @@ def _bfgs(evaluate, x, free, iterations, warm_started):
     backtracking (Armijo) line search on values only (eigenvalues, no
     eigenvectors), the gradient taken once a step is accepted;
     matrices whose smoothed objective stops decreasing leave the active set
-    until the next temperature stage. Returns ``x`` and the eigenvalues.
+    until the next temperature stage. The inverse Hessian is full for few
+    variables and limited-memory for many (:mod:`robustlv.mu.quasi_newton`).
+    Returns ``x`` and the eigenvalues.
     """
     k = x.shape[0]
-    identity = np.diag(free)
-    h_inv = np.tile(identity, (k, 1, 1))
+    h_inv = inverse_hessian(k, free)
     # A warm start near the optimum skips the smoothest stages; one from a far
     # neighbour (coarse grid) keeps them, as a nonsmooth kink can stop BFGS.
     stages = np.geomspace(1e-4 if warm_started else 1e-3, 1e-6, 3 if warm_started else 4)
@@ -122,11 +124,11 @@ def _bfgs(evaluate, x, free, iterations, warm_started):
             idx = np.flatnonzero(active)
             if idx.size == 0:
                 break
-            direction = -np.einsum("kij,kj->ki", h_inv[idx], grad[idx])
+            direction = h_inv.direction(idx, grad[idx])
             slope = np.einsum("ki,ki->k", direction, grad[idx])
             restart = slope >= 0
             direction[restart] = -grad[idx][restart] * free
-            h_inv[idx[restart]] = identity
+            h_inv.reset(idx[restart])
             slope = np.einsum("ki,ki->k", direction, grad[idx])
             step = np.minimum(1.0, 2.0 / np.maximum(np.abs(direction).max(axis=1), 1e-300))
             pending = np.arange(idx.size)
@@ -150,13 +152,7 @@ def _bfgs(evaluate, x, free, iterations, warm_started):
             y_vec = grad_new - grad[idx]
             sy = np.einsum("ki,ki->k", s_vec, y_vec)
             update = accepted & (sy > 1e-12 * np.einsum("ki,ki->k", s_vec, s_vec))
-            h = h_inv[idx]
-            rho = 1.0 / np.where(update, sy, 1.0)
-            hy = np.einsum("kij,kj->ki", h, y_vec)
-            yhy = np.einsum("ki,ki->k", y_vec, hy)
-            new_h = (h - rho[:, None, None] * (hy[:, :, None] * s_vec[:, None, :] + s_vec[:, :, None] * hy[:, None, :])
-                     + (rho**2 * yhy + rho)[:, None, None] * s_vec[:, :, None] * s_vec[:, None, :])
-            h_inv[idx] = np.where(update[:, None, None], new_h, h)
+            h_inv.update(idx, s_vec, y_vec, update)
             # lambda_max < 0 certifies beta = 0 (real mu of a matrix with no real eigen-direction).
             stalled = (~accepted) | (f[idx] - f_new <= 1e-6 * np.abs(f[idx])) | (lam_new[:, -1] < 0)
             active[idx[stalled]] = False
