@@ -8,7 +8,7 @@ import pytest
 
 from robustlv.mu import BlockStructure, ComplexFull, ComplexScalar, MuOptions, RealScalar, mu
 from robustlv.mu.certificate import lmi_matrix, lmi_scale
-from robustlv.mu.upper_fast import warm_start_of
+from robustlv.mu.upper_fast import _block_inverse, _diagonal_cells, warm_start_of
 
 STRUCTURES = [
     [RealScalar(2), RealScalar(1), ComplexScalar(1)],
@@ -96,3 +96,13 @@ def test_warm_start_reproduces_the_scalings():
     assert np.allclose(t[0].conj().T @ t[0], d)
     assert np.allclose(t[0].conj().T @ gt[0] @ t[0], g)
     assert np.allclose(t[0] * ~(structure.scalar_mask | np.eye(n, dtype=bool)), 0)
+
+
+def test_block_inverse_matches_the_dense_inverse():
+    # numpy.linalg.inv of the whole block-diagonal T is the independent answer.
+    rng = np.random.default_rng(6)
+    structure = BlockStructure.from_blocks([RealScalar(3), ComplexFull(2, 2), ComplexScalar(2), RealScalar(1)])
+    n = structure.padded_size
+    a = rng.standard_normal((4, n, n)) + 1j * rng.standard_normal((4, n, n))
+    t = np.where(structure.scalar_mask | np.eye(n, dtype=bool), a, 0.0) + 3 * np.eye(n)
+    np.testing.assert_allclose(_block_inverse(t, _diagonal_cells(structure)), np.linalg.inv(t), atol=1e-12)

@@ -22,6 +22,7 @@ optimisation reached; it is tight to the extent it converged.
 
 import numpy as np
 
+from robustlv.mu.blocks import ComplexFull
 from robustlv.mu.certificate import _herm
 from robustlv.mu.quasi_newton import inverse_hessian
 
@@ -62,12 +63,34 @@ def osborne_scaling(structure, m, iterations=12):
 
 def _hamiltonian(mt, gt, diagonal):
     """``H = Mt^H Mt + j (Gt Mt - Mt^H Gt)``, Hermitian to rounding (the
-    eigensolvers read its lower triangle)."""
-    mth = _ct(mt)
-    if diagonal:
-        gm = gt[..., :, None] * mt
-        return mth @ mt + 1j * (gm - _ct(gm))
-    return mth @ mt + 1j * (gt @ mt - mth @ gt)
+    eigensolvers read its lower triangle); ``Mt^H Gt = (Gt Mt)^H`` as ``Gt`` is Hermitian."""
+    gm = gt[..., :, None] * mt if diagonal else gt @ mt
+    return _ct(mt) @ mt + 1j * (gm - _ct(gm))
+
+
+def _diagonal_cells(structure):
+    """Index arrays (cells, r) of the diagonal cells of a block-diagonal ``T``, grouped by size ``r``.
+
+    A repeated-scalar block is one cell (``T`` is a full block there), a full
+    block one cell per row (``T = t I`` there).
+    """
+    cells = {}
+    for block, offset, size in zip(structure.blocks, structure.padded_offsets, structure.padded_sizes):
+        if isinstance(block, ComplexFull):
+            for row in range(offset, offset + size):
+                cells.setdefault(1, []).append(np.array([row]))
+        else:
+            cells.setdefault(size, []).append(np.arange(offset, offset + size))
+    return [np.stack(group) for group in cells.values()]
+
+
+def _block_inverse(t, cells):
+    """Inverse of a stack of block-diagonal ``T`` (k, N, N), one batched inverse per cell size."""
+    inverse = np.zeros_like(t)
+    for rows in cells:
+        block = t[:, rows[:, :, None], rows[:, None, :]]
+        inverse[:, rows[:, :, None], rows[:, None, :]] = np.linalg.inv(block)
+    return inverse
 
 
 def _smoothed(lam, temperature):
@@ -228,6 +251,7 @@ def _descent_dense(structure, m, t0, g0, iterations, warm_started):
     ns, nf, ng = scalar.size, member.shape[1], g_pos.size
     free = np.ones(2 * ns + nf + 2 * ng)
     eye = np.eye(n)
+    cells = _diagonal_cells(structure)
 
     def unpack(x, idx):
         flat = np.zeros((len(idx), n * n), dtype=complex)
@@ -242,7 +266,7 @@ def _descent_dense(structure, m, t0, g0, iterations, warm_started):
 
     def evaluate(idx, x, tau, gradient):
         step_t, gt = unpack(x, idx)
-        inverse = np.linalg.inv(step_t)
+        inverse = _block_inverse(step_t, cells)
         mt = step_t @ m0[idx] @ inverse
         scale = ref0[idx]
         if not gradient:
