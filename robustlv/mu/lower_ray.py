@@ -20,7 +20,8 @@ part of the eigenvalues; the direction ``V`` by the vertices (signs
 
 whose signs are the vertex that moves it furthest to the right (the
 minimiser of ``||delta||_inf`` on the linearised stability boundary), and
-polished by :func:`robustlv.mu.lower_search.local_search`.
+polished by :func:`robustlv.mu.lower_search.local_search` (from the best ray and a few random
+interior perturbations).
 
 With one trailing full complex block (robust performance), closing the real
 blocks at ``s V`` (loop still stable) gives the performance channel
@@ -44,7 +45,7 @@ import scipy.linalg
 import scipy.optimize
 
 from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealScalar
-from robustlv.mu.bounds import as_structure
+from robustlv.mu.bounds import as_structure, search_starts
 from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import response_function
 from robustlv.mu.lower import verified_lower
@@ -71,6 +72,14 @@ MODE_SCALE = 0.9
 
 PERFORMANCE_FRACTIONS = np.array([0.02, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 0.99, 0.999])
 """Fractions of the crossing scale ``s*`` at which the performance gain is evaluated on the grid."""
+
+POLISH_STARTS = 4
+"""Random interior perturbations (each block uniform in ``[-1, 1] / lower``) from which the
+local search on ``(delta, omega)`` also starts, besides the best ray: the ray's crossing can be a
+local optimum that the search from it cannot leave."""
+
+POLISH_BRACKET = 0.05
+"""Relative half-width of the frequency interval of that local search around the ray's crossing."""
 
 DAMPING_MAX = 0.3
 """Damping ratio below which a pole of the closed real loop adds its frequency to the performance candidates."""
@@ -278,16 +287,20 @@ def _real_directions(structure, starts, rng, corners):
     return first, later
 
 
-def _real_bound(structure, loop, matrix_at, search):
-    """Verified RS bound of the best ray, polished by the local search on ``(delta, omega)``."""
+def _real_bound(structure, loop, matrix_at, search, rng):
+    """Verified RS bound of the best ray, polished by the local search on ``(delta, omega)``
+    from it and from ``POLISH_STARTS`` random interior perturbations."""
     s, v, omega = search.best
     real_structure = BlockStructure.from_blocks([RealScalar(int(r)) for r in loop.sizes])
     start = np.diag(s * loop.wire_values(v)).astype(complex)
+    starts = [start] + search_starts(real_structure, np.zeros(real_structure.delta_shape), 1.0 / s, rng,
+                                     POLISH_STARTS)
     if 0 < omega < np.inf:
-        _, polished, _ = local_search(real_structure, matrix_at, [start],
-                                      omega_bracket=(0.98 * omega, 1.02 * omega), omega_start=omega)
+        _, polished, _ = local_search(real_structure, matrix_at, starts,
+                                      omega_bracket=((1 - POLISH_BRACKET) * omega, (1 + POLISH_BRACKET) * omega),
+                                      omega_start=omega)
     else:
-        _, polished, _ = local_search(real_structure, lambda _omega: matrix_at(omega), [start])
+        _, polished, _ = local_search(real_structure, lambda _omega: matrix_at(omega), starts)
     if polished is not None:
         search.consider(_block_values(real_structure, polished))
         s, v, omega = search.best
@@ -510,7 +523,8 @@ def ray_lower_bound(system, blocks, *, omega=None, starts=(), corners=8, seed=0)
     if not peak > 0:
         return RayBound(0.0, float(grid[0]), np.zeros(structure.delta_shape, dtype=complex), np.zeros(loop.sizes.size))
     search = _RealSearch(loop, 1.0 / peak)
-    first, later = _real_directions(structure, starts, np.random.default_rng(seed), corners)
+    rng = np.random.default_rng(seed)
+    first, later = _real_directions(structure, starts, rng, corners)
     nominal_modes = _mode_vertices(loop, 0.0, np.zeros(loop.sizes.size), MODE_STARTS)
     for v in first + nominal_modes + later:
         if search.consider(v):
@@ -523,7 +537,7 @@ def ray_lower_bound(system, blocks, *, omega=None, starts=(), corners=8, seed=0)
     if search.best is None:
         real = (0.0, float(grid[0]), np.zeros((n, n), dtype=complex), np.zeros(loop.sizes.size))
     else:
-        real = _real_bound(structure, loop, lambda w: matrix_at(w)[:n, :n], search)
+        real = _real_bound(structure, loop, lambda w: matrix_at(w)[:n, :n], search, rng)
     if structure.is_real:
         return RayBound(*real)
     return _performance_bound(structure, loop, matrix_at, grid, m_grid, search, real, starts)
