@@ -106,3 +106,15 @@ def test_block_inverse_matches_the_dense_inverse():
     a = rng.standard_normal((4, n, n)) + 1j * rng.standard_normal((4, n, n))
     t = np.where(structure.scalar_mask | np.eye(n, dtype=bool), a, 0.0) + 3 * np.eye(n)
     np.testing.assert_allclose(_block_inverse(t, _diagonal_cells(structure)), np.linalg.inv(t), atol=1e-12)
+
+
+def test_compiled_lmi_is_resolved_for_each_matrix_of_a_stack():
+    # One compiled problem per structure, new M and beta each solve: each matrix of the
+    # stack reaches its own optimum by the independent bisection above.
+    rng = np.random.default_rng(7)
+    structure = BlockStructure.from_blocks(STRUCTURES[1])
+    n = structure.padded_size
+    stack = rng.standard_normal((2, n, n)) + 1j * rng.standard_normal((2, n, n))
+    exact = mu(stack, structure, options=MuOptions(sdp="always"))
+    for k in range(2):
+        assert exact.upper[k] <= _lmi_optimum(stack[k], structure) * (1 + 1e-3)

@@ -20,8 +20,16 @@ amount that grows with the margin (a Dinkelbach-type step; usually two or
 three solves reach the optimum). It stops when a solve cannot improve the
 best bound by ``rtol`` (``s > 0`` or no gain) or the trial reaches the lower
 end of the bracket.
+
+``D`` and ``G`` are written on a real basis of Hermitian block matrices,
+``D = sum_k x_k E_k``, ``G = sum_j y_j F_j``, so the LMI is
+``sum_k x_k (M^H E_k M - beta^2 E_k) + sum_j y_j j (F_j M - M^H F_j) <= s I``
+with the matrices in brackets as cvxpy parameters: the problem is
+disciplined parametrised (DPP), compiled once per block structure and
+re-solved for each ``M`` and ``beta`` without compiling again.
 """
 
+import functools
 import warnings
 
 import cvxpy as cp
@@ -30,35 +38,89 @@ import numpy as np
 from robustlv.mu.blocks import ComplexFull, RealScalar
 from robustlv.mu.certificate import lmi_beta
 
-
-def _structured_variables(structure, kappa):
-    """``D`` and ``G`` of the padded problem as cvxpy expressions ``sum_b P_b X_b P_b^T``,
-    with the constraints ``I <= D_b <= kappa I``, ``-kappa I <= G_b <= kappa I`` block by block
-    (small cones, rather than cones of the size of ``M``)."""
-    n = structure.padded_size
-    d_terms, g_terms, bounds = [], [], []
-    for block, offset, size in zip(structure.blocks, structure.padded_offsets, structure.padded_sizes):
-        size = int(size)
-        select = np.zeros((n, size))
-        select[offset:offset + size, :] = np.eye(size)
-        eye = np.eye(size)
-        if isinstance(block, ComplexFull):
-            scalar = cp.Variable()
-            d_terms.append(scalar * (select @ select.T))
-            bounds += [scalar >= 1, scalar <= kappa]
-        else:
-            d_block = cp.Variable((size, size), hermitian=True)
-            d_terms.append(select @ d_block @ select.T)
-            bounds += [d_block >> eye, d_block << kappa * eye]
-        if isinstance(block, RealScalar):
-            g_block = cp.Variable((size, size), hermitian=True)
-            g_terms.append(select @ g_block @ select.T)
-            bounds += [g_block << kappa * eye, g_block >> -kappa * eye]
-    g = (cp.sum(g_terms) if len(g_terms) > 1 else g_terms[0]) if g_terms else None
-    return cp.sum(d_terms) if len(d_terms) > 1 else d_terms[0], g, bounds
+KAPPA = 1e3
+"""Bound of ``D`` and ``G`` that keeps the margin finite (``M`` is pre-scaled so the optimum is near ``D = I``)."""
 
 
-def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kappa=1e3):
+def _hermitian_basis(offset, size, n):
+    """Real basis (a list of (n, n) matrices) of the Hermitian matrices supported on one diagonal block."""
+    basis = []
+    for i in range(size):
+        for j in range(i, size):
+            e = np.zeros((n, n), dtype=complex)
+            e[offset + i, offset + j] = e[offset + j, offset + i] = 1.0
+            basis.append(e)
+            if j > i:
+                e = np.zeros((n, n), dtype=complex)
+                e[offset + i, offset + j], e[offset + j, offset + i] = 1j, -1j
+                basis.append(e)
+    return basis
+
+
+class _Lmi:
+    """The compiled margin problem of one block structure."""
+
+    def __init__(self, structure):
+        n = structure.padded_size
+        d_basis, g_basis, d_blocks, g_blocks = [], [], [], []
+        for block, offset, size in zip(structure.blocks, structure.padded_offsets, structure.padded_sizes):
+            offset, size = int(offset), int(size)
+            if isinstance(block, ComplexFull):
+                e = np.zeros((n, n), dtype=complex)
+                e[offset:offset + size, offset:offset + size] = np.eye(size)
+                d_blocks.append((len(d_basis), [np.ones((1, 1))]))
+                d_basis.append(e)
+            else:
+                local = _hermitian_basis(0, size, size)
+                d_blocks.append((len(d_basis), local))
+                d_basis += _hermitian_basis(offset, size, n)
+            if isinstance(block, RealScalar):
+                local = _hermitian_basis(0, size, size)
+                g_blocks.append((len(g_basis), local))
+                g_basis += _hermitian_basis(offset, size, n)
+        self.d_basis, self.g_basis = np.array(d_basis), np.array(g_basis).reshape(-1, n, n)
+        self.x = cp.Variable(len(d_basis))
+        self.y = cp.Variable(len(g_basis)) if g_basis else None
+        self.margin = cp.Variable()
+        self.terms = [cp.Parameter((n, n), hermitian=True) for _ in range(len(d_basis) + len(g_basis))]
+        lhs = sum(self.x[k] * self.terms[k] for k in range(len(d_basis)))
+        if g_basis:
+            lhs = lhs + sum(self.y[j] * self.terms[len(d_basis) + j] for j in range(len(g_basis)))
+        constraints = [lhs << self.margin * np.eye(n)]
+        for variable, blocks, lower in ((self.x, d_blocks, 1.0), (self.y, g_blocks, -KAPPA)):
+            for start, local in blocks:
+                size = local[0].shape[0]
+                value = sum(variable[start + k] * local[k] for k in range(len(local)))
+                constraints += [value >> lower * np.eye(size), value << KAPPA * np.eye(size)]
+        self.problem = cp.Problem(cp.Minimize(self.margin), constraints)
+
+    def solve(self, m, beta):
+        """``(margin, D, G)`` at ``beta`` for the padded ``m``, or None when the solver fails."""
+        mh = m.conj().T
+        for k, e in enumerate(self.d_basis):
+            self.terms[k].value = mh @ e @ m - beta**2 * e
+        for j, f in enumerate(self.g_basis):
+            gm = f @ m
+            self.terms[len(self.d_basis) + j].value = 1j * (gm - gm.conj().T)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            try:
+                self.problem.solve(solver=cp.CLARABEL)
+            except cp.SolverError:
+                return None
+        if self.problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or self.x.value is None:
+            return None
+        d = np.tensordot(self.x.value, self.d_basis, axes=1)
+        g = np.zeros_like(d) if self.y is None else np.tensordot(self.y.value, self.g_basis, axes=1)
+        return float(self.margin.value), 0.5 * (d + d.conj().T), 0.5 * (g + g.conj().T)
+
+
+@functools.lru_cache(maxsize=16)
+def _compiled(structure):
+    return _Lmi(structure)
+
+
+def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12):
     """Smallest beta of the D,G-scaling LMI for one padded matrix, approached from above.
 
     Parameters
@@ -66,7 +128,7 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kapp
     structure : BlockStructure
     m : ndarray (N, N)
         Padded matrix, best already scaled by a good ``D`` (then the optimum
-        is near ``D = I`` and well inside ``D <= kappa I``).
+        is near ``D = I`` and well inside ``D <= KAPPA I``).
     beta_low, beta_high : float
         Bracket: no trial goes below ``beta_low`` (e.g. a mu lower bound);
         ``beta_high`` is a feasible value (e.g. the fast upper bound).
@@ -75,8 +137,6 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kapp
         solve does not deliver it.
     max_solves : int
         Most SDP solves.
-    kappa : float
-        Bound of ``D`` and ``G`` that keeps the margin finite.
 
     Returns
     -------
@@ -85,38 +145,20 @@ def upper_bound_lmi(structure, m, beta_low, beta_high, rtol, max_solves=12, kapp
     d, g : ndarray (N, N) or None
         The scalings, or None when no solve improved on ``beta_high``.
     """
-    n = structure.padded_size
     # mu is homogeneous in M: solving for M / sigma_max(M) keeps the margin of order one.
     scale = max(np.linalg.norm(m, 2), 1e-300)
     m = m / scale
     beta_low, beta_high = beta_low / scale, beta_high / scale
-    d_var, g_var, bounded = _structured_variables(structure, kappa)
-    beta2 = cp.Parameter(nonneg=True)
-    margin = cp.Variable()
-    mh = m.conj().T
-    lhs = mh @ d_var @ m - beta2 * d_var
-    if g_var is not None:
-        lhs = lhs + 1j * (g_var @ m - mh @ g_var)
-    lhs = 0.5 * (lhs + lhs.H)
-    problem = cp.Problem(cp.Minimize(margin), bounded + [lhs << margin * np.eye(n)])
+    lmi = _compiled(structure)
     best = (beta_high, None, None)
     for _ in range(max_solves):
         trial = best[0] * (1 - rtol)
         if trial <= beta_low:
             break
-        beta2.value = trial**2
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            try:
-                problem.solve(solver=cp.CLARABEL)
-            except cp.SolverError:
-                break
-        if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE) or d_var.value is None \
-                or margin.value > 0:
+        solved = lmi.solve(m, trial)
+        if solved is None or solved[0] > 0:
             break
-        d_val = 0.5 * (d_var.value + d_var.value.conj().T)
-        g_val = np.zeros((n, n), dtype=complex) if g_var is None \
-            else 0.5 * (g_var.value + g_var.value.conj().T)
+        _, d_val, g_val = solved
         if np.linalg.eigvalsh(d_val)[0] <= 0:
             break
         exact = lmi_beta(m, d_val, g_val)
