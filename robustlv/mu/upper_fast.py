@@ -9,7 +9,7 @@ with Delta and Hermitian ``G`` (non-zero on the real blocks only) satisfy
 With ``D = T^H T``, ``Mt = T M T^-1`` and ``Gt = T^-H G T^-1`` the smallest
 such beta is ``sqrt(lambda_max(H))``, ``H = Mt^H Mt + j (Gt Mt - Mt^H Gt)``.
 The optimisation minimises a smoothed ``lambda_max(H)`` (log-sum-exp of the
-eigenvalues at a temperature lowered in stages from 1e-3 to 1e-6 of
+eigenvalues at a temperature lowered in stages from 1e-2 to 1e-5 of
 ``lambda_max``), started from Osborne balancing of the block norms of ``M``
 or from a neighbouring frequency's solution. Each matrix of the stack runs
 its own BFGS, vectorised across the stack: over ``(log t, Gt)``,
@@ -135,9 +135,11 @@ def _bfgs(evaluate, x, free, iterations, warm_started):
     """
     k = x.shape[0]
     h_inv = inverse_hessian(k, free)
-    # A warm start near the optimum skips the smoothest stages; one from a far
-    # neighbour (coarse grid) keeps them, as a nonsmooth kink can stop BFGS.
-    stages = np.geomspace(1e-4 if warm_started else 1e-3, 1e-6, 3 if warm_started else 4)
+    # A warm start near the optimum skips the smoothest stage; one from a far neighbour (coarse
+    # grid) keeps it. Ending at 1e-5 rather than lower: at a multiple lambda_max, a temperature far
+    # below the gap to the next eigenvalue hides it from the gradient and BFGS stalls at the kink
+    # (measured: the bundled T180 robust-stability peak 0.52 with stages down to 1e-6, 0.37 to 1e-5).
+    stages = np.geomspace(1e-3 if warm_started else 1e-2, 1e-5, 3 if warm_started else 4)
     per_stage = max(iterations // len(stages), 1)
     everyone = np.arange(k)
     for tau in stages:
