@@ -120,3 +120,17 @@ def test_max_q_nominal_performance_matches_control_gust_sensitivity():
     assert np.all(sigma <= np.hypot(*gains) * (1 + 1e-9))
     # reference figures: nominal performance at max-Q below 1
     assert sigma.max() < 1.0
+
+
+def test_interior_real_mu_peak_between_grid_points_is_found_in_both_axes():
+    """T180: the worst perturbation of robust stability is interior (no vertex of the box reaches it:
+    the best of all 256 vertex rays gives 0.226 at 2.27 rad/s) and lies between grid points, near
+    3.0 rad/s; a 60-start local search over the parameters at that frequency (run once, outside the
+    suite) gives 0.383. Both axes must find it (every lower bound is a verified perturbation)."""
+    result = analyse_slice(load_case(CLASSIC_CASE).slice("T180"), samples=0,
+                           omega=np.logspace(-1, np.log10(200), 100))
+    for axis in ("pitch", "lateral"):
+        robustness = result.axes[axis]
+        assert robustness.rs_peak.lower >= 0.375, axis
+        assert robustness.rs_peak.upper >= robustness.rs_peak.lower
+        assert robustness.rp_peak.lower >= robustness.rs_peak.lower - 1e-9

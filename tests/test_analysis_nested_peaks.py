@@ -9,7 +9,7 @@ sub-problem inequality ``mu_RS <= mu_RP`` at every frequency.
 import control
 import numpy as np
 
-from robustlv.analysis.nested_peaks import nested_sweeps
+from robustlv.analysis.nested_peaks import nested_sweeps, ray_seeded_sweep
 from robustlv.mu import ComplexFull, MuOptions, RealScalar, frequency_response, mu_sweep
 
 W0, ZETA, WEIGHT, EPS = 5.0, 0.002, 0.5, 1e-3
@@ -57,3 +57,17 @@ def test_nested_rp_peak_holds_the_analytic_rs_peak_on_state_space_sweeps():
     rs2, rp2 = nested_sweeps(rs, rp, rs_system, rp_system, RS_BLOCKS, RP_BLOCKS, OPTIONS)
     assert rp2.peak_lower >= WEIGHT - 1e-6 and rp2.peak_upper >= rp2.peak_lower
     assert rs2.peak_lower == rs.peak_lower and rs2.peak_upper >= rs.peak_upper
+
+
+def test_rs_sweep_that_missed_the_spike_is_searched_from_the_rp_worst_case():
+    """The RS sweep on frequency-response data misses w0; the ray-seeded RP sweep of the model finds the
+    crossing, and the search from its real block reaches the analytic RS value w at w0."""
+    rs_system, rp_system = _systems()
+    omega = np.logspace(-1, 2, 30)
+    rs = mu_sweep(frequency_response(rs_system, omega), RS_BLOCKS, omega, options=OPTIONS)
+    rp = ray_seeded_sweep(rp_system, RP_BLOCKS, omega, OPTIONS)
+    assert rs.peak_lower < 0.9 * WEIGHT and rp.peak_lower >= WEIGHT - 1e-6
+    rs2, _ = nested_sweeps(rs, rp, rs_system, rp_system, RS_BLOCKS, RP_BLOCKS, OPTIONS)
+    assert abs(rs2.peak_lower - WEIGHT) < 1e-6 and abs(rs2.peak_omega - W0) < 1e-3 * W0
+    np.testing.assert_allclose(rs2.peak_delta, [[-1 / WEIGHT]], atol=1e-6)
+    assert rs2.peak_upper >= rs2.peak_lower

@@ -22,6 +22,11 @@ import dataclasses
 import numpy as np
 
 from robustlv.mu import BlockStructure, frequency_response, mu, mu_sweep, ray_lower_bound
+from robustlv.mu.frequency_response import response_function
+from robustlv.mu.lower_search import local_search
+
+RP_START_BRACKET = 0.05
+"""Relative half-width of the frequency interval searched from the RP worst case's real blocks."""
 
 
 def with_frequencies(sweep, system, blocks, omegas, options):
@@ -65,6 +70,31 @@ def padded_delta(delta, shape):
     return out
 
 
+def _from_performance_worst_case(rs, rp, rs_system, rs_blocks, options):
+    """``rs`` with the local search on (parameters, frequency) started at the RP worst case's real blocks.
+
+    An RP perturbation with a small performance block sits next to a stability crossing, which the
+    search from its real blocks (no performance perturbation), within ``RP_START_BRACKET`` of its
+    frequency, reaches; a larger verified RS bound replaces the peak (its frequency is evaluated too).
+    """
+    if not rp.peak_lower > 0 or not 0 < rp.peak_omega < np.inf:
+        return rs
+    structure = BlockStructure.from_blocks(list(rs_blocks))
+    rows, cols = structure.delta_shape
+    start = np.diag(np.real(np.diag(rp.peak_delta)[:min(rows, cols)])).astype(complex)
+    response = response_function(rs_system)
+    value, delta, omega = local_search(structure, lambda w: response(np.array([w]))[0], [start],
+                                       omega_bracket=((1 - RP_START_BRACKET) * rp.peak_omega,
+                                                      (1 + RP_START_BRACKET) * rp.peak_omega),
+                                       omega_start=rp.peak_omega)
+    if value <= rs.peak_lower:
+        return rs
+    rs = with_frequencies(rs, rs_system, rs_blocks, [omega], options)
+    if value <= rs.peak_lower:
+        return rs
+    return dataclasses.replace(rs, peak_lower=float(value), peak_omega=float(omega), peak_delta=delta)
+
+
 def nested_sweeps(rs, rp, rs_system, rp_system, rs_blocks, rp_blocks, options):
     """The RS and RP sweeps, each evaluated at the other's peak frequencies, RP's lower bound at least RS's.
 
@@ -82,6 +112,7 @@ def nested_sweeps(rs, rp, rs_system, rp_system, rs_blocks, rp_blocks, options):
     tuple of MuSweep
     """
     rs = with_frequencies(rs, rs_system, rs_blocks, [rp.peak_omega, rp.peak_upper_omega], options)
+    rs = _from_performance_worst_case(rs, rp, rs_system, rs_blocks, options)
     rp = with_frequencies(rp, rp_system, rp_blocks, [rs.peak_omega, rs.peak_upper_omega], options)
     if rs.peak_lower > rp.peak_lower:
         rp = dataclasses.replace(rp, peak_lower=rs.peak_lower, peak_omega=rs.peak_omega,

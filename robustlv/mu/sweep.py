@@ -28,8 +28,9 @@ from dataclasses import dataclass, replace
 import control
 import numpy as np
 
+from robustlv.mu.blocks import BlockStructure, ComplexScalar
 from robustlv.mu.bounds import as_structure, exact_upper, fast_upper, search_starts, stack_bounds
-from robustlv.mu.lower import verified_lower
+from robustlv.mu.lower import lower_bound, verified_lower
 from robustlv.mu.lower_search import local_search
 from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response, response_function
@@ -43,6 +44,8 @@ _REFINE_BATCH = 8
 _SEED_BATCH = 32
 _SEED_RTOL = 1e-2
 _DEEP = 10
+SPIKE_STARTS = 8
+"""Random structured starts of the local search over (real parameters, frequency) in an interval."""
 
 
 @dataclass(frozen=True)
@@ -350,18 +353,33 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
         lo, hi = max(centre - step, lo), min(centre + step, hi)
 
 
+def _complexified_start(structure, m, options):
+    """Real parts of the worst perturbation of ``m`` with every real block taken as a complex scalar.
+
+    The power iteration converges on the complex problem where it stalls on the real one; where
+    the real worst case is interior (not a vertex), the real parts of the complex one start the
+    local search near it (measured on the bundled T180: robust stability 0.383 from this start,
+    0.07 or less from each of 20 random ones).
+    """
+    complex_structure = BlockStructure.from_blocks([ComplexScalar(b.size) for b in structure.blocks])
+    sigma = max(np.linalg.norm(m, 2), 1e-300)
+    _, delta, _ = lower_bound(complex_structure, m[None], np.array([sigma]), options)
+    return np.diag(np.real(np.diag(delta[0]))).astype(complex)
+
+
 def _spike(structure, matrix_at, lo, hi, centre, options):
     """Local search over (real parameters, frequency) on [lo, hi].
 
     Starts at ``||delta|| = 1 / sigma_max(M(j centre))``, the smallest norm
-    that can make ``I - M Delta`` singular.
+    that can make ``I - M Delta`` singular (``+-I`` and ``SPIKE_STARTS``
+    random structured directions), and at :func:`_complexified_start`.
     """
     rng = np.random.default_rng(options.seed)
-    sigma = max(np.linalg.norm(matrix_at(np.array([centre]))[0], 2), 1e-300)
+    m = matrix_at(np.array([centre]))[0]
+    sigma = max(np.linalg.norm(m, 2), 1e-300)
     eye = np.eye(structure.delta_shape[0])
-    starts = [eye / sigma, -eye / sigma]
-    starts += search_starts(structure, np.zeros(structure.delta_shape), sigma, rng,
-                            2 * len(structure.blocks))
+    starts = [eye / sigma, -eye / sigma, _complexified_start(structure, m, options)]
+    starts += search_starts(structure, np.zeros(structure.delta_shape), sigma, rng, SPIKE_STARTS)
     return local_search(structure, lambda w: matrix_at(np.array([w]))[0], starts,
                         omega_bracket=(lo, hi), omega_start=centre)
 
