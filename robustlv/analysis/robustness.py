@@ -54,12 +54,12 @@ GRID_HIGH_RAD_S = 200.0
 extended to twice the highest flex-mode frequency of the slice; every grid also gets 0 rad/s."""
 
 ANALYSIS_MU_OPTIONS = MuOptions(sdp="never", upper_iterations=40, lower_iterations=30, lower_restarts=1,
-                                peak_candidates=1, search_max_blocks=20)
+                                peak_candidates=1, search_max_blocks=20, peak_rtol=1e-3)
 """Effort of the analysis sweeps: fast D,G upper bounds (each still certified by its LMI eigenvalue check), refined by
 branch and bound where they could hold the peak; the lower bound from the ray search of the state-space model
 (:func:`robustlv.analysis.nested_peaks.ray_seeded_sweep`), then, around the grid's largest upper bound, lower bound
-and balanced sigma_max, the sweep's local search over (parameters, frequency) and its zoom between grid points.
-The ray search alone misses real-mu peaks whose worst perturbation is interior (not a vertex): on the bundled
+and balanced sigma_max, the sweep's local search over (parameters, frequency) and its zoom between grid points
+(peak frequency to 0.1 %). The ray search alone misses real-mu peaks whose worst perturbation is interior (not a vertex): on the bundled
 T180 it gave robust stability 0.226 where the sweep's search finds 0.383 at 3.0 rad/s, between grid points,
 and the grid's upper bounds (0.37) were below it."""
 
