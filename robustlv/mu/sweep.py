@@ -321,7 +321,7 @@ def _search_lower(points, structure, i, options):
     """Power iteration and local search for a perturbation at point ``i`` (its upper bound kept)."""
     floor = max(points.lower)
     _, low, _, _, dl, _, _ = stack_bounds(structure, points.matrix[i][None], options, floor=floor,
-                                       warm=points.warm_of([i]), iterations=1)
+                                          warm=points.warm_of([i]), iterations=1)
     if low[0] > points.lower[i]:
         points.lower[i], points.delta[i] = float(low[0]), dl[0]
 
