@@ -14,7 +14,9 @@ Two sweeps refine their peaks on their own frequencies, and a narrow spike that 
 fall between the other's points; then the RS lower bound could exceed the RP upper bound, which
 no true pair of curves does. :func:`nested_sweeps` evaluates each sweep at the other's peak
 frequencies and gives RP the RS perturbation (padded with ``Delta_p = 0``) when that one is
-larger, so ``rs.peak_lower <= rp.peak_lower`` and ``rp.peak_upper >= rs.peak_lower``.
+larger, so ``rs.peak_lower <= rp.peak_lower`` and ``rp.peak_upper >= rs.peak_lower``. The other
+way, an RP worst case with a small performance block lies next to a stability crossing: the RS
+local search starts from its real blocks near its frequency.
 """
 
 import dataclasses
@@ -96,7 +98,8 @@ def _from_performance_worst_case(rs, rp, rs_system, rs_blocks, options):
 
 
 def nested_sweeps(rs, rp, rs_system, rp_system, rs_blocks, rp_blocks, options):
-    """The RS and RP sweeps, each evaluated at the other's peak frequencies, RP's lower bound at least RS's.
+    """The RS and RP sweeps, each evaluated at the other's peak frequencies, RS searched from the RP worst
+    case, RP's lower bound at least RS's.
 
     Parameters
     ----------
