@@ -35,7 +35,7 @@ from robustlv.uncertainty import AXES, extract_ifl, scaled_channels, subsystem
 from robustlv.control.plant import analysis_vehicle
 
 CASE = "cases/classic_lv"
-STRIDE = 40
+STRIDE = 100
 """ab13md takes seconds per matrix at the max-Q size, so it runs on every STRIDE-th frequency, its time scaled."""
 
 
