@@ -27,8 +27,8 @@ class MuOptions:
         Most exact solves a sweep does.
     sdp_max_size : int
         Largest padded size of ``M`` for which a sweep solves the exact LMI
-        (the interior-point time grows with the sixth power of it: about 0.3 s
-        a solve at 16, 20 s at 33); above it a sweep spends ten times
+        (the interior-point time grows with the sixth power of it: about 0.2 s
+        a solve at 13-16, 10 s at 33); above it a sweep spends ten times
         ``upper_iterations`` of the fast optimisation instead.
     upper_iterations : int
         Iterations of the fast D,G optimisation (BFGS).
