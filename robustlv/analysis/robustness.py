@@ -59,9 +59,9 @@ ANALYSIS_MU_OPTIONS = MuOptions(sdp="never", upper_iterations=40, lower_iteratio
 branch and bound where they could hold the peak; the lower bound from the ray search of the state-space model
 (:func:`robustlv.analysis.nested_peaks.ray_seeded_sweep`), then, around the grid's largest upper bound, lower bound
 and balanced sigma_max, the sweep's local search over (parameters, frequency) and its zoom between grid points
-(peak frequency to 0.1 %). The ray search alone misses real-mu peaks whose worst perturbation is interior (not a vertex): on the bundled
-T180 it gave robust stability 0.226 where the sweep's search finds 0.383 at 3.0 rad/s, between grid points,
-and the grid's upper bounds (0.37) were below it."""
+(peak frequency to 0.1 %). The ray search alone misses real-mu peaks whose worst perturbation is interior (not a
+vertex): on the bundled T180 it gave robust stability 0.226 where the sweep's search finds 0.383 at 3.0 rad/s,
+between grid points, and the grid's upper bounds (0.37) were below it."""
 
 SAMPLE_RADIUS_MAX = 2.0
 """Largest |delta| the sampling check draws (twice the stated variation) when mu is far below 1."""

@@ -56,7 +56,7 @@ def run(args):
     case = load_case(args.case)
     names = select_slices(case, args.slices)
     checks, lines = [], []
-    for name, summary, slice_checks, _ in run_slices(case.root, names, scale_uncertainty=args.scale_uncertainty,
+    for name, summary, slice_checks, _ in run_slices(case, names, scale_uncertainty=args.scale_uncertainty,
                                                      with_pages=False, workers=args.jobs, points=args.points):
         if summary["error"]:
             for axis in args.axes:

@@ -40,10 +40,9 @@ class Progress:
             self.stream.flush()
 
 
-def longest_first(case_root, names):
-    """``names`` with the slices of most uncertain parameters first: the longest jobs start first, so the
-    workers finish together (each parameter adds wires, so mu work grows with their number)."""
-    case = load_case(case_root)
+def longest_first(case, names):
+    """``names`` of ``case`` with the slices of most uncertain parameters first: the longest jobs start first, so
+    the workers finish together (each parameter adds wires, so mu work grows with their number)."""
 
     def parameters(name):
         uncertainty = case.slice(name).uncertainty_set
@@ -52,8 +51,10 @@ def longest_first(case_root, names):
     return sorted(names, key=parameters, reverse=True)
 
 
-def run_slices(case_root, names, *, scale_uncertainty=1.0, with_pages=True, workers=None, points=REPORT_POINTS):
-    """Evaluate ``names`` of the case in parallel on ``points`` frequencies; results in the order of ``names``."""
+def run_slices(case, names, *, scale_uncertainty=1.0, with_pages=True, workers=None, points=REPORT_POINTS):
+    """Evaluate ``names`` of the loaded ``case`` in parallel on ``points`` frequencies (each worker loads it
+    again from ``case.root``); results in the order of ``names``."""
+    case_root = case.root
     workers = min(len(names), workers or os.cpu_count() or 1)
     progress = Progress(len(names))
     results = {}
@@ -64,7 +65,7 @@ def run_slices(case_root, names, *, scale_uncertainty=1.0, with_pages=True, work
     else:
         with concurrent.futures.ProcessPoolExecutor(max_workers=workers) as pool:
             futures = {pool.submit(slice_job, case_root, name, scale_uncertainty, with_pages, points): name
-                       for name in longest_first(case_root, names)}
+                       for name in longest_first(case, names)}
             for future in concurrent.futures.as_completed(futures):
                 results[futures[future]] = future.result()
                 progress.step(futures[future])

@@ -39,7 +39,7 @@ def write_report(case_path, out, *, slices=None, scale_uncertainty=1.0, workers=
     case = load_case(case_path)
     names = select_slices(case, slices)
     out = prepare_folder(out)
-    results = run_slices(case.root, names, scale_uncertainty=scale_uncertainty, workers=workers, points=points)
+    results = run_slices(case, names, scale_uncertainty=scale_uncertainty, workers=workers, points=points)
     summaries = {}
     for name, summary, _, html in results:
         summaries[name] = summary
