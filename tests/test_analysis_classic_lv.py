@@ -5,7 +5,7 @@ Sources: the "Robustness at max-Q (T80)" table of the reference figures
 pitch and lateral, with the detailed max-Q parameter set), and the rebuilt
 (non-LFT) vehicle for the worst cases, the sampling check and the
 one-at-a-time check of every slice. The T80 analysis (ray search, sweeps on 60
-points, worst cases, sampling) takes about 15 s and runs once for the module.
+points, worst cases, sampling) takes about 30 s and runs once for the module.
 """
 
 import numpy as np
