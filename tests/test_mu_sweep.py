@@ -6,6 +6,7 @@ import pytest
 
 from robustlv.mu import (ComplexFull, ComplexScalar, MuError, MuOptions, RealScalar,
                          frequency_response, mu, mu_sweep)
+from robustlv.mu.sweep import BETWEEN_SPAN
 
 
 def _stable_system(seed, states=6, outputs=3, inputs=3):
@@ -89,3 +90,21 @@ def test_known_lower_bound_is_verified_before_it_is_kept():
     wrong = mu_sweep(system, [RealScalar(1)], omega, options=options,
                      known_lower=(k, 1.01 * w, np.array([[-1 / k]])))
     assert wrong.peak_lower < 0.1
+
+
+def test_fine_grid_points_between_neighbours_stay_close_to_full_effort():
+    # Independent path: mu() with full effort on python-control's frequency response at each point.
+    # On a fine grid every other point takes its neighbours' scalings as they are (sweep._between):
+    # certified, so never below the pointwise lower bound, and close to the optimised bound.
+    system = _stable_system(1)
+    blocks = [RealScalar(1), ComplexScalar(1), ComplexScalar(1)]
+    omega = np.logspace(-1, 1, 240)
+    assert omega[2] / omega[0] <= BETWEEN_SPAN
+    sweep = mu_sweep(system, blocks, omega, options=MuOptions(sdp="never"))
+    reference = np.moveaxis(system.frequency_response(omega).complex, -1, 0)
+    pointwise = mu(reference, blocks, options=MuOptions(sdp="never"))
+    ratio = sweep.upper / pointwise.upper
+    assert np.all(sweep.upper >= pointwise.lower * (1 - 1e-9))
+    assert np.median(ratio) <= 1.0 + 1e-3
+    assert ratio.max() <= 1.05
+    assert sweep.peak_upper <= pointwise.upper.max() * (1 + 2e-3) or sweep.peak_lower >= pointwise.upper.max()

@@ -138,30 +138,35 @@ def local_search(structure, matrix_at, starts, omega_bracket=None, omega_start=N
         def unpack(x, par=par, p=p):
             return x[:p], x[p], (lo + x[p + 1] * scale) if free_omega else None
 
-        def nearest_eigen(x, par=par, unpack=unpack):
-            params, _, omega = unpack(x)
-            m = matrix_at(omega)
-            ev, left, right = scipy.linalg.eig(m @ par.matrix(params), left=True, right=True)
-            j = int(np.argmin(np.abs(ev - 1.0)))
-            return ev[j], left[:, j], right[:, j], m
+        last = {}
+
+        def nearest_eigen(x, par=par, unpack=unpack, last=last):
+            # SLSQP asks for the constraint and its Jacobian at the same point: one eigen-solve serves both.
+            key = x.tobytes()
+            if last.get("key") != key:
+                params, _, omega = unpack(x)
+                m = matrix_at(omega)
+                ev, left, right = scipy.linalg.eig(m @ par.matrix(params), left=True, right=True)
+                j = int(np.argmin(np.abs(ev - 1.0)))
+                last.update(key=key, value=(ev[j], left[:, j], right[:, j], m, params, omega))
+            return last["value"]
 
         def eigen_gap(x):
             value = nearest_eigen(x)[0]
             return np.array([value.real - 1.0, value.imag])
 
         def eigen_jacobian(x, p=p, par=par):
-            # First-order perturbation of a simple eigenvalue: d lambda = y^H M dDelta x / (y^H x).
-            value, left, right, m = nearest_eigen(x)
+            # First-order perturbation of a simple eigenvalue: d lambda = y^H dM Delta x / (y^H x), with
+            # dM = M dDelta for the parameters and dM = (dM / d omega) d omega (by a difference) for the frequency.
+            value, left, right, m, params, omega = nearest_eigen(x)
             denominator = np.vdot(left, right)
             denominator = denominator if abs(denominator) > 1e-300 else 1e-300
             grad = np.zeros(x.size, dtype=complex)
             grad[:p] = par.eigen_derivatives(np.conj(left) @ m, right) / denominator
             if free_omega:
-                h = 1e-7
-                shifted = x.copy()
-                shifted[p + 1] = min(x[p + 1] + h, 1.0) if x[p + 1] + h <= 1.0 else x[p + 1] - h
-                step = shifted[p + 1] - x[p + 1]
-                grad[p + 1] = (nearest_eigen(shifted)[0] - value) / step
+                h = 1e-7 if x[p + 1] + 1e-7 <= 1.0 else -1e-7
+                dm = (matrix_at(omega + h * scale) - m) / h
+                grad[p + 1] = np.conj(left) @ dm @ (par.matrix(params) @ right) / denominator
             return np.vstack([grad.real, grad.imag])
 
         def margins(x, par=par, p=p):

@@ -35,15 +35,21 @@ from robustlv.mu.lower_search import local_search
 from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response, response_function
 from robustlv.mu.options import MuOptions
-from robustlv.mu.upper_fast import osborne_scaling, warm_start_of
+from robustlv.mu.certificate import certify
+from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of
 
 _CHUNK = 64
-_COARSE_STRIDE = 8
+_COARSE_STRIDE = 16
 _ZOOM_POINTS = 17
 _REFINE_BATCH = 8
 _SEED_BATCH = 32
 _SEED_RTOL = 1e-2
 _DEEP = 10
+BETWEEN_SPAN = 1.05
+"""Largest ratio of the two neighbours' frequencies for which a grid point takes their scalings as they are
+(:func:`_between`; the analysis grid's is 1.04)."""
+BETWEEN_RTOL = 1e-2
+"""Largest excess of such a point's bound over its larger neighbour's that is kept without optimisation."""
 SPIKE_STARTS = 8
 """Random structured starts of the local search over (real parameters, frequency) in an interval."""
 
@@ -179,27 +185,70 @@ def _grid_bounds(points, structure, omega, m, options, progress):
 
     Each later pass takes the frequencies halfway between those already
     evaluated, warm started from their nearest neighbour, so a warm start is
-    never more than the current stride away. Returns the index in ``points``
-    of each grid frequency. The real-parameter search is left to
-    :func:`_searched_grid` (``floor`` inf).
+    never more than the current stride away; the last pass (every other
+    frequency) takes the better of its two neighbours' scalings as they are
+    (:func:`_between`). Returns the index in ``points`` of each grid
+    frequency. The real-parameter search is left to :func:`_searched_grid`
+    (``floor`` inf).
     """
     k = m.shape[0]
-    done_mask = np.zeros(k, dtype=bool)
-    order = []
+    position = np.full(k, -1)
     stride = _COARSE_STRIDE
-    while not done_mask.all():
-        part = np.flatnonzero(~done_mask & (np.arange(k) % stride == 0))
+    while (position < 0).any():
+        part = np.flatnonzero((position < 0) & (np.arange(k) % stride == 0))
         for lo in range(0, part.size, _CHUNK):
             idx = part[lo:lo + _CHUNK]
-            _evaluate(points, structure, omega[idx], m[idx], options, cold=stride == _COARSE_STRIDE)
-            order.append(idx)
+            fine = np.zeros(idx.size, dtype=bool)
+            if stride == 1 and _COARSE_STRIDE > 1:
+                inside = idx + 1 < k
+                fine[inside] = omega[idx[inside] + 1] <= BETWEEN_SPAN * omega[idx[inside] - 1]
+            for between, sub in ((True, idx[fine]), (False, idx[~fine])):
+                if sub.size and between:
+                    _between(points, structure, omega[sub], m[sub], options, position[sub - 1], position[sub + 1])
+                elif sub.size:
+                    _evaluate(points, structure, omega[sub], m[sub], options, cold=stride == _COARSE_STRIDE)
+                position[sub] = len(points.omega) - sub.size + np.arange(sub.size)
             if progress is not None:
-                progress(sum(x.size for x in order), k)
-        done_mask[part] = True
+                progress(int((position >= 0).sum()), k)
         stride = max(stride // 2, 1)
-    position = np.empty(k, dtype=int)
-    position[np.concatenate(order)] = np.arange(k)
     return position
+
+
+def _between(points, structure, omega, matrix, options, left, right):
+    """Bounds between evaluated frequencies ``left`` and ``right`` (indices in ``points``).
+
+    The upper bound is first the LMI's at the better of the two neighbours'
+    scalings, with no optimisation: over one step of a fine grid the optimal
+    scalings barely move (on the bundled max-Q slice's 400-point grid the bound
+    is within 2.3 % of the optimised one at 90 % of the frequencies). It is
+    kept where it exceeds the larger neighbour's bound by at most
+    ``BETWEEN_RTOL``; above that (a peak between the neighbours, or scalings
+    that moved) the warm-started optimisation runs from there. Either way the
+    bound is certified, and :func:`_refine` refits it where it could hold the
+    peak. The power iteration starts from the left neighbour's state.
+    """
+    mp = structure.pad(matrix)
+    (b_left, d_left, g_left), (b_right, d_right, g_right) = (
+        scaled_bound(structure, mp, points.warm_of(side)) for side in (left, right))
+    take = b_right < b_left
+    beta = np.where(take, b_right, b_left)
+    d = np.where(take[:, None, None], d_right, d_left)
+    g = np.where(take[:, None, None], g_right, g_left)
+    reached = [np.where(take.reshape((-1,) + (1,) * (a.ndim - 1)), b, a)
+               for a, b in zip(points.warm_of(left), points.warm_of(right))]
+    upper = certify(mp, d, g, beta, options.lmi_rtol)
+    known = np.array(points.upper)
+    redo = np.flatnonzero(upper > np.maximum(known[left], known[right]) * (1 + BETWEEN_RTOL))
+    if redo.size:
+        up, d_redo, g_redo, r_redo = fast_upper(structure, mp[redo], _cheap_iterations(options),
+                                                tuple(r[redo] for r in reached), options.lmi_rtol)
+        better = up < upper[redo]
+        chosen = redo[better]
+        upper[chosen], d[chosen], g[chosen] = up[better], d_redo[better], g_redo[better]
+        for part, new in zip(reached, r_redo):
+            part[chosen] = new[better]
+    lower, delta, state = lower_bound(structure, matrix, upper, options, _stacked(points.state, left))
+    points.add(omega, matrix, (upper, lower, d, g, delta, tuple(reached), state), 0)
 
 
 def _envelope(structure, m):
@@ -338,13 +387,12 @@ def _searched_grid(points, structure, options):
 def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
     """Nested dense grids on [lo, hi] around the largest lower (then upper) bound.
 
-    The first grid starts cold, the nested ones from their nearest neighbours.
+    Every point starts from its nearest neighbour already evaluated (cheap);
+    :func:`_refine` then refits those that could hold the peak.
     """
-    cold = True
     while True:
         w = np.linspace(lo, hi, _ZOOM_POINTS)
-        up, low, _, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
-        cold = False
+        up, low, _, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options)
         score = low if low.max() > 0 else up
         centre = w[int(np.argmax(score))]
         step = (hi - lo) / (_ZOOM_POINTS - 1)

@@ -308,6 +308,26 @@ def warm_start_of(structure, d, g):
     return _ct(chol), _herm(inverse @ g @ _ct(inverse))
 
 
+def scaled_bound(structure, m, start):
+    """The bound at given scalings, with no optimisation: ``beta = sqrt(max(lambda_max(H), 0))``.
+
+    ``start`` is a ``(T, Gt)`` as :func:`upper_bound_fast` returns it (e.g. a
+    neighbouring frequency's); returns ``beta``, ``D = T^H T`` and ``G = T^H Gt T``
+    for the stack ``m`` (not yet checked; see :func:`robustlv.mu.certificate.certify`).
+    """
+    t, gt = start
+    if structure.diagonal_scalings:
+        lam = np.linalg.eigvalsh(_hamiltonian(t[:, :, None] * m / t[:, None, :], gt, True))
+        eye = np.eye(m.shape[-1])
+        d = np.einsum("ki,ij->kij", t**2, eye).astype(complex)
+        g = np.einsum("ki,ij->kij", gt * t**2, eye).astype(complex)
+    else:
+        mt = t @ m @ _block_inverse(t, _diagonal_cells(structure))
+        lam = np.linalg.eigvalsh(_hamiltonian(mt, gt, False))
+        d, g = _ct(t) @ t, _ct(t) @ gt @ t
+    return np.sqrt(np.maximum(lam[:, -1], 0.0)), d, g
+
+
 def upper_bound_fast(structure, m, iterations, warm=None):
     """Fast D,G-scaling upper bound for a stack of padded matrices.
 
