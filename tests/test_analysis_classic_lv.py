@@ -80,6 +80,16 @@ def test_max_q_meets_np_rs_rp(max_q, axis):
 
 
 @pytest.mark.parametrize("axis", ["pitch", "lateral"])
+def test_max_q_peak_gap_is_under_five_percent(max_q, axis):
+    """Source: the verified lower bounds (perturbations making ``I - M Delta`` singular) against the certified
+    upper bounds; at the LOX slosh peak the D,G bound alone is 6 % above, the box branch and bound closes it."""
+    result = max_q.axes[axis]
+    for peak in (result.rs_peak, result.rp_peak):
+        assert peak.lower <= peak.upper
+        assert peak.upper - peak.lower < 0.05 * peak.upper, peak
+
+
+@pytest.mark.parametrize("axis", ["pitch", "lateral"])
 def test_max_q_worst_cases_hold_on_the_rebuilt_vehicle(max_q, axis):
     """Source: the rebuilt vehicle at the lower bounds' worst-case parameters (scaled to 1 / mu)."""
     result = max_q.axes[axis]

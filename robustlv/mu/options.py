@@ -55,6 +55,13 @@ class MuOptions:
         Seed of the restarts; results are deterministic given the seed.
     peak_rtol : float
         Relative tolerance on the peak frequency of a sweep.
+    box_rtol : float
+        A sweep over a structure with real blocks tightens its D,G upper
+        bounds by branch and bound over the real-parameter box
+        (:mod:`robustlv.mu.upper_box`) at every frequency whose bound exceeds
+        the best lower bound by more than this (relative), to that level.
+    box_max : int
+        Most sub-boxes per frequency in that branch and bound (0: none).
     peak_candidates : int
         Number of grid intervals a sweep refines when searching for the peak
         (0: no search between grid points and no local search for the lower
@@ -79,6 +86,8 @@ class MuOptions:
     seed: int = 0
     peak_rtol: float = 1e-5
     peak_candidates: int = 3
+    box_rtol: float = 0.02
+    box_max: int = 32
 
     def __post_init__(self):
         if self.sdp not in ("gap", "never", "always"):
@@ -86,12 +95,13 @@ class MuOptions:
         if isinstance(self.grid_effort, bool) or not isinstance(self.grid_effort, (int, float)) \
                 or not 0 < self.grid_effort <= 1:
             raise MuError(f"MuOptions.grid_effort: found {self.grid_effort!r}; expected a number in (0, 1].")
-        for name in ("gap_rtol", "sdp_rtol", "sweep_sdp_rtol", "lmi_rtol", "peak_rtol"):
+        for name in ("gap_rtol", "sdp_rtol", "sweep_sdp_rtol", "lmi_rtol", "peak_rtol", "box_rtol"):
             value = getattr(self, name)
             if not 0 < value < 1:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a number in (0, 1).")
         for name in ("max_sdp", "upper_iterations", "lower_restarts", "lower_iterations",
-                     "search_max_blocks", "search_starts", "peak_candidates", "max_refine", "sdp_max_size"):
+                     "search_max_blocks", "search_starts", "peak_candidates", "max_refine", "sdp_max_size",
+                     "box_max"):
             value = getattr(self, name)
             if not isinstance(value, int) or value < 0:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a non-negative integer.")

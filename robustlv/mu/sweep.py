@@ -36,6 +36,7 @@ from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response, response_function
 from robustlv.mu.options import MuOptions
 from robustlv.mu.certificate import certify
+from robustlv.mu.upper_box import box_certificate
 from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of
 
 _CHUNK = 64
@@ -50,6 +51,9 @@ BETWEEN_SPAN = 1.05
 (:func:`_between`; the analysis grid's is 1.04)."""
 BETWEEN_RTOL = 1e-2
 """Largest excess of such a point's bound over its larger neighbour's that is kept without optimisation."""
+BOX_REACH = 0.15
+"""Largest excess of the D,G bound over the box branch and bound's target that it attempts (one split lowered the
+bundled max-Q slice's bound by 5 %, so a larger gap would need more sub-boxes than ``box_max``)."""
 SPIKE_STARTS = 8
 """Random structured starts of the local search over (real parameters, frequency) in an interval."""
 
@@ -346,6 +350,8 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None, known
             if points.upper[top] > max(points.lower) * (1 + options.gap_rtol):
                 _search_lower(points, structure, top, fast)
         _refine(points, structure, options, max(points.lower), budget)
+    if not structure.is_complex and options.box_max:
+        _box_refine(points, structure, options)
     all_omega, all_upper, all_lower = (np.array(x) for x in (points.omega, points.upper, points.lower))
     best = int(np.argmax(all_lower))
     top = int(np.argmax(all_upper))
@@ -387,12 +393,16 @@ def _searched_grid(points, structure, options):
 def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
     """Nested dense grids on [lo, hi] around the largest lower (then upper) bound.
 
-    Every point starts from its nearest neighbour already evaluated (cheap);
-    :func:`_refine` then refits those that could hold the peak.
+    Each point starts from its nearest neighbour already evaluated (cheap;
+    :func:`_refine` then refits those that could hold the peak), but the first
+    grid starts cold when the interval is wider than ``BETWEEN_SPAN`` (the
+    scalings of a coarse grid's neighbours are too far off to start from).
     """
+    cold = hi > BETWEEN_SPAN * lo
     while True:
         w = np.linspace(lo, hi, _ZOOM_POINTS)
-        up, low, _, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options)
+        up, low, _, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
+        cold = False
         score = low if low.max() > 0 else up
         centre = w[int(np.argmax(score))]
         step = (hi - lo) / (_ZOOM_POINTS - 1)
@@ -495,6 +505,39 @@ def _refine(points, structure, options, peak_lower, budget):
             _refit(points, structure, batch, None, full, options.lmi_rtol)
         else:
             return refines, exacts
+
+
+def _box_refine(points, structure, options):
+    """Branch and bound over the real-parameter box where the D,G bound exceeds the best lower bound.
+
+    While the largest upper bound exceeds ``(1 + box_rtol)`` times the best
+    lower bound, that frequency is certified at this level by
+    :func:`robustlv.mu.upper_box.box_certificate`, starting from the partition
+    of the nearest frequency already certified (the same parameters split
+    there); it stops at the first frequency not certified within ``box_max``
+    sub-boxes or whose bound exceeds the target by more than ``BOX_REACH``,
+    whose D,G bound then stands as the peak upper bound.
+    """
+    target = max(points.lower) * (1 + options.box_rtol)
+    if not target > 0:
+        return
+    certificates = {}
+    while True:
+        upper = np.array(points.upper)
+        top = int(np.argmax(upper))
+        if upper[top] <= target or upper[top] > target * (1 + BOX_REACH):
+            return
+        start = None
+        if certificates:
+            done = np.array(list(certificates))
+            start = certificates[int(done[np.abs(np.array(points.omega)[done] - points.omega[top]).argmin()])]
+        mp = structure.pad(points.matrix[top][None])[0]
+        certificate = box_certificate(structure, mp, target, iterations=options.upper_iterations,
+                                      max_boxes=options.box_max, start=start, lmi_rtol=options.lmi_rtol)
+        if not certificate.certified:
+            return
+        certificates[top] = certificate
+        points.upper[top] = float(target)
 
 
 def _refit(points, structure, batch, warm, iterations, lmi_rtol, level=1):

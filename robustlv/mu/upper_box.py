@@ -1,0 +1,148 @@
+"""Upper bound of mixed mu below the D,G bound: branch and bound over the real-parameter box.
+
+The D,G-scaling bound is conservative on real parameters. ``mu(M) <= beta``
+holds when ``I - M Delta`` is nonsingular for every structured ``Delta`` with
+``||Delta|| <= 1 / beta``; the real parameters then range over the box
+``|delta_i| <= 1 / beta``, which is split into sub-boxes. On a sub-box with
+centre ``C`` (real, diagonal, zero on the complex blocks) and half-widths
+``R`` (``1 / beta`` on the complex blocks), ``Delta = C + R Delta'`` with
+``||Delta'|| <= 1``, and
+
+    det(I - M Delta) = det(I - M C) det(I - M' Delta'),   M' = (I - M C)^-1 M R,
+
+so the sub-box holds no singular point when ``I - M C`` is nonsingular and
+the certified D,G bound of ``M'`` is below 1 (Newlin & Young 1997, "Mixed mu
+problems and branch and bound techniques"). Best first: the sub-box with the
+largest bound is halved along the real block whose split lowers the worse
+half most, among the ``BOX_CANDIDATES`` blocks with the largest self-coupling
+``||M'_ii||``. Sub-boxes are kept in coordinates relative to the box
+(``[-1, 1]`` per parameter) with their scalings, so a neighbouring frequency
+starts from the same partition (:class:`BoxCertificate`).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robustlv.mu.blocks import RealScalar
+from robustlv.mu.bounds import fast_upper
+
+BOX_CANDIDATES = 5
+"""Real blocks tried for each split (ranked by self-coupling)."""
+SPLIT_ITERATIONS = 12
+"""Fast-bound iterations (warm from the parent box) that rank the trial splits."""
+SINGULAR_CENTRE = 1e-10
+"""Smallest singular value of ``I - M C`` below which a sub-box centre counts as singular."""
+
+
+@dataclass(frozen=True)
+class BoxCertificate:
+    """Partition of the parameter box that certified (or failed to certify) ``mu <= beta``.
+
+    Attributes
+    ----------
+    certified : bool
+        Every sub-box has a certified bound of ``M'`` below 1.
+    centre, half : ndarray (k, n_blocks)
+        Sub-boxes in box coordinates (the parameter box is ``[-1, 1]``; complex blocks 0 and 1).
+    warm : tuple
+        Warm start of the fast bound per sub-box (see :func:`robustlv.mu.upper_fast.upper_bound_fast`).
+    bounds : ndarray (k,)
+        Certified bound of each sub-box's ``M'`` (below 1 on every sub-box when ``certified``).
+    """
+
+    certified: bool
+    centre: np.ndarray
+    half: np.ndarray
+    warm: tuple
+    bounds: np.ndarray
+
+
+def _recentred(structure, mp, beta, centre, half):
+    """``M' = (I - M C)^-1 M R`` for sub-boxes (k, n_blocks) in box coordinates, and ``sigma_min(I - M C)``."""
+    expand = np.repeat(np.arange(len(structure.blocks)), structure.padded_sizes)
+    c, r = centre[:, expand] / beta, half[:, expand] / beta
+    a = np.eye(mp.shape[-1])[None] - mp[None] * c[:, None, :]
+    smallest = np.linalg.svd(a, compute_uv=False)[:, -1]
+    return np.linalg.solve(a, np.broadcast_to(mp, a.shape)) * r[:, None, :], smallest
+
+
+def _bounds(structure, mp, beta, centre, half, iterations, warm, lmi_rtol):
+    """Certified D,G bounds of the sub-boxes' ``M'`` (inf where the centre is singular) and the scalings reached."""
+    m_box, smallest = _recentred(structure, mp, beta, centre, half)
+    upper, _, _, reached = fast_upper(structure, m_box, iterations, warm, lmi_rtol)
+    return np.where(smallest > SINGULAR_CENTRE, upper, np.inf), reached, m_box
+
+
+def _self_coupling(structure, m_box):
+    """``||M'_ii||_F`` of each block of one sub-box (the split candidates' ranking)."""
+    return np.array([np.linalg.norm(m_box[o:o + s, o:o + s]) for o, s in
+                     zip(structure.padded_offsets, structure.padded_sizes)])
+
+
+def _take(warm, index):
+    return tuple(part[index] for part in warm)
+
+
+def box_certificate(structure, mp, beta, *, iterations, max_boxes, start=None, lmi_rtol=1e-9):
+    """Try to certify ``mu(M) <= beta`` by branch and bound over the real-parameter box.
+
+    Parameters
+    ----------
+    structure : BlockStructure
+        With at least one real block.
+    mp : ndarray (N, N)
+        Padded matrix.
+    beta : float
+    iterations : int
+        Fast-bound iterations per sub-box (warm started from its parent).
+    max_boxes : int
+        Most sub-boxes evaluated (the attempt fails past it).
+    start : BoxCertificate, optional
+        A partition to start from (a neighbouring frequency's): its sub-boxes
+        are evaluated first, warm started from their scalings.
+    lmi_rtol : float
+
+    Returns
+    -------
+    BoxCertificate
+    """
+    nb = len(structure.blocks)
+    real = np.array([isinstance(b, RealScalar) for b in structure.blocks])
+    if start is None:
+        centre, half = np.zeros((1, nb)), np.ones((1, nb))
+        bounds, warm, _ = _bounds(structure, mp, beta, centre, half, iterations, None, lmi_rtol)
+    else:
+        centre, half = start.centre, start.half
+        bounds, warm, _ = _bounds(structure, mp, beta, centre, half, iterations, start.warm, lmi_rtol)
+    boxes = centre.shape[0]
+    leaves = [(bounds[i], centre[i], half[i], _take(warm, [i])) for i in range(boxes)]
+    while True:
+        leaves.sort(key=lambda leaf: -leaf[0])
+        worst = leaves[0]
+        if worst[0] < 1 or boxes + 2 > max_boxes or not np.isfinite(worst[0]):
+            break
+        leaves.pop(0)
+        m_box, _ = _recentred(structure, mp, beta, worst[1][None], worst[2][None])
+        coupling = np.where(real, _self_coupling(structure, m_box[0]), -np.inf)
+        candidates = [i for i in np.argsort(-coupling)[:BOX_CANDIDATES] if real[i]]
+        c_try = np.repeat(worst[1][None], 2 * len(candidates), axis=0)
+        h_try = np.repeat(worst[2][None], 2 * len(candidates), axis=0)
+        for k, i in enumerate(candidates):
+            for j, sign in enumerate((-1.0, 1.0)):
+                h_try[2 * k + j, i] = worst[2][i] / 2
+                c_try[2 * k + j, i] = worst[1][i] + sign * worst[2][i] / 2
+        trial_warm = tuple(np.repeat(part, 2 * len(candidates), axis=0) for part in worst[3])
+        trial, _, _ = _bounds(structure, mp, beta, c_try, h_try, SPLIT_ITERATIONS, trial_warm, lmi_rtol)
+        k = int(np.argmin(trial.reshape(-1, 2).max(axis=1)))
+        pair = [2 * k, 2 * k + 1]
+        child_warm = tuple(np.repeat(part, 2, axis=0) for part in worst[3])
+        child, reached, _ = _bounds(structure, mp, beta, c_try[pair], h_try[pair], iterations, child_warm, lmi_rtol)
+        boxes += 2
+        for j in range(2):
+            leaves.append((min(child[j], trial[pair[j]]), c_try[pair[j]], h_try[pair[j]], _take(reached, [j])))
+    bounds = np.array([leaf[0] for leaf in leaves])
+    return BoxCertificate(certified=bool(np.all(bounds < 1)), centre=np.stack([leaf[1] for leaf in leaves]),
+                          half=np.stack([leaf[2] for leaf in leaves]),
+                          warm=tuple(np.concatenate([leaf[3][j] for leaf in leaves]) for j in range(len(leaves[0][3]))),
+                          bounds=bounds)

@@ -1,0 +1,56 @@
+"""Branch and bound over the real-parameter box (robustlv.mu.upper_box) against exact real mu.
+
+The exact value is the brute-force root scan of tests/test_mu_real.py:
+``1 / min max |delta_i|`` over the real roots of ``det(I - M diag(d1, d2)) = 0``.
+"""
+
+import numpy as np
+import pytest
+
+from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, mu
+from robustlv.mu.upper_box import box_certificate
+from test_mu_real import _brute_force_two_complex
+
+TWO_REAL = BlockStructure.from_blocks([RealScalar(1), RealScalar(1)])
+
+
+def _matrix(seed):
+    rng = np.random.default_rng(seed)
+    return rng.standard_normal((2, 2)) + 1j * rng.standard_normal((2, 2))
+
+
+@pytest.mark.parametrize("seed", [3, 6])
+def test_box_certifies_exact_real_mu_where_the_dg_bound_is_forty_percent_above(seed):
+    m = _matrix(seed)
+    exact = _brute_force_two_complex(m)
+    assert mu(m, [RealScalar(1), RealScalar(1)]).upper > 1.4 * exact
+    above = box_certificate(TWO_REAL, m, exact * 1.01, iterations=40, max_boxes=64)
+    assert above.certified
+    assert np.all(above.bounds < 1)
+    # Sound: a level below the exact mu is never certified, however many sub-boxes.
+    below = box_certificate(TWO_REAL, m, exact * 0.99, iterations=40, max_boxes=64)
+    assert not below.certified
+
+
+def test_partition_of_a_neighbouring_matrix_certifies_without_new_splits():
+    m = _matrix(3)
+    exact = _brute_force_two_complex(m)
+    first = box_certificate(TWO_REAL, m, exact * 1.05, iterations=40, max_boxes=64)
+    nearby = m * (1 + 1e-3)
+    again = box_certificate(TWO_REAL, nearby, exact * 1.05, iterations=40, max_boxes=64, start=first)
+    assert first.certified and again.certified
+    assert len(again.bounds) == len(first.bounds)
+    assert _brute_force_two_complex(nearby) < exact * 1.05
+
+
+def test_mixed_structure_box_closes_the_gap_to_the_verified_lower_bound():
+    # Independent: the verified lower bound of mu() (a destabilising perturbation, det(I - M Delta) = 0)
+    # and the exact D,G LMI (sdp "always"), 19 % above it here.
+    rng = np.random.default_rng(13)
+    m = rng.standard_normal((4, 4)) + 1j * rng.standard_normal((4, 4))
+    blocks = [RealScalar(1), RealScalar(1), RealScalar(1), ComplexFull(1, 1)]
+    structure = BlockStructure.from_blocks(blocks)
+    bounds = mu(m, blocks, options=MuOptions(sdp="always"))
+    assert bounds.upper > bounds.lower * 1.15
+    assert box_certificate(structure, m, bounds.lower * 1.01, iterations=60, max_boxes=128).certified
+    assert not box_certificate(structure, m, bounds.lower * 0.99, iterations=60, max_boxes=64).certified
