@@ -26,18 +26,23 @@ import numpy as np
 from robustlv.mu import BlockStructure, frequency_response, mu, mu_sweep, ray_lower_bound
 from robustlv.mu.frequency_response import response_function
 from robustlv.mu.lower_search import local_search
+from robustlv.mu.upper_box import box_tightened
 
 RP_START_BRACKET = 0.05
 """Relative half-width of the frequency interval searched from the RP worst case's real blocks."""
 
 
 def with_frequencies(sweep, system, blocks, omegas, options):
-    """``sweep`` with certified bounds added at ``omegas`` (rad/s) and its peaks updated."""
+    """``sweep`` with certified bounds added at ``omegas`` (rad/s) and its peaks updated; an upper bound above the
+    sweep's peak is lowered to it where the box branch and bound certifies that (as the sweep's own are)."""
     omegas = np.array(sorted(set(float(w) for w in omegas) - set(sweep.evaluated_omega.tolist())))
     if omegas.size == 0:
         return sweep
-    bounds = mu(frequency_response(system, omegas), blocks, options=options)
-    upper, lower = np.atleast_1d(bounds.upper), np.atleast_1d(bounds.lower)
+    response = frequency_response(system, omegas)
+    bounds = mu(response, blocks, options=options)
+    # The sweep's own upper bounds went through the box branch and bound down to its peak; so do these.
+    upper = box_tightened(bounds.structure, response, np.atleast_1d(bounds.upper), sweep.peak_upper, options)
+    lower = np.atleast_1d(bounds.lower)
     all_omega = np.concatenate([sweep.evaluated_omega, omegas])
     order = np.argsort(all_omega, kind="stable")
     changes = dict(evaluated_omega=all_omega[order],

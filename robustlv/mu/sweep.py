@@ -36,7 +36,7 @@ from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response, response_function
 from robustlv.mu.options import MuOptions
 from robustlv.mu.certificate import certify
-from robustlv.mu.upper_box import box_certificate
+from robustlv.mu.upper_box import BOX_REACH, box_certificate
 from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of
 
 _CHUNK = 64
@@ -51,9 +51,6 @@ BETWEEN_SPAN = 1.05
 (:func:`_between`; the analysis grid's is 1.04)."""
 BETWEEN_RTOL = 1e-2
 """Largest excess of such a point's bound over its larger neighbour's that is kept without optimisation."""
-BOX_REACH = 0.15
-"""Largest excess of the D,G bound over the box branch and bound's target that it attempts (one split lowered the
-bundled max-Q slice's bound by 5 %, so a larger gap would need more sub-boxes than ``box_max``)."""
 SPIKE_STARTS = 8
 """Random structured starts of the local search over (real parameters, frequency) in an interval."""
 
@@ -185,7 +182,8 @@ def _evaluate(points, structure, omega, matrix, options, floor=np.inf, cold=Fals
 
 
 def _grid_bounds(points, structure, omega, m, options, progress):
-    """Bounds on the grid: a coarse pass (cold), then passes that halve the stride.
+    """Bounds on the grid: a coarse pass (cold; every ``_COARSE_STRIDE``-th frequency on a fine grid, see
+    ``BETWEEN_SPAN``, every half as many on a coarser one), then passes that halve the stride.
 
     Each later pass takes the frequencies halfway between those already
     evaluated, warm started from their nearest neighbour, so a warm start is
@@ -197,20 +195,23 @@ def _grid_bounds(points, structure, omega, m, options, progress):
     """
     k = m.shape[0]
     position = np.full(k, -1)
-    stride = _COARSE_STRIDE
+    positive = omega[omega > 0]
+    fine_grid = positive.size > 2 and np.median(positive[2:] / positive[:-2]) <= BETWEEN_SPAN
+    stride = _COARSE_STRIDE if fine_grid else _COARSE_STRIDE // 2
+    first = stride
     while (position < 0).any():
         part = np.flatnonzero((position < 0) & (np.arange(k) % stride == 0))
         for lo in range(0, part.size, _CHUNK):
             idx = part[lo:lo + _CHUNK]
             fine = np.zeros(idx.size, dtype=bool)
-            if stride == 1 and _COARSE_STRIDE > 1:
+            if stride == 1 and first > 1:
                 inside = idx + 1 < k
                 fine[inside] = omega[idx[inside] + 1] <= BETWEEN_SPAN * omega[idx[inside] - 1]
             for between, sub in ((True, idx[fine]), (False, idx[~fine])):
                 if sub.size and between:
                     _between(points, structure, omega[sub], m[sub], options, position[sub - 1], position[sub + 1])
                 elif sub.size:
-                    _evaluate(points, structure, omega[sub], m[sub], options, cold=stride == _COARSE_STRIDE)
+                    _evaluate(points, structure, omega[sub], m[sub], options, cold=stride == first)
                 position[sub] = len(points.omega) - sub.size + np.arange(sub.size)
             if progress is not None:
                 progress(int((position >= 0).sum()), k)

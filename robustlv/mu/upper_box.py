@@ -31,6 +31,9 @@ BOX_CANDIDATES = 5
 """Real blocks tried for each split (ranked by self-coupling)."""
 SPLIT_ITERATIONS = 12
 """Fast-bound iterations (warm from the parent box) that rank the trial splits."""
+BOX_REACH = 0.15
+"""Largest excess of the D,G bound over the level to certify that is attempted (one split lowered the bundled
+max-Q slice's bound by 5 %, so a larger gap would need more sub-boxes than a sweep allows)."""
 SINGULAR_CENTRE = 1e-10
 """Smallest singular value of ``I - M C`` below which a sub-box centre counts as singular."""
 
@@ -146,3 +149,18 @@ def box_certificate(structure, mp, beta, *, iterations, max_boxes, start=None, l
                           half=np.stack([leaf[2] for leaf in leaves]),
                           warm=tuple(np.concatenate([leaf[3][j] for leaf in leaves]) for j in range(len(leaves[0][3]))),
                           bounds=bounds)
+
+
+def box_tightened(structure, m, upper, level, options):
+    """``upper`` lowered to ``level`` for each matrix of the stack ``m`` (original size) whose D,G bound is above
+    it by at most ``BOX_REACH`` and where :func:`box_certificate` certifies ``level`` within ``options.box_max``
+    sub-boxes (structures with real blocks only)."""
+    upper = np.array(upper, dtype=float)
+    if structure.is_complex or not options.box_max or not level > 0:
+        return upper
+    mp = structure.pad(m)
+    for i in np.flatnonzero((upper > level) & (upper <= level * (1 + BOX_REACH))):
+        if box_certificate(structure, mp[i], level, iterations=options.upper_iterations, max_boxes=options.box_max,
+                           lmi_rtol=options.lmi_rtol).certified:
+            upper[i] = level
+    return upper

@@ -12,9 +12,11 @@ Measures, in one run on this machine:
   size 1 only, so each wire is its own real scalar there (the reference
   tool's convention, a looser bound than robustlv's repeated blocks).
 
-Run: ``python tests/benchmarks/bench_analysis.py`` (add ``--all`` for every slice).
+Run: ``python tests/benchmarks/bench_analysis.py`` (add ``--all`` for every slice, on all cores as the report
+runs them: wall time per slice, and each slice's CPU time).
 """
 
+import concurrent.futures
 import os
 import sys
 import time
@@ -30,6 +32,8 @@ from robustlv.analysis import analyse_slice, control_layer_close, performance_sc
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT
 from robustlv.analysis.robustness import frequency_grid, with_zero
 from robustlv.data import load_case
+from robustlv.errors import RobustlvError
+from robustlv.report.run import longest_first
 from robustlv.mu import frequency_response
 from robustlv.uncertainty import AXES, extract_ifl, scaled_channels, subsystem
 from robustlv.control.plant import analysis_vehicle
@@ -93,17 +97,29 @@ def main():
         print(f"  {axis}: RS upper {a.rs_peak.upper:.4f} (ab13md sub-grid max {peer_peaks[2 * AXES.index(axis)]:.4f}), "
               f"RP upper {a.rp_peak.upper:.4f} (ab13md {peer_peaks[2 * AXES.index(axis) + 1]:.4f})")
     if "--all" in sys.argv:
-        start = time.perf_counter()
-        done = []
-        for name in case.slice_names:
-            t = time.perf_counter()
-            try:
-                analyse_slice(case.slice(name))
-                done.append(f"{name} {time.perf_counter() - t:.1f} s")
-            except Exception as exc:  # a slice the analysis refuses is reported, not timed
-                done.append(f"{name} refused ({type(exc).__name__})")
-        print(f"all {len(case.slice_names)} slices: {time.perf_counter() - start:.1f} s: " + ", ".join(done))
+        all_slices(case)
 
+
+def _timed_slice(name):
+    """CPU seconds of ``analyse_slice`` of one slice of the bundled case (in a worker process)."""
+    start = time.process_time()
+    try:
+        analyse_slice(load_case(CASE).slice(name))
+    except RobustlvError as exc:  # a slice the analysis refuses is reported, not timed
+        return f"{name} refused ({exc})"
+    return f"{name} {time.process_time() - start:.1f} s"
+
+
+def all_slices(case):
+    """Every slice on the machine's cores (as ``robustlv report`` runs them), longest first."""
+    workers = os.cpu_count() or 1
+    names = longest_first(case, case.slice_names)
+    start = time.perf_counter()
+    with concurrent.futures.ProcessPoolExecutor(max_workers=workers) as pool:
+        done = list(pool.map(_timed_slice, names))
+    wall = time.perf_counter() - start
+    print(f"all {len(names)} slices on {workers} processes: {wall:.1f} s wall, {wall / len(names):.2f} s per slice "
+          f"(target 5 s); CPU per slice: " + ", ".join(done))
 
 if __name__ == "__main__":
     main()
