@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, mu
-from robustlv.mu.upper_box import box_certificate
+from robustlv.mu.upper_box import BOX_REACH, box_certificate, box_tightened
 from test_mu_real import _brute_force_two_complex
 
 TWO_REAL = BlockStructure.from_blocks([RealScalar(1), RealScalar(1)])
@@ -54,3 +54,16 @@ def test_mixed_structure_box_closes_the_gap_to_the_verified_lower_bound():
     assert bounds.upper > bounds.lower * 1.15
     assert box_certificate(structure, m, bounds.lower * 1.01, iterations=60, max_boxes=128).certified
     assert not box_certificate(structure, m, bounds.lower * 0.99, iterations=60, max_boxes=64).certified
+
+
+def test_tightened_upper_bounds_stop_at_the_exact_value_and_the_reach():
+    m = _matrix(3)
+    exact = _brute_force_two_complex(m)
+    dg = mu(m, [RealScalar(1), RealScalar(1)]).upper
+    options = MuOptions()
+    levels = [dg / 1.1, exact * 0.99, dg / (1 + 2 * BOX_REACH)]
+    tightened = [box_tightened(TWO_REAL, m[None], [dg], level, options)[0] for level in levels]
+    assert levels[0] > exact and tightened[0] == levels[0]
+    # Below the exact value no certificate exists; past the reach none is attempted.
+    assert tightened[1] == dg
+    assert levels[2] > exact and tightened[2] == dg

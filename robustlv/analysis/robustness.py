@@ -56,7 +56,9 @@ extended to twice the highest flex-mode frequency of the slice; every grid also 
 ANALYSIS_MU_OPTIONS = MuOptions(sdp="never", upper_iterations=40, lower_iterations=30, lower_restarts=1,
                                 peak_candidates=1, search_max_blocks=20, peak_rtol=1e-3)
 """Effort of the analysis sweeps: fast D,G upper bounds (each still certified by its LMI eigenvalue check), refined by
-branch and bound where they could hold the peak; the lower bound from the ray search of the state-space model
+branch and bound over frequency where they could hold the peak, then by branch and bound over the parameter box down to
+2 % above the best lower bound (the default ``box_rtol``; at max-Q robust stability 0.86 against 0.843, where the D,G
+bound alone gave 0.91); the lower bound from the ray search of the state-space model
 (:func:`robustlv.analysis.nested_peaks.ray_seeded_sweep`), then, around the grid's largest upper bound, lower bound
 and balanced sigma_max, the sweep's local search over (parameters, frequency) and its zoom between grid points
 (peak frequency to 0.1 %). The ray search alone misses real-mu peaks whose worst perturbation is interior (not a

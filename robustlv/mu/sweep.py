@@ -20,7 +20,11 @@ optimisation, and finally the exact LMI, whose solution then warm-starts the
 frequencies next to it. This runs on the grid first (so the zoom starts from
 good scalings) and again over every frequency evaluated. A frequency whose
 cheap bound is below a refined one cannot hold the peak, so its bound is
-left as it is (certified, looser).
+left as it is (certified, looser). Last, with real blocks, the frequencies
+whose D,G bound still exceeds the best lower bound by more than
+``box_rtol`` are certified at that level by branch and bound over the
+real-parameter box (:mod:`robustlv.mu.upper_box`), which goes below the D,G
+bound where that is conservative.
 """
 
 from dataclasses import dataclass, replace

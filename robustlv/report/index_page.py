@@ -36,7 +36,8 @@ def index_page(case_name, summaries, version):
                                          for s in summaries.values()]
     body = [paragraph(f"robustlv {version}. One row per slice and axis: nominal performance (NP, sigma_max of "
                       "the scaled gust response), robust stability (RS) and robust performance (RP) mu peaks, "
-                      "upper bounds certified by D,G-scaling LMIs and lower bounds attained by a perturbation; "
+                      "upper bounds certified by D,G-scaling LMIs (on sub-boxes of the parameter box near the "
+                      "peak) and lower bounds attained by a perturbation; "
                       "rigid-body margins of the weakest loop of the axis. PASS: every certified upper bound "
                       "below 1; WAIVED: a failing criterion the slice's design accepts, with its reason on "
                       "the slice's page."),
