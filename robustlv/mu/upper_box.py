@@ -116,8 +116,16 @@ def box_certificate(structure, mp, beta, *, iterations, max_boxes, start=None, l
         centre, half = np.zeros((1, nb)), np.ones((1, nb))
         bounds, warm, _ = _bounds(structure, mp, beta, centre, half, iterations, None, lmi_rtol)
     else:
+        # The neighbour's sub-boxes from its scalings: a short run first, the full one where that is not below 1.
         centre, half = start.centre, start.half
-        bounds, warm, _ = _bounds(structure, mp, beta, centre, half, iterations, start.warm, lmi_rtol)
+        bounds, warm, _ = _bounds(structure, mp, beta, centre, half, SPLIT_ITERATIONS, start.warm, lmi_rtol)
+        again = np.flatnonzero(bounds >= 1)
+        if again.size:
+            more, reached, _ = _bounds(structure, mp, beta, centre[again], half[again], iterations,
+                                       _take(warm, again), lmi_rtol)
+            bounds[again] = np.minimum(bounds[again], more)
+            for part, new in zip(warm, reached):
+                part[again] = new
     boxes = centre.shape[0]
     leaves = [(bounds[i], centre[i], half[i], _take(warm, [i])) for i in range(boxes)]
     while True:
