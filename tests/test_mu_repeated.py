@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from robustlv.mu import BlockStructure, ComplexFull, ComplexScalar, MuOptions, RealScalar, mu
-from robustlv.mu.certificate import lmi_matrix, lmi_scale
-from robustlv.mu.upper_fast import _block_inverse, _diagonal_cells, warm_start_of
+from robustlv.mu.certificate import lmi_beta, lmi_matrix, lmi_scale
+from robustlv.mu.upper_fast import _block_inverse, _diagonal_cells, scaled_bound, upper_bound_fast, warm_start_of
 
 STRUCTURES = [
     [RealScalar(2), RealScalar(1), ComplexScalar(1)],
@@ -118,3 +118,18 @@ def test_compiled_lmi_is_resolved_for_each_matrix_of_a_stack():
     exact = mu(stack, structure, options=MuOptions(sdp="always"))
     for k in range(2):
         assert exact.upper[k] <= _lmi_optimum(stack[k], structure) * (1 + 1e-3)
+
+
+@pytest.mark.parametrize("blocks", [[RealScalar(2), ComplexScalar(1), ComplexFull(2, 2)],
+                                    [RealScalar(1), RealScalar(1), ComplexScalar(1)]])
+def test_bound_at_given_scalings_is_the_generalised_eigenvalue_of_the_lmi(blocks):
+    # Independent: certificate.lmi_beta, beta^2 = lambda_max of the pencil (M^H D M + j(GM - M^H G), D).
+    structure = BlockStructure.from_blocks(blocks)
+    rng = np.random.default_rng(5)
+    n = structure.padded_size
+    m = rng.standard_normal((2, n, n)) + 1j * rng.standard_normal((2, n, n))
+    _, d, g, start = upper_bound_fast(structure, m, 20)
+    beta, d_again, g_again = scaled_bound(structure, m, start)
+    for k in range(2):
+        assert np.allclose(d_again[k], d[k]) and np.allclose(g_again[k], g[k])
+        assert beta[k] == pytest.approx(lmi_beta(m[k], d[k], g[k]), rel=1e-9)

@@ -34,18 +34,19 @@ import numpy as np
 
 from robustlv.mu.blocks import BlockStructure, ComplexScalar
 from robustlv.mu.bounds import as_structure, exact_upper, fast_upper, search_starts, stack_bounds
+from robustlv.mu.certificate import certify
 from robustlv.mu.lower import lower_bound, verified_lower
 from robustlv.mu.lower_search import local_search
 from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response, response_function
 from robustlv.mu.options import MuOptions
-from robustlv.mu.certificate import certify
 from robustlv.mu.upper_box import BOX_REACH, box_certificate
 from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of
 
 _CHUNK = 64
 _COARSE_STRIDE = 16
 _ZOOM_POINTS = 17
+_ZOOM_POINTS_COLD = 9
 _REFINE_BATCH = 8
 _SEED_BATCH = 32
 _SEED_RTOL = 1e-2
@@ -400,17 +401,19 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
 
     Each point starts from its nearest neighbour already evaluated (cheap;
     :func:`_refine` then refits those that could hold the peak), but the first
-    grid starts cold when the interval is wider than ``BETWEEN_SPAN`` (the
-    scalings of a coarse grid's neighbours are too far off to start from).
+    grid starts cold, with ``_ZOOM_POINTS_COLD`` points, when the interval is
+    wider than ``BETWEEN_SPAN`` (the scalings of a coarse grid's neighbours are
+    too far off to start from).
     """
     cold = hi > BETWEEN_SPAN * lo
     while True:
-        w = np.linspace(lo, hi, _ZOOM_POINTS)
+        count = _ZOOM_POINTS_COLD if cold else _ZOOM_POINTS
+        w = np.linspace(lo, hi, count)
         up, low, _, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
         cold = False
         score = low if low.max() > 0 else up
         centre = w[int(np.argmax(score))]
-        step = (hi - lo) / (_ZOOM_POINTS - 1)
+        step = (hi - lo) / (count - 1)
         if step <= rtol * max(centre, 1e-300):
             return
         lo, hi = max(centre - step, lo), min(centre + step, hi)
@@ -519,7 +522,7 @@ def _box_refine(points, structure, options):
     lower bound, that frequency is certified at this level by
     :func:`robustlv.mu.upper_box.box_certificate`, starting from the partition
     of the nearest frequency already certified (the same parameters split
-    there); it stops at the first frequency not certified within ``box_max``
+    there), then, if that fails, from the whole box; it stops at the first frequency not certified within ``box_max``
     sub-boxes or whose bound exceeds the target by more than ``BOX_REACH``,
     whose D,G bound then stands as the peak upper bound.
     """
@@ -537,8 +540,11 @@ def _box_refine(points, structure, options):
             done = np.array(list(certificates))
             start = certificates[int(done[np.abs(np.array(points.omega)[done] - points.omega[top]).argmin()])]
         mp = structure.pad(points.matrix[top][None])[0]
-        certificate = box_certificate(structure, mp, target, iterations=options.upper_iterations,
-                                      max_boxes=options.box_max, start=start, lmi_rtol=options.lmi_rtol)
+        for begin in (start, None)[:2 if start is not None else 1]:
+            certificate = box_certificate(structure, mp, target, iterations=options.upper_iterations,
+                                          max_boxes=options.box_max, start=begin, lmi_rtol=options.lmi_rtol)
+            if certificate.certified:
+                break
         if not certificate.certified:
             return
         certificates[top] = certificate
