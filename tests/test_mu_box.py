@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, mu
-from robustlv.mu.upper_box import BOX_REACH, box_certificate, box_tightened
+from robustlv.mu.upper_box import BOX_REACH, box_certificate, box_tightened, partition_certified
 from test_mu_real import _brute_force_two_complex
 
 TWO_REAL = BlockStructure.from_blocks([RealScalar(1), RealScalar(1)])
@@ -67,3 +67,13 @@ def test_tightened_upper_bounds_stop_at_the_exact_value_and_the_reach():
     # Below the exact value no certificate exists; past the reach none is attempted.
     assert tightened[1] == dg
     assert levels[2] > exact and tightened[2] == dg
+
+
+def test_partition_is_tried_on_a_stack_at_once_and_refuses_a_matrix_above_the_level():
+    m = _matrix(3)
+    exact = _brute_force_two_complex(m)
+    certificate = box_certificate(TWO_REAL, m, exact * 1.05, iterations=40, max_boxes=64)
+    # mu(1.2 M) = 1.2 mu(M), above the level: no partition can certify it.
+    stack = np.stack([m, m * (1 + 1e-3), 1.2 * m])
+    passed = partition_certified(TWO_REAL, stack, exact * 1.05, certificate, iterations=40)
+    assert passed.tolist() == [True, True, False]

@@ -40,7 +40,7 @@ from robustlv.mu.lower_search import local_search
 from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response, response_function
 from robustlv.mu.options import MuOptions
-from robustlv.mu.upper_box import BOX_REACH, box_certificate
+from robustlv.mu.upper_box import BOX_REACH, box_certificate, partition_certified
 from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of
 
 _CHUNK = 64
@@ -522,9 +522,12 @@ def _box_refine(points, structure, options):
     lower bound, that frequency is certified at this level by
     :func:`robustlv.mu.upper_box.box_certificate`, starting from the partition
     of the nearest frequency already certified (the same parameters split
-    there), then, if that fails, from the whole box; it stops at the first frequency not certified within ``box_max``
-    sub-boxes or whose bound exceeds the target by more than ``BOX_REACH``,
-    whose D,G bound then stands as the peak upper bound.
+    there), then, if that fails, from the whole box; each new partition is
+    then tried as it is on every other frequency above the level at once
+    (:func:`robustlv.mu.upper_box.partition_certified`). It stops at the
+    first frequency not certified within ``box_max`` sub-boxes or whose bound
+    exceeds the target by more than ``BOX_REACH``, whose D,G bound then stands
+    as the peak upper bound.
     """
     target = max(points.lower) * (1 + options.box_rtol)
     if not target > 0:
@@ -549,6 +552,15 @@ def _box_refine(points, structure, options):
             return
         certificates[top] = certificate
         points.upper[top] = float(target)
+        upper = np.array(points.upper)
+        rest = np.flatnonzero((upper > target) & (upper <= target * (1 + BOX_REACH)))
+        if rest.size:
+            passed = partition_certified(structure, structure.pad(np.stack([points.matrix[i] for i in rest])),
+                                         target, certificate, iterations=options.upper_iterations,
+                                         lmi_rtol=options.lmi_rtol)
+            for i in rest[passed]:
+                certificates[int(i)] = certificate
+                points.upper[i] = float(target)
 
 
 def _refit(points, structure, batch, warm, iterations, lmi_rtol, level=1):

@@ -62,10 +62,11 @@ class BoxCertificate:
 
 
 def _recentred(structure, mp, beta, centre, half):
-    """``M' = (I - M C)^-1 M R`` for sub-boxes (k, n_blocks) in box coordinates, and ``sigma_min(I - M C)``."""
+    """``M' = (I - M C)^-1 M R`` for sub-boxes (k, n_blocks) in box coordinates, and ``sigma_min(I - M C)``
+    (``mp`` one matrix, or one per sub-box)."""
     expand = np.repeat(np.arange(len(structure.blocks)), structure.padded_sizes)
     c, r = centre[:, expand] / beta, half[:, expand] / beta
-    a = np.eye(mp.shape[-1])[None] - mp[None] * c[:, None, :]
+    a = np.eye(mp.shape[-1])[None] - (mp if mp.ndim == 3 else mp[None]) * c[:, None, :]
     smallest = np.linalg.svd(a, compute_uv=False)[:, -1]
     return np.linalg.solve(a, np.broadcast_to(mp, a.shape)) * r[:, None, :], smallest
 
@@ -157,6 +158,27 @@ def box_certificate(structure, mp, beta, *, iterations, max_boxes, start=None, l
                           half=np.stack([leaf[2] for leaf in leaves]),
                           warm=tuple(np.concatenate([leaf[3][j] for leaf in leaves]) for j in range(len(leaves[0][3]))),
                           bounds=bounds)
+
+
+def partition_certified(structure, mps, beta, certificate, *, iterations, lmi_rtol=1e-9):
+    """Which matrices of the stack ``mps`` (padded) ``certificate``'s partition certifies at ``beta`` as it is.
+
+    Every sub-box of every matrix in one vectorised fast bound, warm started
+    from the certificate's scalings: a short run, then ``iterations`` on the
+    sub-boxes not yet below 1 (neighbouring frequencies of a certified one
+    mostly pass with no new split).
+    """
+    k, leaves = mps.shape[0], certificate.centre.shape[0]
+    centre, half = np.tile(certificate.centre, (k, 1)), np.tile(certificate.half, (k, 1))
+    stack = np.repeat(mps, leaves, axis=0)
+    warm = tuple(np.concatenate([part] * k) for part in certificate.warm)
+    bounds, reached, _ = _bounds(structure, stack, beta, centre, half, SPLIT_ITERATIONS, warm, lmi_rtol)
+    again = np.flatnonzero(bounds >= 1)
+    if again.size:
+        more, _, _ = _bounds(structure, stack[again], beta, centre[again], half[again], iterations,
+                             _take(reached, again), lmi_rtol)
+        bounds[again] = np.minimum(bounds[again], more)
+    return np.all(bounds.reshape(k, leaves) < 1, axis=1)
 
 
 def box_tightened(structure, m, upper, level, options):
