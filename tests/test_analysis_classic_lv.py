@@ -13,10 +13,11 @@ import pytest
 
 from robustlv.analysis import analyse_slice
 from robustlv.analysis.loop import control_layer_close
-from robustlv.analysis.robustness import one_at_a_time_check
+from robustlv.analysis.robustness import frequency_grid, one_at_a_time_check
 from robustlv.control.plant import analysis_vehicle
 from robustlv.data import load_case
 from robustlv.errors import RobustlvError
+from robustlv.report.evaluate import REPORT_POINTS
 from robustlv.uncertainty import dataset_at, extract_ifl
 
 from conftest import CLASSIC_CASE, MINI_CASE
@@ -136,9 +137,10 @@ def test_interior_real_mu_peak_between_grid_points_is_found_in_both_axes():
     """T180: the worst perturbation of robust stability is interior (no vertex of the box reaches it:
     the best of all 256 vertex rays gives 0.226 at 2.27 rad/s) and lies between grid points, near
     3.0 rad/s; a 60-start local search over the parameters at that frequency (run once, outside the
-    suite) gives 0.383. Both axes must find it (every lower bound is a verified perturbation)."""
-    result = analyse_slice(load_case(CLASSIC_CASE).slice("T180"), samples=0,
-                           omega=np.logspace(-1, np.log10(200), 100))
+    suite) gives 0.383. Both axes must find it (every lower bound is a verified perturbation), on the
+    report's grid."""
+    dataset = load_case(CLASSIC_CASE).slice("T180")
+    result = analyse_slice(dataset, samples=0, omega=frequency_grid(dataset, points=REPORT_POINTS))
     for axis in ("pitch", "lateral"):
         robustness = result.axes[axis]
         assert robustness.rs_peak.lower >= 0.375, axis

@@ -46,7 +46,6 @@ from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of
 _CHUNK = 64
 _COARSE_STRIDE = 16
 _ZOOM_POINTS = 17
-_ZOOM_POINTS_COLD = 9
 _REFINE_BATCH = 8
 _SEED_BATCH = 32
 _SEED_RTOL = 1e-2
@@ -401,19 +400,19 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
 
     Each point starts from its nearest neighbour already evaluated (cheap;
     :func:`_refine` then refits those that could hold the peak), but the first
-    grid starts cold, with ``_ZOOM_POINTS_COLD`` points, when the interval is
-    wider than ``BETWEEN_SPAN`` (the scalings of a coarse grid's neighbours are
-    too far off to start from).
+    grid starts cold when the interval is wider than ``BETWEEN_SPAN`` (the
+    scalings of a coarse grid's neighbours are too far off to start from; and
+    with 9 points instead of 17 the lateral axis of the bundled T180 on the
+    report grid missed its interior peak, 0.225 against 0.381).
     """
     cold = hi > BETWEEN_SPAN * lo
     while True:
-        count = _ZOOM_POINTS_COLD if cold else _ZOOM_POINTS
-        w = np.linspace(lo, hi, count)
+        w = np.linspace(lo, hi, _ZOOM_POINTS)
         up, low, _, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
         cold = False
         score = low if low.max() > 0 else up
         centre = w[int(np.argmax(score))]
-        step = (hi - lo) / (count - 1)
+        step = (hi - lo) / (_ZOOM_POINTS - 1)
         if step <= rtol * max(centre, 1e-300):
             return
         lo, hi = max(centre - step, lo), min(centre + step, hi)
