@@ -27,7 +27,7 @@ def test_box_certifies_exact_real_mu_where_the_dg_bound_is_forty_percent_above(s
     above = box_certificate(TWO_REAL, m, exact * 1.01, iterations=40, max_boxes=64)
     assert above.certified
     assert np.all(above.bounds < 1)
-    # Sound: a level below the exact mu is never certified, however many sub-boxes.
+    # Sound: a level below the exact mu is not certified (64 sub-boxes tried).
     below = box_certificate(TWO_REAL, m, exact * 0.99, iterations=40, max_boxes=64)
     assert not below.certified
 

@@ -121,5 +121,6 @@ def all_slices(case):
     print(f"all {len(names)} slices on {workers} processes: {wall:.1f} s wall, {wall / len(names):.2f} s per slice "
           f"(target 5 s); CPU per slice: " + ", ".join(done))
 
+
 if __name__ == "__main__":
     main()
