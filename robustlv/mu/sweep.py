@@ -211,12 +211,14 @@ def _grid_bounds(points, structure, omega, m, options, progress):
             if stride == 1 and first > 1:
                 inside = idx + 1 < k
                 fine[inside] = omega[idx[inside] + 1] <= BETWEEN_SPAN * omega[idx[inside] - 1]
-            for between, sub in ((True, idx[fine]), (False, idx[~fine])):
-                if sub.size and between:
-                    _between(points, structure, omega[sub], m[sub], options, position[sub - 1], position[sub + 1])
-                elif sub.size:
-                    _evaluate(points, structure, omega[sub], m[sub], options, cold=stride == first)
-                position[sub] = len(points.omega) - sub.size + np.arange(sub.size)
+            between, rest = idx[fine], idx[~fine]
+            if between.size:
+                _between(points, structure, omega[between], m[between], options, position[between - 1],
+                         position[between + 1])
+                position[between] = len(points.omega) - between.size + np.arange(between.size)
+            if rest.size:
+                _evaluate(points, structure, omega[rest], m[rest], options, cold=stride == first)
+                position[rest] = len(points.omega) - rest.size + np.arange(rest.size)
             if progress is not None:
                 progress(int((position >= 0).sum()), k)
         stride = max(stride // 2, 1)
@@ -542,7 +544,7 @@ def _box_refine(points, structure, options):
             done = np.array(list(certificates))
             start = certificates[int(done[np.abs(np.array(points.omega)[done] - points.omega[top]).argmin()])]
         mp = structure.pad(points.matrix[top][None])[0]
-        for begin in (start, None)[:2 if start is not None else 1]:
+        for begin in ([start, None] if start is not None else [None]):
             certificate = box_certificate(structure, mp, target, iterations=options.upper_iterations,
                                           max_boxes=options.box_max, start=begin, lmi_rtol=options.lmi_rtol)
             if certificate.certified:

@@ -75,7 +75,21 @@ def _bounds(structure, mp, beta, centre, half, iterations, warm, lmi_rtol):
     """Certified D,G bounds of the sub-boxes' ``M'`` (inf where the centre is singular) and the scalings reached."""
     m_box, smallest = _recentred(structure, mp, beta, centre, half)
     upper, _, _, reached = fast_upper(structure, m_box, iterations, warm, lmi_rtol)
-    return np.where(smallest > SINGULAR_CENTRE, upper, np.inf), reached, m_box
+    return np.where(smallest > SINGULAR_CENTRE, upper, np.inf), reached
+
+
+def _warm_bounds(structure, mp, beta, centre, half, iterations, warm, lmi_rtol):
+    """:func:`_bounds` from known scalings: a short run first, then ``iterations`` on the sub-boxes not yet
+    below 1 (a neighbouring frequency's partition mostly passes with the short run)."""
+    bounds, reached = _bounds(structure, mp, beta, centre, half, SPLIT_ITERATIONS, warm, lmi_rtol)
+    again = np.flatnonzero(bounds >= 1)
+    if again.size:
+        more, more_reached = _bounds(structure, mp if mp.ndim == 2 else mp[again], beta, centre[again],
+                                     half[again], iterations, _take(reached, again), lmi_rtol)
+        bounds[again] = np.minimum(bounds[again], more)
+        for part, new in zip(reached, more_reached):
+            part[again] = new
+    return bounds, reached
 
 
 def _self_coupling(structure, m_box):
@@ -115,18 +129,10 @@ def box_certificate(structure, mp, beta, *, iterations, max_boxes, start=None, l
     real = np.array([isinstance(b, RealScalar) for b in structure.blocks])
     if start is None:
         centre, half = np.zeros((1, nb)), np.ones((1, nb))
-        bounds, warm, _ = _bounds(structure, mp, beta, centre, half, iterations, None, lmi_rtol)
+        bounds, warm = _bounds(structure, mp, beta, centre, half, iterations, None, lmi_rtol)
     else:
-        # The neighbour's sub-boxes from its scalings: a short run first, the full one where that is not below 1.
         centre, half = start.centre, start.half
-        bounds, warm, _ = _bounds(structure, mp, beta, centre, half, SPLIT_ITERATIONS, start.warm, lmi_rtol)
-        again = np.flatnonzero(bounds >= 1)
-        if again.size:
-            more, reached, _ = _bounds(structure, mp, beta, centre[again], half[again], iterations,
-                                       _take(warm, again), lmi_rtol)
-            bounds[again] = np.minimum(bounds[again], more)
-            for part, new in zip(warm, reached):
-                part[again] = new
+        bounds, warm = _warm_bounds(structure, mp, beta, centre, half, iterations, start.warm, lmi_rtol)
     boxes = centre.shape[0]
     leaves = [(bounds[i], centre[i], half[i], _take(warm, [i])) for i in range(boxes)]
     while True:
@@ -145,11 +151,11 @@ def box_certificate(structure, mp, beta, *, iterations, max_boxes, start=None, l
                 h_try[2 * k + j, i] = worst[2][i] / 2
                 c_try[2 * k + j, i] = worst[1][i] + sign * worst[2][i] / 2
         trial_warm = tuple(np.repeat(part, 2 * len(candidates), axis=0) for part in worst[3])
-        trial, _, _ = _bounds(structure, mp, beta, c_try, h_try, SPLIT_ITERATIONS, trial_warm, lmi_rtol)
+        trial, _ = _bounds(structure, mp, beta, c_try, h_try, SPLIT_ITERATIONS, trial_warm, lmi_rtol)
         k = int(np.argmin(trial.reshape(-1, 2).max(axis=1)))
         pair = [2 * k, 2 * k + 1]
         child_warm = tuple(np.repeat(part, 2, axis=0) for part in worst[3])
-        child, reached, _ = _bounds(structure, mp, beta, c_try[pair], h_try[pair], iterations, child_warm, lmi_rtol)
+        child, reached = _bounds(structure, mp, beta, c_try[pair], h_try[pair], iterations, child_warm, lmi_rtol)
         boxes += 2
         for j in range(2):
             leaves.append((min(child[j], trial[pair[j]]), c_try[pair[j]], h_try[pair[j]], _take(reached, [j])))
@@ -164,20 +170,14 @@ def partition_certified(structure, mps, beta, certificate, *, iterations, lmi_rt
     """Which matrices of the stack ``mps`` (padded) ``certificate``'s partition certifies at ``beta`` as it is.
 
     Every sub-box of every matrix in one vectorised fast bound, warm started
-    from the certificate's scalings: a short run, then ``iterations`` on the
-    sub-boxes not yet below 1 (neighbouring frequencies of a certified one
-    mostly pass with no new split).
+    from the certificate's scalings (:func:`_warm_bounds`; neighbouring
+    frequencies of a certified one mostly pass with no new split).
     """
     k, leaves = mps.shape[0], certificate.centre.shape[0]
     centre, half = np.tile(certificate.centre, (k, 1)), np.tile(certificate.half, (k, 1))
     stack = np.repeat(mps, leaves, axis=0)
     warm = tuple(np.concatenate([part] * k) for part in certificate.warm)
-    bounds, reached, _ = _bounds(structure, stack, beta, centre, half, SPLIT_ITERATIONS, warm, lmi_rtol)
-    again = np.flatnonzero(bounds >= 1)
-    if again.size:
-        more, _, _ = _bounds(structure, stack[again], beta, centre[again], half[again], iterations,
-                             _take(reached, again), lmi_rtol)
-        bounds[again] = np.minimum(bounds[again], more)
+    bounds, _ = _warm_bounds(structure, stack, beta, centre, half, iterations, warm, lmi_rtol)
     return np.all(bounds.reshape(k, leaves) < 1, axis=1)
 
 

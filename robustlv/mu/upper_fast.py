@@ -318,14 +318,18 @@ def scaled_bound(structure, m, start):
     t, gt = start
     if structure.diagonal_scalings:
         lam = np.linalg.eigvalsh(_hamiltonian(t[:, :, None] * m / t[:, None, :], gt, True))
-        eye = np.eye(m.shape[-1])
-        d = np.einsum("ki,ij->kij", t**2, eye).astype(complex)
-        g = np.einsum("ki,ij->kij", gt * t**2, eye).astype(complex)
     else:
-        mt = t @ m @ _block_inverse(t, _diagonal_cells(structure))
-        lam = np.linalg.eigvalsh(_hamiltonian(mt, gt, False))
-        d, g = _ct(t) @ t, _ct(t) @ gt @ t
-    return np.sqrt(np.maximum(lam[:, -1], 0.0)), d, g
+        lam = np.linalg.eigvalsh(_hamiltonian(t @ m @ _block_inverse(t, _diagonal_cells(structure)), gt, False))
+    return (np.sqrt(np.maximum(lam[:, -1], 0.0)),) + _scalings(structure, t, gt)
+
+
+def _scalings(structure, t, gt):
+    """``D = T^H T`` and ``G = T^H Gt T`` (k, N, N) of a ``(T, Gt)``: diagonals (k, N) for diagonal scalings."""
+    if structure.diagonal_scalings:
+        eye = np.eye(t.shape[-1])
+        return (np.einsum("ki,ij->kij", t**2, eye).astype(complex),
+                np.einsum("ki,ij->kij", gt * t**2, eye).astype(complex))
+    return _ct(t) @ t, _ct(t) @ gt @ t
 
 
 def upper_bound_fast(structure, m, iterations, warm=None):
@@ -365,14 +369,8 @@ def upper_bound_fast(structure, m, iterations, warm=None):
             t0, g0 = np.einsum("ki,ij->kij", t, eye), np.einsum("ki,ij->kij", gt, eye)
         else:
             t0, g0 = warm
-        beta, t_mat, gt = _descent_dense(structure, m, t0, np.array(g0, dtype=complex), iterations,
-                                         warm is not None)
-        return beta, _ct(t_mat) @ t_mat, _ct(t_mat) @ gt @ t_mat, (t_mat, gt)
-    if warm is None:
-        t0, g0 = osborne_scaling(structure, m), np.zeros(m.shape[:-1])
+        beta, t, gt = _descent_dense(structure, m, t0, np.array(g0, dtype=complex), iterations, warm is not None)
     else:
-        t0, g0 = warm
-    beta, t, gt = _descent_diagonal(structure, m, t0, g0, iterations, warm is not None)
-    d = np.einsum("ki,ij->kij", t**2, eye).astype(complex)
-    g = np.einsum("ki,ij->kij", gt * t**2, eye).astype(complex)
-    return beta, d, g, (t, gt)
+        t0, g0 = (osborne_scaling(structure, m), np.zeros(m.shape[:-1])) if warm is None else warm
+        beta, t, gt = _descent_diagonal(structure, m, t0, g0, iterations, warm is not None)
+    return (beta,) + _scalings(structure, t, gt) + ((t, gt),)

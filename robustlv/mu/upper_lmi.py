@@ -71,13 +71,12 @@ class _Lmi:
                 d_blocks.append((len(d_basis), [np.ones((1, 1))]))
                 d_basis.append(e)
             else:
-                local = _hermitian_basis(0, size, size)
+                local, placed = _hermitian_basis(0, size, size), _hermitian_basis(offset, size, n)
                 d_blocks.append((len(d_basis), local))
-                d_basis += _hermitian_basis(offset, size, n)
-            if isinstance(block, RealScalar):
-                local = _hermitian_basis(0, size, size)
-                g_blocks.append((len(g_basis), local))
-                g_basis += _hermitian_basis(offset, size, n)
+                d_basis += placed
+                if isinstance(block, RealScalar):
+                    g_blocks.append((len(g_basis), local))
+                    g_basis += placed
         self.d_basis, self.g_basis = np.array(d_basis), np.array(g_basis).reshape(-1, n, n)
         self.x = cp.Variable(len(d_basis))
         self.y = cp.Variable(len(g_basis)) if g_basis else None

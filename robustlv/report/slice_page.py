@@ -67,8 +67,8 @@ def _robustness_section(outcome):
     body = [heading("Robustness"),
             paragraph(f"Uncertainty scaled by {r.scale_uncertainty:g}; performance: gust {r.gust_ft_s:g} ft/s in, "
                       f"incidence divided by {r.incidence_max_rad:g} rad out. Upper bounds are certified by "
-                      "D,G-scaling LMIs, on sub-boxes of the parameter box near the peak; lower bounds by perturbations that attain them. A check passes when "
-                      "the certified upper bound is below 1."),
+                      "D,G-scaling LMIs, on sub-boxes of the parameter box near the peak; lower bounds by "
+                      "perturbations that attain them. A check passes when the certified upper bound is below 1."),
             table(("axis and criterion", "peak upper", "peak lower", "at (rad/s)", "explained by",
                    "parameters / wires", "verdict"), rows, classes=classes)]
     body += [paragraph(f"WAIVED by the design: {reason}") for reason in waived]
