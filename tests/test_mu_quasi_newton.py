@@ -1,8 +1,8 @@
 """The inverse-Hessian models of the fast upper bound's BFGS (robustlv.mu.quasi_newton).
 
 Source of the expected values: with ``H_0 = I`` and every pair kept, the
-two-loop recursion applies exactly the matrix of the dense BFGS update
-(Nocedal & Wright 2006, algorithm 7.4 against eq. 6.17), and every BFGS
+compact limited-memory form (Byrd, Nocedal & Schnabel 1994) applies exactly
+the matrix of the dense BFGS update (Nocedal & Wright 2006, eq. 6.17), and every BFGS
 update satisfies the secant equation ``H+ y = s`` (Nocedal & Wright, eq. 6.6).
 """
 
@@ -18,7 +18,7 @@ def _pairs(rng, p, count):
     return s, s @ hessian.T, hessian
 
 
-def test_two_loop_recursion_applies_the_dense_bfgs_matrix():
+def test_compact_limited_memory_form_applies_the_dense_bfgs_matrix():
     rng = np.random.default_rng(3)
     p, count, stack = 7, 5, 3
     free = np.ones(p)

@@ -170,7 +170,11 @@ def _bfgs(evaluate, x, free, iterations, warm_started):
                 pending = pending[~ok]
                 if pending.size == 0:
                     break
-                step[pending] *= 0.25
+                # The minimiser of the quadratic through f(0), f'(0) and the trial, kept within [0.1, 0.5]
+                # of the step (Nocedal & Wright 2006, eq. 3.57).
+                excess = f_t[~ok] - f[idx[pending]] - step[pending] * slope[pending]
+                quadratic = -slope[pending] * step[pending] ** 2 / (2 * np.maximum(excess, 1e-300))
+                step[pending] = np.clip(quadratic, 0.1 * step[pending], 0.5 * step[pending])
             if accepted.any():
                 _, grad_new[accepted], _ = evaluate(idx[accepted], x_new[accepted], tau, True)
             s_vec = x_new - x[idx]
