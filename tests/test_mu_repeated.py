@@ -108,6 +108,20 @@ def test_block_inverse_matches_the_dense_inverse():
     np.testing.assert_allclose(_block_inverse(t, _diagonal_cells(structure)), np.linalg.inv(t), atol=1e-12)
 
 
+def test_singular_cell_marks_only_its_own_matrix():
+    # A line-search trial can reach a singular T; that matrix's inverse is NaN (the trial is then rejected) and
+    # the others' are still numpy.linalg.inv's.
+    rng = np.random.default_rng(7)
+    structure = BlockStructure.from_blocks([RealScalar(2), ComplexFull(1, 1), RealScalar(1)])
+    n = structure.padded_size
+    a = rng.standard_normal((3, n, n)) + 1j * rng.standard_normal((3, n, n))
+    t = np.where(structure.scalar_mask | np.eye(n, dtype=bool), a, 0.0) + 3 * np.eye(n)
+    t[1, :2, :2] = [[1.0, 2.0], [2.0, 4.0]]
+    inverse = _block_inverse(t, _diagonal_cells(structure))
+    assert np.isnan(inverse[1]).any()
+    np.testing.assert_allclose(inverse[[0, 2]], np.linalg.inv(t[[0, 2]]), atol=1e-12)
+
+
 def test_compiled_lmi_is_resolved_for_each_matrix_of_a_stack():
     # One compiled problem per structure, new M and beta each solve: each matrix of the
     # stack reaches its own optimum by the independent bisection above.

@@ -44,8 +44,10 @@ from robustlv.mu.upper_box import BOX_REACH, box_certificate, partition_certifie
 from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of
 
 _CHUNK = 64
-_COARSE_STRIDE = 16
-_ZOOM_POINTS = 17
+_COLD_STRIDE_FINE = 32
+_COLD_STRIDE_COARSE = 8
+_ZOOM_POINTS_COLD = 17
+_ZOOM_POINTS_WARM = 9
 _REFINE_BATCH = 8
 _SEED_BATCH = 32
 _SEED_RTOL = 1e-2
@@ -55,7 +57,7 @@ BETWEEN_SPAN = 1.05
 (:func:`_between`; the analysis grid's is 1.04)."""
 BETWEEN_RTOL = 1e-2
 """Largest excess of such a point's bound over its larger neighbour's that is kept without optimisation."""
-SPIKE_STARTS = 8
+SPIKE_STARTS = 4
 """Random structured starts of the local search over (real parameters, frequency) in an interval."""
 
 
@@ -186,8 +188,8 @@ def _evaluate(points, structure, omega, matrix, options, floor=np.inf, cold=Fals
 
 
 def _grid_bounds(points, structure, omega, m, options, progress):
-    """Bounds on the grid: a coarse pass (cold; every ``_COARSE_STRIDE``-th frequency on a fine grid, see
-    ``BETWEEN_SPAN``, every half as many on a coarser one), then passes that halve the stride.
+    """Bounds on the grid: a coarse pass (cold; every ``_COLD_STRIDE_FINE``-th frequency on a fine grid, see
+    ``BETWEEN_SPAN``, every ``_COLD_STRIDE_COARSE``-th on a coarser one), then passes that halve the stride.
 
     Each later pass takes the frequencies halfway between those already
     evaluated, warm started from their nearest neighbour, so a warm start is
@@ -201,7 +203,7 @@ def _grid_bounds(points, structure, omega, m, options, progress):
     position = np.full(k, -1)
     positive = omega[omega > 0]
     fine_grid = positive.size > 2 and np.median(positive[2:] / positive[:-2]) <= BETWEEN_SPAN
-    stride = _COARSE_STRIDE if fine_grid else _COARSE_STRIDE // 2
+    stride = _COLD_STRIDE_FINE if fine_grid else _COLD_STRIDE_COARSE
     first = stride
     while (position < 0).any():
         part = np.flatnonzero((position < 0) & (np.arange(k) % stride == 0))
@@ -401,20 +403,23 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
     """Nested dense grids on [lo, hi] around the largest lower (then upper) bound.
 
     Each point starts from its nearest neighbour already evaluated (cheap;
-    :func:`_refine` then refits those that could hold the peak), but the first
-    grid starts cold when the interval is wider than ``BETWEEN_SPAN`` (the
-    scalings of a coarse grid's neighbours are too far off to start from; and
-    with 9 points instead of 17 the lateral axis of the bundled T180 on the
-    report grid missed its interior peak, 0.225 against 0.381).
+    :func:`_refine` then refits those that could hold the peak), on
+    ``_ZOOM_POINTS_WARM`` points a level; but the first grid starts cold, on
+    ``_ZOOM_POINTS_COLD`` points, when the interval is wider than
+    ``BETWEEN_SPAN`` (the scalings of a coarse grid's neighbours are too far
+    off to start from; and with 9 points there instead of 17 the lateral axis
+    of the bundled T180 on the report grid missed its interior peak, 0.225
+    against 0.381).
     """
     cold = hi > BETWEEN_SPAN * lo
     while True:
-        w = np.linspace(lo, hi, _ZOOM_POINTS)
+        count = _ZOOM_POINTS_COLD if cold else _ZOOM_POINTS_WARM
+        w = np.linspace(lo, hi, count)
         up, low, _, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
         cold = False
         score = low if low.max() > 0 else up
         centre = w[int(np.argmax(score))]
-        step = (hi - lo) / (_ZOOM_POINTS - 1)
+        step = (hi - lo) / (count - 1)
         if step <= rtol * max(centre, 1e-300):
             return
         lo, hi = max(centre - step, lo), min(centre + step, hi)

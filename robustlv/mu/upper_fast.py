@@ -85,11 +85,23 @@ def _diagonal_cells(structure):
 
 
 def _block_inverse(t, cells):
-    """Inverse of a stack of block-diagonal ``T`` (k, N, N), one batched inverse per cell size."""
+    """Inverse of a stack of block-diagonal ``T`` (k, N, N), one batched inverse per cell size.
+
+    A singular cell (a line-search trial can reach one) leaves NaN in its matrix's inverse.
+    """
     inverse = np.zeros_like(t)
     for rows in cells:
         block = t[:, rows[:, :, None], rows[:, None, :]]
-        inverse[:, rows[:, :, None], rows[:, None, :]] = np.linalg.inv(block)
+        try:
+            part = np.linalg.inv(block)
+        except np.linalg.LinAlgError:
+            part = np.full_like(block, np.nan)
+            for i in np.ndindex(block.shape[:2]):
+                try:
+                    part[i] = np.linalg.inv(block[i])
+                except np.linalg.LinAlgError:
+                    pass
+        inverse[:, rows[:, :, None], rows[:, None, :]] = part
     return inverse
 
 
@@ -276,14 +288,22 @@ def _descent_dense(structure, m, t0, g0, iterations, warm_started):
         mt = step_t @ m0[idx] @ inverse
         scale = ref0[idx]
         if not gradient:
-            f, lam = _smoothed_value(mt, gt, tau * scale, False)
+            # A trial at a singular T is rejected (infinite objective).
+            regular = np.isfinite(inverse).all(axis=(1, 2))
+            f, lam = np.full(len(idx), np.inf), np.full(mt.shape[:2], np.nan)
+            f[regular], lam[regular] = _smoothed_value(mt[regular], gt[regular], tau * scale[regular], False)
             return f / scale, None, lam
         f, lam, vec, vw = _weighted_pairs(mt, gt, tau * ref0[idx], False)
-        uw = mt @ vw
-        phi = 2 * (uw - 1j * (gt @ vw)) @ _ct(vec)
-        mth = _ct(mt)
-        grad_x = (phi @ mth - mth @ phi) @ _ct(inverse)
-        psi = -2j * beta0[idx, None, None] * vw @ _ct(mt @ vec)
+        u = mt @ vec
+        weighted = 2 * (mt @ vw - 1j * (gt @ vw))
+        # Gamma from the pairs, never forming Phi: Phi Mt^H = 2 (u_w - j z_w) u^H, Mt^H Phi = (Mt^H 2 (u_w - j z_w)) v^H.
+        gamma = weighted @ _ct(u) - (_ct(mt) @ weighted) @ _ct(vec)
+        grad_x = np.zeros_like(gamma)
+        for rows in cells:
+            # (I + X)^-1 is block-diagonal, so Gamma (I + X)^-H on a cell is that cell's product.
+            r, c = rows[:, :, None], rows[:, None, :]
+            grad_x[:, r, c] = gamma[:, r, c] @ _ct(inverse[:, r, c])
+        psi = -2j * beta0[idx, None, None] * vw @ _ct(u)
         grad_z = (psi + _ct(psi)).reshape(len(idx), -1)[:, g_pos]
         grad_s = grad_x.reshape(len(idx), -1)[:, scalar]
         grad_f = np.real(np.diagonal(grad_x, axis1=-2, axis2=-1)) @ member
