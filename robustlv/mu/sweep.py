@@ -409,14 +409,19 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
     ``BETWEEN_SPAN`` (the scalings of a coarse grid's neighbours are too far
     off to start from; and with 9 points there instead of 17 the lateral axis
     of the bundled T180 on the report grid missed its interior peak, 0.225
-    against 0.381).
+    against 0.381). A level whose upper bounds are all at or below the best
+    lower bound known when the zoom began ends it: no point of it can raise
+    the peak.
     """
     cold = hi > BETWEEN_SPAN * lo
+    known = max(points.lower)
     while True:
         count = _ZOOM_POINTS_COLD if cold else _ZOOM_POINTS_WARM
         w = np.linspace(lo, hi, count)
         up, low, _, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
         cold = False
+        if up.max() <= known:
+            return
         score = low if low.max() > 0 else up
         centre = w[int(np.argmax(score))]
         step = (hi - lo) / (count - 1)
