@@ -65,7 +65,7 @@ def test_rs_sweep_that_missed_the_spike_is_searched_from_the_rp_worst_case():
     rs_system, rp_system = _systems()
     omega = np.logspace(-1, 2, 30)
     rs = mu_sweep(frequency_response(rs_system, omega), RS_BLOCKS, omega, options=OPTIONS)
-    rp = ray_seeded_sweep(rp_system, RP_BLOCKS, omega, OPTIONS)
+    rp, _ = ray_seeded_sweep(rp_system, RP_BLOCKS, omega, OPTIONS)
     assert rs.peak_lower < 0.9 * WEIGHT and rp.peak_lower >= WEIGHT - 1e-6
     rs2, _ = nested_sweeps(rs, rp, rs_system, rp_system, RS_BLOCKS, RP_BLOCKS, OPTIONS)
     assert abs(rs2.peak_lower - WEIGHT) < 1e-6 and abs(rs2.peak_omega - W0) < 1e-3 * W0

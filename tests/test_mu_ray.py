@@ -182,6 +182,27 @@ def test_robust_performance_matches_perturbed_hinf_norm_brute_force():
     assert singular_residual(system, bound) < 1e-8
 
 
+def test_robust_performance_from_a_given_stability_bound_matches_the_full_search():
+    """Source: the same function with its own real search (side by side): handed the RS ray bound of
+    ``M11``, the RP search gives the same verified bound on the brute-force case above and on the
+    oscillator with its analytic value."""
+    rng = np.random.default_rng(3)
+    a = rng.standard_normal((4, 4))
+    a -= (np.linalg.eigvals(a).real.max() + 0.3) * np.eye(4)
+    random_system = control.ss(a, rng.standard_normal((4, 2)), rng.standard_normal((2, 4)), np.zeros((2, 2)))
+    oscillator_system = control.ss([[0, 1], [-9.0, -0.3]], [[0, 0], [-0.15, 1]], [[0, 1], [1, 0]], [[0, 0], [0, 0]])
+    blocks = [RealScalar(1), ComplexFull(1, 1)]
+    for system in (random_system, oscillator_system):
+        grid = np.logspace(-2, 2, 80)
+        rs = ray_lower_bound(system[0, 0], [RealScalar(1)], omega=grid)
+        searched = ray_lower_bound(system, blocks, omega=grid)
+        reused = ray_lower_bound(system, blocks, omega=grid, stability=rs)
+        assert reused.lower == pytest.approx(searched.lower, rel=1e-6)
+        assert singular_residual(system, reused) < 1e-8
+    with pytest.raises(MuError, match="stability"):
+        ray_lower_bound(random_system, blocks, omega=grid, stability=searched)
+
+
 def test_bad_input_is_refused():
     """Source: robustlv error contract (one paragraph naming what was found and expected)."""
     system = oscillator(3.0, 0.05, damping_gain=4.0)

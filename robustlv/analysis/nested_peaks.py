@@ -58,16 +58,18 @@ def with_frequencies(sweep, system, blocks, omegas, options):
     return dataclasses.replace(sweep, **changes)
 
 
-def ray_seeded_sweep(system, blocks, omega, options, starts=()):
-    """:func:`robustlv.mu.mu_sweep` of ``system`` seeded with the ray search's lower bound.
+def ray_seeded_sweep(system, blocks, omega, options, starts=(), stability=None):
+    """:func:`robustlv.mu.mu_sweep` of ``system`` seeded with the ray search's lower bound; returns the sweep
+    and the ray bound.
 
-    The ray search runs first (``starts``: perturbations to start it from), and its
-    perturbation, verified again by the sweep, prunes the sweep's peak search and is
-    its peak lower bound when larger than the sweep's own.
+    The ray search runs first (``starts``: perturbations to start it from; ``stability``: for robust
+    performance, the ray bound of the robust-stability sweep, whose real search it then reuses), and its
+    perturbation, verified again by the sweep, prunes the sweep's peak search and is its peak lower bound
+    when larger than the sweep's own.
     """
-    bound = ray_lower_bound(system, blocks, omega=omega, starts=starts, seed=options.seed)
+    bound = ray_lower_bound(system, blocks, omega=omega, starts=starts, seed=options.seed, stability=stability)
     known = (bound.lower, bound.omega, bound.delta) if bound.lower > 0 else None
-    return mu_sweep(system, blocks, omega, options=options, known_lower=known)
+    return mu_sweep(system, blocks, omega, options=options, known_lower=known), bound
 
 
 def padded_delta(delta, shape):

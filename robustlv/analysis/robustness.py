@@ -145,10 +145,11 @@ def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_M
     structure = [RealScalar(b.size) for b in blocks]
     rs_system = subsystem(system, wp, zp)
     rp_structure = structure + [ComplexFull(1, 1)]
-    rs_sweep = ray_seeded_sweep(rs_system, structure, omega, options)
-    # The RS worst case, with no performance perturbation, starts the RP search near the stability crossing.
+    rs_sweep, rs_ray = ray_seeded_sweep(rs_system, structure, omega, options)
+    # The RS worst case, with no performance perturbation, starts the RP search near the stability crossing;
+    # the RS ray search is its robust-stability part.
     rs_start = padded_delta(rs_sweep.peak_delta, BlockStructure.from_blocks(rp_structure).delta_shape)
-    rp_sweep = ray_seeded_sweep(system, rp_structure, omega, options, starts=[rs_start])
+    rp_sweep, _ = ray_seeded_sweep(system, rp_structure, omega, options, starts=[rs_start], stability=rs_ray)
     rs_sweep, rp_sweep = nested_sweeps(rs_sweep, rp_sweep, rs_system, system, structure, rp_structure, options)
 
     def gain(rebuilt, frequency):

@@ -449,7 +449,7 @@ def _default_grid(system):
     return np.concatenate([[0.0], np.geomspace(poles.min() / 10.0, poles.max() * 10.0, 200)])
 
 
-def ray_lower_bound(system, blocks, *, omega=None, starts=(), corners=8, seed=0):
+def ray_lower_bound(system, blocks, *, omega=None, starts=(), corners=8, seed=0, stability=None):
     """Verified mu lower bound of a real (RS) or real + one full complex block (RP) structure.
 
     Robust stability: the smallest ``s*`` over directions ``V = diag(v_i I)``
@@ -481,6 +481,11 @@ def ray_lower_bound(system, blocks, *, omega=None, starts=(), corners=8, seed=0)
         Random vertices ``v_i = +-1`` tried besides ``+-e_i``, ``+-1`` and the starts.
     seed : int
         Seed of the random vertices; the result is deterministic given it.
+    stability : RayBound, optional
+        Robust performance only: the bound this function returned for the
+        real blocks alone (``M11`` of the same system, on the same ``omega``),
+        taken as the robust-stability part instead of searching the real
+        directions again.
 
     Returns
     -------
@@ -525,22 +530,43 @@ def ray_lower_bound(system, blocks, *, omega=None, starts=(), corners=8, seed=0)
     search = _RealSearch(loop, 1.0 / peak)
     rng = np.random.default_rng(seed)
     first, later = _real_directions(structure, starts, rng, corners)
-    nominal_modes = _mode_vertices(loop, 0.0, np.zeros(loop.sizes.size), MODE_STARTS)
-    for v in first + nominal_modes + later:
+    given = None
+    if stability is not None and not structure.is_real:
+        # The real directions were searched for robust stability: only the starts are tried against that bound.
+        given = _given_stability(stability, loop)
+        if given[0] > 0:
+            search.best = (1.0 / given[0], given[3], given[1])
+        first, later = first[:-2], []
+    else:
+        first += _mode_vertices(loop, 0.0, np.zeros(loop.sizes.size), MODE_STARTS)
+    for v in first + later:
         if search.consider(v):
             search.sign_moves()
-    if search.best is not None:
+    if search.best is not None and given is None:
         s_best, v_best, _ = search.best
         for v in _mode_vertices(loop, MODE_SCALE * s_best, v_best, MODE_STARTS):
             if search.consider(v):
                 search.sign_moves()
     if search.best is None:
         real = (0.0, float(grid[0]), np.zeros((n, n), dtype=complex), np.zeros(loop.sizes.size))
+    elif given is not None and given[0] > 0 and search.best[0] >= 1.0 / given[0]:
+        real = given
     else:
         real = _real_bound(structure, loop, lambda w: matrix_at(w)[:n, :n], search, rng)
     if structure.is_real:
         return RayBound(*real)
     return _performance_bound(structure, loop, matrix_at, grid, m_grid, search, real, starts)
+
+
+def _given_stability(stability, loop):
+    """``(lower, omega, delta, direction)`` of a robust-stability :class:`RayBound` of the real blocks of ``loop``."""
+    n = loop.wires
+    delta, direction = np.asarray(stability.delta), np.asarray(stability.direction)
+    if delta.shape != (n, n) or direction.shape != (loop.sizes.size,):
+        raise MuError(f"ray lower bound stability: found a perturbation of shape {delta.shape} and a direction of "
+                      f"shape {direction.shape}; expected ({n}, {n}) and ({loop.sizes.size},), the bound of the "
+                      "real blocks alone.")
+    return float(stability.lower), float(stability.omega), delta, direction
 
 
 def _performance_bound(structure, loop, matrix_at, grid, m_grid, search, real, starts):
