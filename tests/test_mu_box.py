@@ -77,3 +77,20 @@ def test_partition_is_tried_on_a_stack_at_once_and_refuses_a_matrix_above_the_le
     stack = np.stack([m, m * (1 + 1e-3), 1.2 * m])
     passed = partition_certified(TWO_REAL, stack, exact * 1.05, certificate, iterations=40)
     assert passed.tolist() == [True, True, False]
+
+
+def test_tightening_starts_from_the_nearest_partition_and_stays_sound():
+    # A partition certified at a neighbouring frequency starts the attempt; the exact value (brute force)
+    # still bounds what is certified, and a partition that cannot certify falls back to the whole box.
+    m = _matrix(3)
+    exact = _brute_force_two_complex(m)
+    dg = mu(m, [RealScalar(1), RealScalar(1)]).upper
+    options = MuOptions()
+    level = dg / 1.1
+    partition = box_certificate(TWO_REAL, m * (1 + 1e-3), level, iterations=40, max_boxes=64)
+    whole_box = box_certificate(TWO_REAL, m * 0.5, level, iterations=40, max_boxes=64)
+    assert partition.certified and len(partition.bounds) > len(whole_box.bounds)
+    partitions = ((1.0, whole_box), (2.0, partition))
+    assert box_tightened(TWO_REAL, m[None], [dg], level, options, [1.9], partitions)[0] == level
+    assert box_tightened(TWO_REAL, m[None], [dg], level, options, [1.1], partitions)[0] == level
+    assert box_tightened(TWO_REAL, m[None], [dg], exact * 0.99, options, [1.9], partitions)[0] == dg

@@ -40,8 +40,10 @@ def with_frequencies(sweep, system, blocks, omegas, options):
         return sweep
     response = frequency_response(system, omegas)
     bounds = mu(response, blocks, options=options)
-    # The sweep's own upper bounds went through the box branch and bound down to its peak; so do these.
-    upper = box_tightened(bounds.structure, response, np.atleast_1d(bounds.upper), sweep.peak_upper, options)
+    # The sweep's own upper bounds went through the box branch and bound down to its peak; so do these, each
+    # from the partition of the nearest frequency the sweep certified.
+    upper = box_tightened(bounds.structure, response, np.atleast_1d(bounds.upper), sweep.peak_upper, options,
+                          omegas, sweep.box_partitions)
     lower = np.atleast_1d(bounds.lower)
     all_omega = np.concatenate([sweep.evaluated_omega, omegas])
     order = np.argsort(all_omega, kind="stable")

@@ -85,6 +85,9 @@ class MuSweep:
         Frequency of ``peak_upper``, rad/s.
     evaluated_omega, evaluated_upper, evaluated_lower : ndarray
         All frequencies evaluated (grid and refinements, sorted) and their bounds.
+    box_partitions : tuple of (float, BoxCertificate)
+        Each frequency whose upper bound the box branch and bound certified, with
+        its certificate (sorted by frequency): a start for a frequency next to it.
     """
 
     omega: np.ndarray
@@ -98,6 +101,7 @@ class MuSweep:
     evaluated_omega: np.ndarray
     evaluated_upper: np.ndarray
     evaluated_lower: np.ndarray
+    box_partitions: tuple = ()
 
 
 def _check_stable(system):
@@ -359,15 +363,17 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None, known
             if points.upper[top] > max(points.lower) * (1 + options.gap_rtol):
                 _search_lower(points, structure, top, fast)
         _refine(points, structure, options, max(points.lower), budget)
+    certificates = {}
     if not structure.is_complex and options.box_max:
-        _box_refine(points, structure, options)
+        certificates = _box_refine(points, structure, options)
     all_omega, all_upper, all_lower = (np.array(x) for x in (points.omega, points.upper, points.lower))
     best = int(np.argmax(all_lower))
     top = int(np.argmax(all_upper))
     order = np.argsort(all_omega, kind="stable")
     return MuSweep(omega, all_upper[grid], all_lower[grid], float(all_lower[best]), float(all_omega[best]),
                    points.delta[best], float(all_upper[top]), float(all_omega[top]),
-                   all_omega[order], all_upper[order], all_lower[order])
+                   all_omega[order], all_upper[order], all_lower[order],
+                   tuple(sorted(((points.omega[i], c) for i, c in certificates.items()), key=lambda pair: pair[0])))
 
 
 def _add_known(points, structure, matrix_at, known, options):
@@ -538,17 +544,17 @@ def _box_refine(points, structure, options):
     (:func:`robustlv.mu.upper_box.partition_certified`). It stops at the
     first frequency not certified within ``box_max`` sub-boxes or whose bound
     exceeds the target by more than ``BOX_REACH``, whose D,G bound then stands
-    as the peak upper bound.
+    as the peak upper bound. Returns the certificate of each point certified (by index).
     """
     target = max(points.lower) * (1 + options.box_rtol)
-    if not target > 0:
-        return
     certificates = {}
+    if not target > 0:
+        return certificates
     while True:
         upper = np.array(points.upper)
         top = int(np.argmax(upper))
         if upper[top] <= target or upper[top] > target * (1 + BOX_REACH):
-            return
+            return certificates
         start = None
         if certificates:
             done = np.array(list(certificates))
@@ -560,7 +566,7 @@ def _box_refine(points, structure, options):
             if certificate.certified:
                 break
         if not certificate.certified:
-            return
+            return certificates
         certificates[top] = certificate
         points.upper[top] = float(target)
         upper = np.array(points.upper)

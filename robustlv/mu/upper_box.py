@@ -181,16 +181,25 @@ def partition_certified(structure, mps, beta, certificate, *, iterations, lmi_rt
     return np.all(bounds.reshape(k, leaves) < 1, axis=1)
 
 
-def box_tightened(structure, m, upper, level, options):
+def box_tightened(structure, m, upper, level, options, omega=None, partitions=()):
     """``upper`` lowered to ``level`` for each matrix of the stack ``m`` (original size) whose D,G bound is above
     it by at most ``BOX_REACH`` and where :func:`box_certificate` certifies ``level`` within ``options.box_max``
-    sub-boxes (structures with real blocks only)."""
+    sub-boxes (structures with real blocks only).
+
+    ``partitions`` (a sweep's ``box_partitions``: frequency and certificate) and ``omega`` (the frequency of
+    each matrix) start each attempt from the partition of the nearest frequency, then from the whole box.
+    """
     upper = np.array(upper, dtype=float)
     if structure.is_complex or not options.box_max or not level > 0:
         return upper
     mp = structure.pad(m)
+    known = np.array([w for w, _ in partitions])
     for i in np.flatnonzero((upper > level) & (upper <= level * (1 + BOX_REACH))):
-        if box_certificate(structure, mp[i], level, iterations=options.upper_iterations, max_boxes=options.box_max,
-                           lmi_rtol=options.lmi_rtol).certified:
+        starts = [None]
+        if known.size and omega is not None:
+            starts.insert(0, partitions[int(np.abs(known - omega[i]).argmin())][1])
+        if any(box_certificate(structure, mp[i], level, iterations=options.upper_iterations,
+                               max_boxes=options.box_max, start=start, lmi_rtol=options.lmi_rtol).certified
+               for start in starts):
             upper[i] = level
     return upper
