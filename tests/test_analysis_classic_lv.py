@@ -133,14 +133,15 @@ def test_max_q_nominal_performance_matches_control_gust_sensitivity():
     assert sigma.max() < 1.0
 
 
-def test_interior_real_mu_peak_between_grid_points_is_found_in_both_axes():
+@pytest.mark.parametrize("points", [REPORT_POINTS, 100])
+def test_interior_real_mu_peak_between_grid_points_is_found_in_both_axes(points):
     """T180: the worst perturbation of robust stability is interior (no vertex of the box reaches it:
     the best of all 256 vertex rays gives 0.226 at 2.27 rad/s) and lies between grid points, near
     3.0 rad/s; a 60-start local search over the parameters at that frequency (run once, outside the
     suite) gives 0.383. Both axes must find it (every lower bound is a verified perturbation), on the
-    report's grid."""
+    report's grid and on a coarse one (whose zoom starts cold)."""
     dataset = load_case(CLASSIC_CASE).slice("T180")
-    result = analyse_slice(dataset, samples=0, omega=frequency_grid(dataset, points=REPORT_POINTS))
+    result = analyse_slice(dataset, samples=0, omega=frequency_grid(dataset, points=points))
     for axis in ("pitch", "lateral"):
         robustness = result.axes[axis]
         assert robustness.rs_peak.lower >= 0.375, axis

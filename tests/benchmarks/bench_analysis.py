@@ -92,7 +92,7 @@ def main():
     print(f"T80 analyse_slice (400 + 1 frequencies, both axes, NP/RS/RP, worst cases, sampling): {ours:.2f} s")
     print(f"T80 slycot ab13md upper bounds only, same RS and RP responses:                      {peer:.2f} s "
           f"(measured {sub:.1f} s on every {STRIDE}th frequency)")
-    print(f"ratio robustlv / ab13md: {ours / peer:.2f}")
+    print(f"ratio robustlv / ab13md: {ours / peer:.4f}")
     for axis, a in result.axes.items():
         print(f"  {axis}: RS upper {a.rs_peak.upper:.4f} (ab13md sub-grid max {peer_peaks[2 * AXES.index(axis)]:.4f}), "
               f"RP upper {a.rp_peak.upper:.4f} (ab13md {peer_peaks[2 * AXES.index(axis) + 1]:.4f})")
