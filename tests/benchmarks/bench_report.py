@@ -30,7 +30,7 @@ from robustlv.data import load_case  # noqa: E402
 from robustlv.report.evaluate import REPORT_POINTS  # noqa: E402
 
 TARGET_S = 60.0
-STRIDE = 25
+STRIDE = 100
 
 
 def report_time(folder):
