@@ -184,8 +184,8 @@ def test_robust_performance_matches_perturbed_hinf_norm_brute_force():
 
 def test_robust_performance_from_a_given_stability_bound_matches_the_full_search():
     """Source: the same function with its own real search (side by side): handed the RS ray bound of
-    ``M11``, the RP search gives the same verified bound on the brute-force case above and on the
-    oscillator with its analytic value."""
+    ``M11``, the RP search gives the same verified bound on the brute-force case above and on a damped
+    oscillator."""
     rng = np.random.default_rng(3)
     a = rng.standard_normal((4, 4))
     a -= (np.linalg.eigvals(a).real.max() + 0.3) * np.eye(4)

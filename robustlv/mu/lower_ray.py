@@ -532,7 +532,8 @@ def ray_lower_bound(system, blocks, *, omega=None, starts=(), corners=8, seed=0,
     first, later = _real_directions(structure, starts, rng, corners)
     given = None
     if stability is not None and not structure.is_real:
-        # The real directions were searched for robust stability: only the starts are tried against that bound.
+        # The real directions were searched for robust stability: only the starts (``first`` less its last two,
+        # the +-1 vertices) are tried against that bound.
         given = _given_stability(stability, loop)
         if given[0] > 0:
             search.best = (1.0 / given[0], given[3], given[1])

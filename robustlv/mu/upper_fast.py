@@ -296,7 +296,8 @@ def _descent_dense(structure, m, t0, g0, iterations, warm_started):
         f, lam, vec, vw = _weighted_pairs(mt, gt, tau * ref0[idx], False)
         u = mt @ vec
         weighted = 2 * (mt @ vw - 1j * (gt @ vw))
-        # Gamma from the pairs, never forming Phi: Phi Mt^H = 2 (u_w - j z_w) u^H, Mt^H Phi = (Mt^H 2 (u_w - j z_w)) v^H.
+        # Gamma from the pairs, never forming Phi: Phi Mt^H = 2 (u_w - j z_w) u^H and
+        # Mt^H Phi = (Mt^H 2 (u_w - j z_w)) v^H.
         gamma = weighted @ _ct(u) - (_ct(mt) @ weighted) @ _ct(vec)
         grad_x = np.zeros_like(gamma)
         for rows in cells:

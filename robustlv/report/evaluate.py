@@ -19,8 +19,9 @@ from robustlv.vehicle import build_model
 
 REPORT_POINTS = GRID_POINTS
 """Frequency points of a report's mu sweeps: the analysis grid (400 points from 0.1 to 200 rad/s). On a grid this
-fine each point starts from its neighbours' scalings, so a slice costs no more than on 100 points (measured on the
-bundled T120, page included: 12.3 s against 11.9 s) and the curves are drawn four times finer."""
+fine each point starts from its neighbours' scalings, so a slice costs about what it did on 100 points (measured
+with its page: the bundled T120 12.3 s against 11.9 s, T350 6.3 s against 7.7 s) and the curves are four times
+finer."""
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
