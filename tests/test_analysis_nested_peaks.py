@@ -6,6 +6,8 @@ loses stability exactly when its damping vanishes, at ``delta = -1/w`` and ``ome
 sub-problem inequality ``mu_RS <= mu_RP`` at every frequency.
 """
 
+import dataclasses
+
 import control
 import numpy as np
 
@@ -56,7 +58,27 @@ def test_nested_rp_peak_holds_the_analytic_rs_peak_on_state_space_sweeps():
     rp = mu_sweep(rp_system, RP_BLOCKS, omega, options=OPTIONS)
     rs2, rp2 = nested_sweeps(rs, rp, rs_system, rp_system, RS_BLOCKS, RP_BLOCKS, OPTIONS)
     assert rp2.peak_lower >= WEIGHT - 1e-6 and rp2.peak_upper >= rp2.peak_lower
-    assert rs2.peak_lower == rs.peak_lower and rs2.peak_upper >= rs.peak_upper
+    assert rs2.peak_lower == rs.peak_lower and rs2.peak_upper >= rs2.peak_lower
+
+
+def test_rs_upper_bound_is_lowered_to_rp_where_both_evaluated():
+    """mu_RS <= mu_RP at every frequency: where RP's certified bound is below RS's (here RS's bounds are
+    raised by half, still upper bounds), RS takes it, never below its own lower bound."""
+    rs_system, rp_system = _systems()
+    omega = np.logspace(-1, 2, 30)
+    rs = mu_sweep(rs_system, RS_BLOCKS, omega, options=OPTIONS)
+    rp = mu_sweep(rp_system, RP_BLOCKS, omega, options=OPTIONS)
+    loose = dataclasses.replace(rs, upper=rs.upper * 1.5, evaluated_upper=rs.evaluated_upper * 1.5,
+                                peak_upper=rs.peak_upper * 1.5)
+    rs2, rp2 = nested_sweeps(loose, rp, rs_system, rp_system, RS_BLOCKS, RP_BLOCKS, OPTIONS)
+    rp_at = dict(zip(rp2.evaluated_omega.tolist(), rp2.evaluated_upper.tolist()))
+    for w, up, low in zip(rs2.evaluated_omega.tolist(), rs2.evaluated_upper.tolist(), rs2.evaluated_lower.tolist()):
+        assert up >= low
+        if w in rp_at:
+            assert up <= max(rp_at[w], low)
+    assert np.all(rs2.upper <= np.maximum(rp2.upper, rs2.lower))
+    assert rs2.peak_upper < loose.peak_upper
+    assert rs2.peak_upper == rs2.evaluated_upper.max() and rs2.peak_upper >= rs2.peak_lower
 
 
 def test_rs_sweep_that_missed_the_spike_is_searched_from_the_rp_worst_case():

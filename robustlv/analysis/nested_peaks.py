@@ -16,7 +16,9 @@ no true pair of curves does. :func:`nested_sweeps` evaluates each sweep at the o
 frequencies and gives RP the RS perturbation (padded with ``Delta_p = 0``) when that one is
 larger, so ``rs.peak_lower <= rp.peak_lower`` and ``rp.peak_upper >= rs.peak_lower``. The other
 way, an RP worst case with a small performance block lies next to a stability crossing: the RS
-local search starts from its real blocks near its frequency.
+local search starts from its real blocks near its frequency. And where both sweeps evaluated a
+frequency, an RS upper bound above RP's is lowered to it (on the bundled T140 the RS peak upper
+bound was 0.870 against RP's 0.864).
 """
 
 import dataclasses
@@ -108,7 +110,7 @@ def _from_performance_worst_case(rs, rp, rs_system, rs_blocks, options):
 
 def nested_sweeps(rs, rp, rs_system, rp_system, rs_blocks, rp_blocks, options):
     """The RS and RP sweeps, each evaluated at the other's peak frequencies, RS searched from the RP worst
-    case, RP's lower bound at least RS's.
+    case, RP's lower bound at least RS's, RS's upper bound at most RP's wherever both evaluated.
 
     Parameters
     ----------
@@ -130,4 +132,20 @@ def nested_sweeps(rs, rp, rs_system, rp_system, rs_blocks, rp_blocks, options):
         rp = dataclasses.replace(rp, peak_lower=rs.peak_lower, peak_omega=rs.peak_omega,
                                  peak_delta=padded_delta(rs.peak_delta,
                                                                     BlockStructure.from_blocks(rp_blocks).delta_shape))
-    return rs, rp
+    return _capped_by_performance(rs, rp), rp
+
+
+def _capped_by_performance(rs, rp):
+    """``rs`` with its upper bound lowered to RP's at every frequency both evaluated (``mu_RS <= mu_RP``
+    there, so a certified RP bound is an RS bound), never below RS's own lower bound there; its peak
+    upper bound is then the largest over its frequencies again."""
+    rp_upper = {}
+    for w, up in zip(rp.evaluated_omega.tolist(), rp.evaluated_upper.tolist()):
+        rp_upper[w] = min(up, rp_upper.get(w, np.inf))
+    cap = np.array([rp_upper.get(w, np.inf) for w in rs.evaluated_omega.tolist()])
+    evaluated = np.maximum(np.minimum(rs.evaluated_upper, cap), rs.evaluated_lower)
+    grid_cap = np.array([rp_upper.get(w, np.inf) for w in rs.omega.tolist()])
+    grid = np.maximum(np.minimum(rs.upper, grid_cap), rs.lower)
+    top = int(np.argmax(evaluated))
+    return dataclasses.replace(rs, upper=grid, evaluated_upper=evaluated, peak_upper=float(evaluated[top]),
+                               peak_upper_omega=float(rs.evaluated_omega[top]))
