@@ -40,7 +40,7 @@ from robustlv.mu.lower_search import local_search
 from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response, response_function
 from robustlv.mu.options import MuOptions
-from robustlv.mu.upper_box import BOX_REACH, box_certificate, partition_certified
+from robustlv.mu.upper_box import certificate_near, partition_certified, within_reach
 from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of
 
 _CHUNK = 64
@@ -537,14 +537,15 @@ def _box_refine(points, structure, options):
 
     While the largest upper bound exceeds ``(1 + box_rtol)`` times the best
     lower bound, that frequency is certified at this level by
-    :func:`robustlv.mu.upper_box.box_certificate`, starting from the partition
-    of the nearest frequency already certified (the same parameters split
-    there), then, if that fails, from the whole box; each new partition is
-    then tried as it is on every other frequency above the level at once
+    :func:`robustlv.mu.upper_box.certificate_near`, starting from the
+    partition of the nearest frequency already certified (the same parameters
+    split there), then, if that fails, from the whole box; each new partition
+    is then tried as it is on every other frequency above the level at once
     (:func:`robustlv.mu.upper_box.partition_certified`). It stops at the
     first frequency not certified within ``box_max`` sub-boxes or whose bound
-    exceeds the target by more than ``BOX_REACH``, whose D,G bound then stands
-    as the peak upper bound. Returns the certificate of each point certified (by index).
+    is not :func:`robustlv.mu.upper_box.within_reach` of the target, whose
+    D,G bound then stands as the peak upper bound. Returns the certificate of
+    each point certified (by index).
     """
     target = max(points.lower) * (1 + options.box_rtol)
     certificates = {}
@@ -553,24 +554,17 @@ def _box_refine(points, structure, options):
     while True:
         upper = np.array(points.upper)
         top = int(np.argmax(upper))
-        if upper[top] <= target or upper[top] > target * (1 + BOX_REACH):
+        if not within_reach(upper[top], target):
             return certificates
-        start = None
-        if certificates:
-            done = np.array(list(certificates))
-            start = certificates[int(done[np.abs(np.array(points.omega)[done] - points.omega[top]).argmin()])]
         mp = structure.pad(points.matrix[top][None])[0]
-        for begin in ([start, None] if start is not None else [None]):
-            certificate = box_certificate(structure, mp, target, iterations=options.upper_iterations,
-                                          max_boxes=options.box_max, start=begin, lmi_rtol=options.lmi_rtol)
-            if certificate.certified:
-                break
+        certificate = certificate_near(structure, mp, target, options, points.omega[top],
+                                       [(points.omega[i], c) for i, c in certificates.items()])
         if not certificate.certified:
             return certificates
         certificates[top] = certificate
         points.upper[top] = float(target)
         upper = np.array(points.upper)
-        rest = np.flatnonzero((upper > target) & (upper <= target * (1 + BOX_REACH)))
+        rest = np.flatnonzero(within_reach(upper, target))
         if rest.size:
             passed = partition_certified(structure, structure.pad(np.stack([points.matrix[i] for i in rest])),
                                          target, certificate, iterations=options.upper_iterations,

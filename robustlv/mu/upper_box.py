@@ -181,25 +181,42 @@ def partition_certified(structure, mps, beta, certificate, *, iterations, lmi_rt
     return np.all(bounds.reshape(k, leaves) < 1, axis=1)
 
 
+def within_reach(upper, level):
+    """Which bounds exceed ``level`` by at most ``BOX_REACH``: those the box branch and bound attempts."""
+    upper = np.asarray(upper)
+    return (upper > level) & (upper <= level * (1 + BOX_REACH))
+
+
+def certificate_near(structure, mp, beta, options, omega=None, partitions=()):
+    """:func:`box_certificate` of ``mp`` at ``beta`` (``options.upper_iterations``, ``options.box_max``) from the
+    partition of the frequency of ``partitions`` (frequency, certificate) nearest ``omega``, then, if that fails or
+    there is none, from the whole box."""
+    starts = [None]
+    if partitions and omega is not None:
+        known = np.array([w for w, _ in partitions])
+        starts.insert(0, partitions[int(np.abs(known - omega).argmin())][1])
+    for start in starts:
+        certificate = box_certificate(structure, mp, beta, iterations=options.upper_iterations,
+                                      max_boxes=options.box_max, start=start, lmi_rtol=options.lmi_rtol)
+        if certificate.certified:
+            break
+    return certificate
+
+
 def box_tightened(structure, m, upper, level, options, omega=None, partitions=()):
-    """``upper`` lowered to ``level`` for each matrix of the stack ``m`` (original size) whose D,G bound is above
-    it by at most ``BOX_REACH`` and where :func:`box_certificate` certifies ``level`` within ``options.box_max``
+    """``upper`` lowered to ``level`` for each matrix of the stack ``m`` (original size) whose D,G bound is
+    :func:`within_reach` of it and where :func:`certificate_near` certifies ``level`` within ``options.box_max``
     sub-boxes (structures with real blocks only).
 
     ``partitions`` (a sweep's ``box_partitions``: frequency and certificate) and ``omega`` (the frequency of
-    each matrix) start each attempt from the partition of the nearest frequency, then from the whole box.
+    each matrix) start each attempt from the partition of the nearest frequency.
     """
     upper = np.array(upper, dtype=float)
     if structure.is_complex or not options.box_max or not level > 0:
         return upper
     mp = structure.pad(m)
-    known = np.array([w for w, _ in partitions])
-    for i in np.flatnonzero((upper > level) & (upper <= level * (1 + BOX_REACH))):
-        starts = [None]
-        if known.size and omega is not None:
-            starts.insert(0, partitions[int(np.abs(known - omega[i]).argmin())][1])
-        if any(box_certificate(structure, mp[i], level, iterations=options.upper_iterations,
-                               max_boxes=options.box_max, start=start, lmi_rtol=options.lmi_rtol).certified
-               for start in starts):
+    for i in np.flatnonzero(within_reach(upper, level)):
+        if certificate_near(structure, mp[i], level, options, None if omega is None else omega[i],
+                            partitions).certified:
             upper[i] = level
     return upper
