@@ -272,6 +272,8 @@ class _RealSearch:
 
 
 def _real_directions(structure, starts, rng, corners):
+    """Ray directions in the order tried: each start's block values and their signs, the uniform vertices
+    ``+-1``, and later the axes ``+-e_i`` and ``corners`` random vertices."""
     nb = int(sum(isinstance(b, RealScalar) for b in structure.blocks))
     given = []
     for start in starts:
@@ -281,10 +283,9 @@ def _real_directions(structure, starts, rng, corners):
                           f"{structure.delta_shape}, a perturbation of the block structure.")
         values = _block_values(structure, start)
         given += [values, np.where(values != 0, np.sign(values), 1.0)]
-    first = given + [np.ones(nb), -np.ones(nb)]
     later = [sign * np.eye(nb)[i] for i in range(nb) for sign in (1.0, -1.0)]
     later += list(rng.choice([-1.0, 1.0], (corners, nb)))
-    return first, later
+    return given, [np.ones(nb), -np.ones(nb)], later
 
 
 def _real_bound(structure, loop, matrix_at, search, rng):
@@ -529,18 +530,17 @@ def ray_lower_bound(system, blocks, *, omega=None, starts=(), corners=8, seed=0,
         return RayBound(0.0, float(grid[0]), np.zeros(structure.delta_shape, dtype=complex), np.zeros(loop.sizes.size))
     search = _RealSearch(loop, 1.0 / peak)
     rng = np.random.default_rng(seed)
-    first, later = _real_directions(structure, starts, rng, corners)
+    from_starts, uniform, later = _real_directions(structure, starts, rng, corners)
     given = None
     if stability is not None and not structure.is_real:
-        # The real directions were searched for robust stability: only the starts (``first`` less its last two,
-        # the +-1 vertices) are tried against that bound.
+        # The real directions were searched for robust stability: only the starts are tried against that bound.
         given = _given_stability(stability, loop)
         if given[0] > 0:
             search.best = (1.0 / given[0], given[3], given[1])
-        first, later = first[:-2], []
+        directions = from_starts
     else:
-        first += _mode_vertices(loop, 0.0, np.zeros(loop.sizes.size), MODE_STARTS)
-    for v in first + later:
+        directions = from_starts + uniform + _mode_vertices(loop, 0.0, np.zeros(loop.sizes.size), MODE_STARTS) + later
+    for v in directions:
         if search.consider(v):
             search.sign_moves()
     if search.best is not None and given is None:
