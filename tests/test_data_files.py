@@ -107,3 +107,22 @@ def test_uncertain_parameter_values():
     assert p.value_at(5.0, 1.0) == pytest.approx(6.0)
     assert p.value_at(5.0, -1.0) == pytest.approx(4.5)
     assert p.scaled(2.0).value_at(5.0, 1.0) == pytest.approx(7.0)
+
+
+def test_case_orbit_and_launch_site_are_read_and_checked(mini_case):
+    """case.toml's optional [launch_site] and [orbit] tables load as records; an apogee below perigee is refused."""
+    import robustlv
+    from robustlv.errors import DatasetError
+
+    assert robustlv.load_case(mini_case).orbit is None
+    text = (mini_case / "case.toml").read_text()
+    (mini_case / "case.toml").write_text(text + "\n[launch_site]\nlatitude_deg = 28.5\nlongitude_deg = -80.6\n"
+                                         "azimuth_deg = 90.0\n\n[orbit]\nperigee_nmi = 100.0\n"
+                                         "apogee_nmi = 100.0\ninclination_deg = 28.5\n")
+    case = robustlv.load_case(mini_case)
+    assert (case.orbit.perigee_nmi, case.orbit.inclination_deg) == (100.0, 28.5)
+    assert case.launch_site.azimuth_deg == 90.0 and case.launch_site.altitude_ft == 0.0
+    (mini_case / "case.toml").write_text(text + "\n[orbit]\nperigee_nmi = 100.0\napogee_nmi = 90.0\n"
+                                         "inclination_deg = 28.5\n")
+    with pytest.raises(DatasetError, match="orbit.apogee_nmi"):
+        robustlv.load_case(mini_case)

@@ -16,6 +16,16 @@ Layout (``case.toml`` at the top)::
     [[slices]]
     name = "T80"
     file = "slices/T80.toml"
+
+    [launch_site]                    # optional: the pad and the launch azimuth
+    latitude_deg = 28.5
+    longitude_deg = -80.6
+    azimuth_deg = 90.0
+
+    [orbit]                          # optional: the orbit stage 2 inserts into
+    perigee_nmi = 100.0
+    apogee_nmi = 100.0
+    inclination_deg = 28.5
 """
 
 import dataclasses
@@ -23,6 +33,7 @@ import difflib
 import pathlib
 
 from robustlv.data.design import ControlDesign, check_waivers
+from robustlv.data.orbit import LaunchSite, OrbitTarget
 from robustlv.data.schema import from_toml, spec
 from robustlv.data.slice import SliceDataset, check_flex_modes
 from robustlv.data.tables import AeroTable, MassTable, SloshTable, Trajectory
@@ -60,6 +71,8 @@ class CaseFile:
     case: CaseInfo = spec("-", "the case")
     stages: tuple[StageFiles, ...] = spec("-", "stage-level tables", default=())
     slices: tuple[SliceFile, ...] = spec("-", "time slices in flight order")
+    launch_site: LaunchSite | None = spec("-", "the pad and the launch azimuth", default=None)
+    orbit: OrbitTarget | None = spec("-", "the orbit stage 2 inserts into", default=None)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -83,6 +96,8 @@ class Case:
     slices: dict
     stages: dict
     slice_files: dict
+    launch_site: LaunchSite | None = None
+    orbit: OrbitTarget | None = None
 
     @property
     def slice_names(self):
@@ -150,6 +165,10 @@ def load_case(path):
         what = "no such folder" if not root.exists() else f"no {CASE_FILE} in it"
         raise DatasetError(root, "", what, f"a case folder holding a {CASE_FILE} (see the README's case layout)")
     case_file = from_toml(CaseFile, read_toml(root / CASE_FILE), file=root / CASE_FILE)
+    orbit = case_file.orbit
+    if orbit is not None and orbit.apogee_nmi < orbit.perigee_nmi:
+        raise DatasetError(root / CASE_FILE, "orbit.apogee_nmi", f"{orbit.apogee_nmi}, below perigee_nmi "
+                           f"{orbit.perigee_nmi}", "an apogee at or above the perigee")
     tables = {"trajectory": Trajectory, "mass_table": MassTable, "slosh_table": SloshTable,
               "aero_table": AeroTable}
     stages = {}
@@ -169,4 +188,4 @@ def load_case(path):
         slices[entry.name] = dataset
         files[entry.name] = file
     return Case(name=case_file.case.name, title=case_file.case.title, root=root.resolve(), slices=slices,
-                stages=stages, slice_files=files)
+                stages=stages, slice_files=files, launch_site=case_file.launch_site, orbit=orbit)
