@@ -189,5 +189,6 @@ def test_stage_separation_and_fairing_jettison(case):
     masses = np.array(case.stage(2).mass_table.mass_slug)
     cg = np.array(case.stage(2).mass_table.cg_x_ft)
     step = int(np.argmax(-np.diff(masses)))
-    assert masses[step] - masses[step + 1] == pytest.approx(drop - flow, rel=1e-6)  # the fairing mass
+    # the fairing mass; each side a difference of masses written to 6 digits (0.01 slug at 1,000 slug)
+    assert masses[step] - masses[step + 1] == pytest.approx(drop - flow, abs=0.03)
     assert cg[step + 1] < cg[step] - 0.5  # the CG jumps aft when the fairing leaves

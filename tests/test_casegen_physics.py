@@ -56,11 +56,12 @@ def test_selected_flex_set_is_the_modal_file_in_vehicle_units():
     imu = next(k for k, line in enumerate(nodes) if '"IMU"' in line)
     for mode in s.flex_modes:
         frame = frames[mode.number]
-        assert mode.generalized_mass_slug == pytest.approx(12.0 * frame.generalized_mass_lb_s2_in, rel=1e-8)
-        assert mode.frequency_rad_s == pytest.approx(frame.frequency_rad_s, rel=1e-8)
+        # both files hold 6 significant digits (robustlv.casegen.toml_text), in different units
+        assert mode.generalized_mass_slug == pytest.approx(12.0 * frame.generalized_mass_lb_s2_in, rel=2e-5)
+        assert mode.frequency_rad_s == pytest.approx(frame.frequency_rad_s, rel=2e-5)
         np.testing.assert_allclose(mode.points["imu"].slope, 12.0 * np.array(frame.rotations_per_in[imu]),
-                                   rtol=1e-8, atol=1e-15)
-        np.testing.assert_allclose(mode.points["imu"].shape, frame.translations[imu], rtol=1e-8, atol=1e-15)
+                                   rtol=2e-5, atol=1e-12)
+        np.testing.assert_allclose(mode.points["imu"].shape, frame.translations[imu], rtol=2e-5, atol=1e-12)
     assert math.isclose(s.flex_modes[0].damping, 0.005)
 
 

@@ -58,7 +58,8 @@ def test_reference_excitation_and_sensing_keep_9_of_12(t180):
     assert sorted(kept) == [1, 2, 3, 4, 5, 6, 7, 8, 11]
     # bending twins in pitch and yaw have equal strengths; the torsion modes have no twin
     assert np.allclose(s[0:10:2], s[1:10:2], rtol=1e-12)
-    counts = {len(above_threshold(modal.mode_numbers, s, t)) for t in s / s.max()}
+    # a threshold just below each mode's relative strength keeps that mode (s / s.max() * s.max() may round below s)
+    counts = {len(above_threshold(modal.mode_numbers, s, t * (1.0 - 1e-9))) for t in s / s.max()}
     assert counts == {2, 4, 6, 7, 9, 10, 12}
 
 
@@ -74,12 +75,13 @@ def test_same_selection_as_casegen_with_its_strength(t180):
     assert chosen == tuple(m.number for m in written.flex_modes)
     locations = vehicle_locations(selection_map, written, MAP)
     mine = flex_mode_set(modal, chosen, locations, title="", notes="")
+    # both files are written to 6 significant digits (robustlv.casegen.toml_text), in different units
     for ours, theirs in zip(mine.modes, written.flex_modes):
-        assert ours.frequency_rad_s == pytest.approx(theirs.frequency_rad_s, rel=1e-8)
-        assert ours.generalized_mass_slug == pytest.approx(theirs.generalized_mass_slug, rel=1e-8)
+        assert ours.frequency_rad_s == pytest.approx(theirs.frequency_rad_s, rel=2e-5)
+        assert ours.generalized_mass_slug == pytest.approx(theirs.generalized_mass_slug, rel=2e-5)
         for name, point in theirs.points.items():
-            assert ours.points[name].shape == pytest.approx(point.shape, rel=1e-8, abs=1e-12)
-            assert ours.points[name].slope == pytest.approx(point.slope, rel=1e-8, abs=1e-12)
+            assert ours.points[name].shape == pytest.approx(point.shape, rel=2e-5, abs=1e-9)
+            assert ours.points[name].slope == pytest.approx(point.slope, rel=2e-5, abs=1e-9)
 
 
 def test_select_write_on_a_copy_of_the_case(tmp_path, monkeypatch, capsys):

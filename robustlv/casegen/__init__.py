@@ -2,8 +2,9 @@
 
 ``python -m robustlv.casegen CASE_DIR`` reads ``CASE_DIR/vehicle_description.toml``
 (:mod:`robustlv.casegen.description`) and rewrites every generated file of the
-case (:mod:`robustlv.casegen.writer`); the output is byte-for-byte
-deterministic (:mod:`robustlv.casegen.toml_text`), and every file starts with a
+case (:mod:`robustlv.casegen.writer`); every float is written rounded to 6
+significant digits (:mod:`robustlv.casegen.toml_text`), so the output is the same on
+any machine up to one unit in the 6th digit, and every file starts with a
 comment naming the description and the robustlv version that made it. The
 uncertainty sets (``uncertainty/``) and control designs (``design/``) are
 hand-edited data and are never regenerated.

@@ -2,8 +2,8 @@
 
 import os
 
-# Byte-for-byte regeneration needs the same floating-point reductions every time: one BLAS thread,
-# as the robustlv command and the test suite use (set before numpy is first imported).
+# One BLAS thread, as the robustlv command and the test suite use (set before numpy is first imported): the
+# same reductions every time on one machine; across machines the 6-digit rounding of the writer decides the text.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 

@@ -32,13 +32,16 @@ def engine_positions(description, stage_number):
     """(name, (x, y, z), gimbals) of each engine: peripheral TVC engines on a circle, fixed ones on the axis.
 
     Peripheral engine k (1-based) sits at angle 45 deg (k - 1) from -z (top) toward +y, seen from aft.
+    Coordinates are rounded to 1e-9 ft, so an engine on an axis has exactly 0 across it rather than the
+    1e-16 ft a sine of pi leaves (noise a machine's libm may write differently).
     """
     cluster = description.stage(stage_number).engines
     out = []
     for k in range(cluster.count):
         if k < cluster.tvc_count and cluster.ring_radius_ft > 0:
             angle = 2.0 * math.pi * k / cluster.tvc_count
-            y, z = cluster.ring_radius_ft * math.sin(angle), -cluster.ring_radius_ft * math.cos(angle)
+            y = round(cluster.ring_radius_ft * math.sin(angle), 9) + 0.0
+            z = round(-cluster.ring_radius_ft * math.cos(angle), 9) + 0.0
         else:
             y, z = 0.0, 0.0
         out.append((f"E{k + 1}", (cluster.gimbal_x_ft, y, z), k < cluster.tvc_count))

@@ -1,21 +1,28 @@
 """Deterministic TOML text: fixed float formatting, keys in the order given.
 
-Floats are written with 9 significant digits (``{:.9g}``, always with a
-decimal point or an exponent) so regenerating a case gives byte-identical
-files on any platform with IEEE doubles.
+Floats are written rounded to :data:`SIGNIFICANT_DIGITS` = 6 significant digits
+(``{:.6g}``, always with a decimal point or an exponent). Rounding, not the last
+bits of a floating-point library, then decides the text: two machines whose
+results differ by a few ulps write the same digits, except for a value that
+falls within those ulps of a rounding boundary, which differs by one unit in
+the 6th digit (a relative 1e-5 at most). Six digits are more than any figure of
+a case needs (the reference's figures have three or four).
 """
 
 import math
 
 
+SIGNIFICANT_DIGITS = 6
+
+
 def number(value):
-    """A float as TOML text with 9 significant digits."""
+    """A float as TOML text rounded to :data:`SIGNIFICANT_DIGITS` significant digits."""
     value = float(value)
     if not math.isfinite(value):
         raise ValueError(f"cannot write the non-finite number {value} to a dataset")
     if value == 0.0:
         return "0.0"
-    text = f"{value:.9g}"
+    text = f"{value:.{SIGNIFICANT_DIGITS}g}"
     return text if any(c in text for c in ".en") else text + ".0"
 
 

@@ -5,6 +5,13 @@ Generated: ``case.toml``, ``stage<N>/{base,trajectory,mass,slosh,aero}.toml``,
 data) and ``modes/<slice>.toml`` (selected flex sets). The uncertainty sets
 (``uncertainty/``) and control designs (``design/``) are hand-edited data and
 are never written here.
+
+Every float is written rounded to 6 significant digits
+(:data:`robustlv.casegen.toml_text.SIGNIFICANT_DIGITS`), in the ``.toml`` files
+and the modal files alike, so that rounding, not the last bits of a
+floating-point library, decides the text: regenerated on another machine, a
+file has the same keys, lines and words, and its numbers agree to one unit in
+the 6th digit.
 """
 
 import pathlib
