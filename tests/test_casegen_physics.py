@@ -54,6 +54,8 @@ def test_selected_flex_set_is_the_modal_file_in_vehicle_units():
     nodes = [line for line in mod.with_suffix(".nod").read_text(encoding="utf-8").splitlines()
              if not line.startswith("#")]
     imu = next(k for k, line in enumerate(nodes) if '"IMU"' in line)
+    # Nastran mass normalisation (reference figures: generalized mass 1, in lb-s^2/in): 12 slug in vehicle units
+    assert {f.generalized_mass_lb_s2_in for f in frames.values()} == {1.0}
     for mode in s.flex_modes:
         frame = frames[mode.number]
         # both files hold 6 significant digits (robustlv.casegen.toml_text), in different units

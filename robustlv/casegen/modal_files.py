@@ -10,6 +10,12 @@ are in rad/in of modal displacement. The generalized mass is in lb-s^2/in.
 To vehicle units: generalized mass x 12 -> slug, rotations x 12 -> rad/ft,
 translations unchanged (ft/ft).
 
+The frames are normalised as Nastran's ``EIGRL`` with ``NORM=MASS`` writes
+them: each shape scaled by 1 / sqrt(m_k) so that its generalized mass is
+1 lb-s^2/in (12 slug), the sign kept with the largest deflection positive.
+A model built from the frames is unchanged by the scaling (shapes enter the
+modal equations as phi phi^T / m).
+
 ``.nod`` format, one line per node::
 
     <node number> <node ID> <description in double quotes> <x ft> <y ft> <z ft>
@@ -49,14 +55,18 @@ class ModalFrame:
     rotations_per_in: tuple   # per node (rx, ry, rz), rad/in
 
 
+UNIT_GENERALIZED_MASS = 1.0   # lb-s^2/in, Nastran mass normalisation
+
+
 def planar_pair_frames(modes, stations_ft, damping, first_number=1):
-    """Frames of each beam mode in pitch (z) then yaw (y), at the given node stations."""
+    """Frames of each beam mode in pitch (z) then yaw (y), at the given node stations, mass-normalised."""
     frames = []
     for k in range(len(modes.frequencies_rad_s)):
         shapes = [modes.at(x) for x in stations_ft]
-        w = [float(s[0][k]) for s in shapes]
-        slope_in = [float(s[1][k]) / INCH_PER_FT for s in shapes]
-        gmass = float(modes.generalized_mass_slug[k]) / INCH_PER_FT
+        scale = (float(modes.generalized_mass_slug[k]) / INCH_PER_FT / UNIT_GENERALIZED_MASS) ** -0.5
+        w = [scale * float(s[0][k]) for s in shapes]
+        slope_in = [scale * float(s[1][k]) / INCH_PER_FT for s in shapes]
+        gmass = UNIT_GENERALIZED_MASS
         omega = float(modes.frequencies_rad_s[k])
         pitch = ModalFrame(first_number + 2 * k, omega, damping, gmass, tuple((0.0, 0.0, v) for v in w),
                            tuple((0.0, -s, 0.0) for s in slope_in))
@@ -69,12 +79,13 @@ def planar_pair_frames(modes, stations_ft, damping, first_number=1):
 def torsion_frames(modes, stations_ft, damping, first_number):
     """Frames of each torsion mode (rx only) at the given node stations, the twist taken per ft of modal
     displacement (so, like the bending slopes, rad/in = (rad/ft) / 12 and the generalized mass in lb-s^2/in
-    is the generalized inertia in slug ft^2 / 12)."""
+    is the generalized inertia in slug ft^2 / 12), mass-normalised as the bending frames."""
     frames = []
     for k in range(len(modes.frequencies_rad_s)):
-        twist = [float(modes.at(x)[k]) / INCH_PER_FT for x in stations_ft]
+        scale = (float(modes.generalized_inertia_slug_ft2[k]) / INCH_PER_FT / UNIT_GENERALIZED_MASS) ** -0.5
+        twist = [scale * float(modes.at(x)[k]) / INCH_PER_FT for x in stations_ft]
         frames.append(ModalFrame(first_number + k, float(modes.frequencies_rad_s[k]), damping,
-                                 float(modes.generalized_inertia_slug_ft2[k]) / INCH_PER_FT,
+                                 UNIT_GENERALIZED_MASS,
                                  tuple((0.0, 0.0, 0.0) for _ in twist), tuple((t, 0.0, 0.0) for t in twist)))
     return tuple(frames)
 
