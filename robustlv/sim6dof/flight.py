@@ -1,0 +1,426 @@
+"""The 6-DOF flight from the pad to orbit insertion: forces, moments, slosh and actuators in one
+right-hand side, integrated by fixed-step RK4, with the digital FCS, the RCS and the flight events
+between steps (reference section 6.1, Figure 6.1).
+
+Right-hand side, per phase (stage 1; the coast; stage 2), with the state
+``(r, v, q, w, m)`` (:mod:`robustlv.sim6dof.rigid_body`), the slosh masses' ``(y, z, y', z')``
+per tank and the actuators' ``(x, delta, delta')`` per gimbal plane:
+
+1. Air data (:mod:`~robustlv.sim6dof.air_data`) from the velocity relative to the shear wind
+   and the held gust, the 1976 atmosphere of :func:`robustlv.casegen.atmosphere.standard_atmosphere`
+   at the geodetic height.
+2. Engines (:mod:`~robustlv.sim6dof.propulsion`) at the actuators' gimbal angles, aerodynamics
+   (:mod:`~robustlv.sim6dof.aerodynamics`), RCS jets.
+3. Slosh: each tank's spherical pendulum (:func:`robustlv.sim.pendulum.pendulum_dynamics`) hangs
+   from its pivot (the hinge station of the mass schedule) and feels the specific force at the
+   pivot, ``F/m + w' x d + w x (w x d)`` (``w'`` of the rigid body before the slosh loads);
+   its force ``m_s (-(A + r''))`` acts at the mass. The rigid body's translational mass is the
+   vehicle's minus the slosh masses (the linear model's convention).
+4. Actuators: :class:`robustlv.sim.gimbal.GimbalActuators` driven by the held commands and the
+   held load torques ``T = -I_e e . w' + m_e l_e e . (d x f_g)`` (the linear model's tail-wags-dog
+   torque: ``e`` the gimbal axis, ``d`` the thrust axis, ``f_g`` the specific force at the gimbal).
+
+Between steps (sample period = step): guidance and FCS from the IMU (attitude and rates of the
+state, accelerometer of the last step), the RCS phase plane, the friction logic, then events:
+fairing jettison at its time, stage-1 cut-off and separation when its usable propellant is out,
+stage-2 ignition after the coast, and cut-off when the osculating orbit's semi-major axis reaches
+the target's (or the propellant is out). At separation and jettison the state keeps ``r, v, q, w``
+of the vehicle's CG, shifted to the new CG.
+"""
+
+import dataclasses
+import math
+import time
+
+import numpy as np
+
+from robustlv.casegen.atmosphere import standard_atmosphere
+from robustlv.sim.history import TimeHistory
+from robustlv.sim.pendulum import pendulum_dynamics
+from robustlv.sim6dof import quaternion
+from robustlv.sim6dof.aerodynamics import aero_loads
+from robustlv.sim6dof.air_data import air_data
+from robustlv.sim6dof.earth import (
+    ecef_to_eci,
+    ecef_to_geodetic,
+    geodetic_to_ecef,
+    local_frame,
+)
+from robustlv.sim6dof.fcs import FcsState, fcs_step
+from robustlv.sim6dof.guidance import attitude_command, inclination_error
+from robustlv.sim6dof.orbit import NMI_FT, orbit_elements
+from robustlv.sim6dof.propulsion import engine_loads, gimbal_angles, jet_loads
+from robustlv.sim6dof.rigid_body import (
+    ATTITUDE,
+    MASS,
+    POSITION,
+    RATE,
+    SIZE,
+    VELOCITY,
+    body_derivative,
+)
+from robustlv.sim6dof.vectors import cross
+from robustlv.sim6dof.winds import gust_samples, wind_east_north
+
+EVENTS = ("lift_off", "fairing_jettison", "separation", "ignition", "cut_off")
+PLANES_PER_VECTOR = 9
+
+
+@dataclasses.dataclass
+class Phase:
+    """What flies now: the stage, whether its engines burn, the fairing, the RCS block in use."""
+
+    stage: object
+    burning: bool
+    fairing_on: bool
+    rcs: object
+
+    @property
+    def mass(self):
+        return self.stage.mass[self.fairing_on] if self.stage.number == 2 else self.stage.mass[True]
+
+    @property
+    def n_tanks(self):
+        return len(self.mass.tanks)
+
+    @property
+    def n_planes(self):
+        return len(self.stage.actuators.gimbals)
+
+
+@dataclasses.dataclass
+class Held:
+    """Inputs held over one step: gimbal commands, load torques, RCS forces, the gust, slosh damping."""
+
+    commands: np.ndarray
+    torques: np.ndarray
+    jets: np.ndarray
+    gust_ft_s: float
+    damping: np.ndarray
+    mode: object
+
+
+@dataclasses.dataclass(frozen=True)
+class Flight:
+    """A flown trajectory: the histories, the event times, and the run's wall-clock time."""
+
+    history: TimeHistory
+    events: dict
+    wall_s: float
+
+    @property
+    def realtime_factor(self):
+        """Simulated seconds per wall-clock second."""
+        return float(self.history.time_s[-1] - self.history.time_s[0]) / max(self.wall_s, 1e-9)
+
+
+def rates(vehicle, phase, held, t, x, record=False):
+    """The state derivative; with ``record`` also the signals of the step (a dict)."""
+    earth = vehicle.earth
+    stage = phase.stage
+    n_t = phase.n_tanks
+    r, v, q, w, m = x[POSITION], x[VELOCITY], x[ATTITUDE], x[RATE], x[MASS]
+    slosh = x[SIZE:SIZE + 4 * n_t]
+    act = x[SIZE + 4 * n_t:]
+    c = quaternion.to_matrix(q)
+    lat, lon, height = ecef_to_geodetic(earth, r)
+    air = standard_atmosphere(max(height, -4000.0))
+    frame = local_frame(lat, lon)
+    east_wind, north_wind = wind_east_north(vehicle.parameters.wind, height)
+    wind = east_wind * frame[0] + north_wind * frame[1]
+    v_body = c.T @ (v - wind) - held.gust_ft_s * stage.gust_direction
+    ad = air_data(v_body, air.density_slug_ft3, air.speed_of_sound_ft_s)
+    cg_x, ixx, iyy, diyy, dixx = phase.mass.at(m)
+    cg = np.array([cg_x, 0.0, 0.0])
+    thrust = stage.engines.thrust_lbf(air.pressure_psf) if phase.burning else 0.0
+    mass_rate = -stage.engines.mass_flow_slug_s if phase.burning else 0.0
+    deflections = act[1::3]
+    dy, dz = gimbal_angles(stage.engines, deflections)
+    force, moment, axes = engine_loads(stage.engines, thrust, dy, dz, cg)
+    if ad.qbar_psf > 1e-6:
+        w_air = w - c.T @ earth.omega
+        f_aero, m_aero = aero_loads(stage.aero, ad.mach, ad.alpha_rad, ad.beta_rad, ad.qbar_psf, ad.airspeed_ft_s,
+                                    w_air, cg)
+        force, moment = force + f_aero, moment + m_aero
+    if held.jets.any():
+        f_jet, m_jet = jet_loads(stage.jet_positions_ft, stage.jet_directions, held.jets, cg)
+        force, moment = force + f_jet, moment + m_jet
+    inertia = np.diag([ixx, iyy, iyy])
+    inertia_rate = np.diag([dixx, diyy, diyy]) * mass_rate
+    gyroscopic = cross(w, inertia @ w) + inertia_rate @ w
+    wdot0 = (moment - gyroscopic) / np.array([ixx, iyy, iyy])
+    specific = force / m
+    out = np.empty_like(x)
+    masses, _, lengths, hinges = phase.mass.slosh_at(m)
+    slosh_force, slosh_moment = np.zeros(3), np.zeros(3)
+    for k in range(n_t):
+        d = np.array([hinges[k] - cg_x, 0.0, 0.0])
+        a_pivot = specific + cross(wdot0, d) + cross(w, cross(w, d))
+        length = lengths[k]
+        friction = 2.0 * held.damping[k] * math.sqrt(max(a_pivot[0], 0.0) / length)
+        lateral = slosh[4 * k:4 * k + 4]
+        position, acceleration, reaction = pendulum_dynamics(length, friction, lateral, a_pivot)
+        f = masses[k] * reaction
+        slosh_force += f
+        slosh_moment += cross(d + position, f)
+        out[SIZE + 4 * k:SIZE + 4 * k + 4] = (lateral[2], lateral[3], acceleration[1], acceleration[2])
+    rigid = x[:SIZE].copy()
+    rigid[MASS] = m - masses.sum()
+    out[:SIZE] = body_derivative(earth, rigid, force + slosh_force, moment + slosh_moment, inertia, inertia_rate,
+                                 mass_rate)
+    u = np.concatenate([held.commands, held.torques])
+    out[SIZE + 4 * n_t:] = stage.actuators.derivative(t, act, u, held.mode)
+    if not record:
+        return out
+    wdot = out[RATE]
+    total_specific = (force + slosh_force) / m
+    acc = total_specific + cross(wdot, stage.accelerometer_ft - cg) \
+        + cross(w, cross(w, stage.accelerometer_ft - cg))
+    signals = {"lat": lat, "lon": lon, "height": height, "frame": frame, "air": ad, "thrust": thrust,
+               "specific": total_specific, "wdot": wdot, "acc_y": acc[1], "acc_z": acc[2], "axes": axes,
+               "cg": cg, "deflections": deflections, "mass_rate": mass_rate, "slosh": slosh, "act": act,
+               "act_rates": out[SIZE + 4 * n_t:], "c": c}
+    return out, signals
+
+
+def load_torques(phase, signals):
+    """Load torque per gimbal plane (module docstring, item 4)."""
+    stage = phase.stage
+    cg = signals["cg"]
+    wdot, specific = signals["wdot"], signals["specific"]
+    torques = np.empty(phase.n_planes)
+    for k in range(phase.n_planes):
+        engine = stage.plane_engine[k]
+        arm = stage.engines.positions_ft[engine] - cg
+        f_gimbal = specific + cross(wdot, arm)
+        e = np.zeros(3)
+        e[stage.plane_axis[k]] = 1.0
+        torques[k] = (-stage.nozzle_inertia_slug_ft2[k] * wdot[stage.plane_axis[k]]
+                      + stage.nozzle_mass_slug[k] * stage.nozzle_arm_ft[k]
+                      * float(e @ cross(signals["axes"][engine], f_gimbal)))
+    return torques
+
+
+def _rk4(vehicle, phase, held, t, x, dt, k1):
+    k2 = rates(vehicle, phase, held, t + 0.5 * dt, x + 0.5 * dt * k1)
+    k3 = rates(vehicle, phase, held, t + 0.5 * dt, x + 0.5 * dt * k2)
+    k4 = rates(vehicle, phase, held, t + dt, x + dt * k3)
+    out = x + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    out[ATTITUDE] /= np.linalg.norm(out[ATTITUDE])
+    return out
+
+
+def initial_state(vehicle, phase):
+    """On the pad: at rest on the rotating Earth, vertical, body ``+z`` toward the pad heading."""
+    from robustlv.sim6dof.guidance import PAD_HEADING_DEG, command_frame
+
+    site, earth = vehicle.site, vehicle.earth
+    lat, lon = math.radians(site.latitude_deg), math.radians(site.longitude_deg)
+    mass = phase.mass.full_mass_slug
+    cg_height = phase.mass.at(mass)[0] - float(phase.stage.engines.positions_ft[:, 0].min())
+    r = geodetic_to_ecef(earth, lat, lon, site.altitude_ft + cg_height)
+    c = command_frame(local_frame(lat, lon), math.radians(PAD_HEADING_DEG), math.pi / 2)
+    x = np.zeros(SIZE + 4 * phase.n_tanks + 3 * phase.n_planes)
+    x[POSITION] = r
+    x[ATTITUDE] = quaternion.from_matrix(c)
+    x[RATE] = c.T @ earth.omega
+    x[MASS] = mass
+    return x
+
+
+def _restage(x, phase_old, phase_new, mass):
+    """The state of ``phase_new`` from ``x`` of ``phase_old``: CG shifted, slosh and actuators carried or reset."""
+    c = quaternion.to_matrix(x[ATTITUDE])
+    cg_old = phase_old.mass.at(x[MASS])[0]
+    cg_new = phase_new.mass.at(mass)[0]
+    out = np.zeros(SIZE + 4 * phase_new.n_tanks + 3 * phase_new.n_planes)
+    out[:SIZE] = x[:SIZE]
+    out[POSITION] = x[POSITION] + c @ np.array([cg_new - cg_old, 0.0, 0.0])
+    out[MASS] = mass
+    if phase_new.stage is phase_old.stage:
+        out[SIZE:] = x[SIZE:]
+    return out
+
+
+def _damping(stage, t):
+    return np.array([np.interp(t, stage.damping_time_s, row) for row in stage.damping])
+
+
+def _target_axis_ft(vehicle):
+    if vehicle.orbit is None:
+        return math.inf
+    re = vehicle.earth.equatorial_radius_ft
+    return re + 0.5 * (vehicle.orbit.perigee_nmi + vehicle.orbit.apogee_nmi) * NMI_FT
+
+
+def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0):
+    """Fly ``vehicle`` from lift-off to insertion (or ``until_s``).
+
+    Parameters
+    ----------
+    vehicle : robustlv.sim6dof.vehicle.FlightVehicle
+    until_s : float, optional
+        Stop at this flight time.
+    seed : int
+        Seed of the gusts.
+    max_time_s : float
+        Stop here if no cut-off came.
+
+    Returns
+    -------
+    Flight
+    """
+    start = time.perf_counter()
+    p = vehicle.parameters
+    dt = p.step_s
+    stage1, stage2 = vehicle.stages
+    end = min(until_s if until_s is not None else max_time_s, max_time_s)
+    gusts = gust_samples(p.wind, end, dt, seed)
+    phase = Phase(stage1, True, True, None)
+    x = initial_state(vehicle, phase)
+    held = Held(np.zeros(phase.n_planes), np.zeros(phase.n_planes), np.zeros(0), 0.0, _damping(stage1, 0.0),
+                stage1.actuators.initial_mode())
+    memory = FcsState()
+    events = {"lift_off": 0.0}
+    rows, names = [], None
+    target_a = _target_axis_ft(vehicle)
+    ignition_time = None
+    rcs_mode = None
+    accelerations = {"acc_y": 0.0, "acc_z": 0.0}
+    k = 0
+    t = 0.0
+    while True:
+        t = k * dt
+        # events
+        if phase.fairing_on and t >= vehicle.fairing_time_s and phase.stage.number == 2:
+            new = Phase(stage2, phase.burning, False, phase.rcs)
+            x = _restage(x, phase, new, x[MASS] - vehicle.fairing_mass_slug)
+            phase = new
+            events["fairing_jettison"] = t
+        if phase.stage.number == 1 and x[MASS] <= phase.mass.dry_mass_slug:
+            events["separation"] = t
+            fairing = t < vehicle.fairing_time_s
+            new = Phase(stage2, False, fairing, stage2.hold_rcs)
+            x = _restage(x, phase, new, stage2.mass[fairing].full_mass_slug)
+            phase = new
+            held = Held(np.zeros(phase.n_planes), np.zeros(phase.n_planes), np.zeros(len(stage2.jet_positions_ft)),
+                        0.0, _damping(stage2, t), stage2.actuators.initial_mode())
+            memory = FcsState()
+            rcs_mode = stage2.hold_rcs.initial_mode() if stage2.hold_rcs else None
+            ignition_time = t + p.coast_s
+        if phase.stage.number == 2 and not phase.burning and ignition_time is not None and t >= ignition_time - 1e-9:
+            phase = Phase(stage2, True, phase.fairing_on, stage2.roll_rcs)
+            rcs_mode = stage2.roll_rcs.initial_mode() if stage2.roll_rcs else None
+            events["ignition"] = t
+            ignition_time = None
+        burnt_out = phase.stage.number == 2 and phase.burning and x[MASS] <= phase.mass.dry_mass_slug
+        r_eci, v_eci = ecef_to_eci(vehicle.earth, t, x[POSITION], x[VELOCITY])
+        elements = orbit_elements(vehicle.earth, r_eci, v_eci)
+        reached = phase.stage.number == 2 and phase.burning and elements.semi_major_axis_ft >= target_a
+        if burnt_out or reached:
+            events["cut_off"] = t
+            phase = Phase(stage2, False, phase.fairing_on, None)
+        # guidance and FCS
+        stage = phase.stage
+        if stage.number == 1:
+            table_time = t
+        else:
+            table_time = stage.trajectory_start_s + (t - events.get("ignition", t))
+        q_cmd = attitude_command(vehicle.guidance, vehicle.earth, stage.number, table_time, t, x[POSITION],
+                                 x[VELOCITY])
+        errors = quaternion.error_angles(q_cmd, x[ATTITUDE])
+        w = x[RATE]
+        deflections = x[SIZE + 4 * phase.n_tanks + 1::3]
+        airspeed = float(np.linalg.norm(x[VELOCITY]))
+        if phase.burning:
+            commands, demands = fcs_step(stage.schedule, memory, dt, airspeed,
+                                         {"phi": errors[0], "theta": errors[1], "psi": errors[2], "p": w[0],
+                                          "q": w[1], "r": w[2]}, deflections, accelerations)
+        else:
+            commands, demands = np.zeros(phase.n_planes), np.zeros(3)
+        held.commands = commands
+        held.damping = _damping(stage, t)
+        held.gust_ft_s = float(gusts[min(k, len(gusts) - 1)]) if stage.number == 1 else 0.0
+        if phase.rcs is not None:
+            u = []
+            for axis in phase.rcs.axes:
+                i = ("roll", "pitch", "yaw").index(axis)
+                u += [errors[i], 0.0, w[i]]
+            _, rcs_mode = phase.rcs.update(k, t, np.zeros(0), np.array(u), rcs_mode)
+            held.jets = rcs_mode[1]
+        elif len(held.jets):
+            held.jets = np.zeros_like(held.jets)
+        if stage.actuators.sample_s is not None:
+            act = x[SIZE + 4 * phase.n_tanks:]
+            act, held.mode = stage.actuators.update(k, t, act, np.concatenate([held.commands, held.torques]),
+                                                    held.mode)
+            x[SIZE + 4 * phase.n_tanks:] = act
+        k1, signals = rates(vehicle, phase, held, t, x, record=True)
+        accelerations = {"acc_y": signals["acc_y"], "acc_z": signals["acc_z"]}
+        row = _row(vehicle, phase, t, x, signals, elements, errors, demands, held, q_cmd, table_time)
+        if names is None:
+            names = tuple(row)
+        rows.append([row[n] for n in names])
+        if "cut_off" in events or t >= end - 1e-9:
+            break
+        held.torques = load_torques(phase, signals)
+        x = _rk4(vehicle, phase, held, t, x, dt, k1)
+        k += 1
+    history = TimeHistory(np.array([r[0] for r in rows]), names[1:], np.array(rows).T[1:].copy())
+    return Flight(history, events, time.perf_counter() - start)
+
+
+def _row(vehicle, phase, t, x, signals, elements, errors, demands, held, q_cmd, table_time):
+    """The recorded signals of one step (units in the names)."""
+    stage = phase.stage
+    frame = signals["frame"]
+    v = x[VELOCITY]
+    speed = float(np.linalg.norm(v))
+    up = frame[2]
+    gamma = math.degrees(math.asin(float(v @ up) / speed)) if speed > 1e-6 else 90.0
+    body_x = signals["c"][:, 0]
+    theta = math.degrees(math.asin(max(-1.0, min(1.0, float(body_x @ up)))))
+    ref = vehicle.guidance
+    trajectory_stage = stage.number
+    gamma_ref = math.degrees(ref.pitch_rad(trajectory_stage, table_time))
+    air = signals["air"]
+    r_eci, v_eci = ecef_to_eci(vehicle.earth, t, x[POSITION], v)
+    row = {"time_s": t, "stage": float(stage.number), "altitude_ft": signals["height"],
+           "latitude_deg": math.degrees(signals["lat"]), "longitude_deg": math.degrees(signals["lon"]),
+           "velocity_ft_s": speed, "inertial_velocity_ft_s": float(np.linalg.norm(v_eci)),
+           "gamma_deg": gamma, "inertial_gamma_deg": elements.flight_path_deg, "theta_deg": theta,
+           "theta_ref_deg": gamma_ref, "inclination_deg": elements.inclination_deg,
+           "inclination_error_deg": (math.degrees(inclination_error(ref, r_eci, v_eci))
+                                     if ref.plane_normal is not None else 0.0),
+           "perigee_nmi": elements.perigee_nmi, "apogee_nmi": elements.apogee_nmi,
+           "alpha_deg": math.degrees(air.alpha_rad), "beta_deg": math.degrees(air.beta_rad),
+           "qbar_psf": air.qbar_psf, "mach": air.mach, "qalpha_psf_deg": air.qalpha_psf_deg,
+           "qbeta_psf_deg": air.qbeta_psf_deg, "mass_slug": x[MASS], "thrust_lbf": signals["thrust"] *
+           stage.engines.count,
+           "p_deg_s": math.degrees(x[RATE][0]), "q_deg_s": math.degrees(x[RATE][1]), "r_deg_s": math.degrees(x[RATE][2]),
+           "phi_error_deg": math.degrees(errors[0]), "theta_error_deg": math.degrees(errors[1]),
+           "psi_error_deg": math.degrees(errors[2]), "roll_demand": demands[0], "pitch_demand": demands[1],
+           "yaw_demand": demands[2], "acc_y_ft_s2": signals["acc_y"], "acc_z_ft_s2": signals["acc_z"]}
+    act = signals["act"]
+    gimbal = np.zeros((2, PLANES_PER_VECTOR))
+    shaft = np.zeros((2, PLANES_PER_VECTOR))
+    engine_slot = (lambda e: e if stage.number == 1 else PLANES_PER_VECTOR - 1)
+    for kp, name in enumerate(stage.actuators.gimbals):
+        axis = 0 if name[1] == "y" else 1
+        slot = engine_slot(int(name.split("_")[1]) - 1)
+        gimbal[axis, slot] = math.degrees(act[3 * kp + 1])
+        shaft[axis, slot] = act[3 * kp] * 12.0
+    for axis, letter in enumerate("yz"):
+        for slot in range(PLANES_PER_VECTOR):
+            row[f"d{letter}_{slot + 1}_deg"] = gimbal[axis, slot]
+            row[f"xp{letter}_{slot + 1}_in"] = shaft[axis, slot]
+    block = stage.actuators
+    spring = block.stiffness_ft_lbf_rad * (act[0::3] / block.moment_arm_ft - act[1::3]) / block.moment_arm_ft
+    row["actuator_power_hp"] = float(np.abs(spring * signals["act_rates"][0::3]).sum()) / 550.0
+    slosh = signals["slosh"]
+    for kt, tank in enumerate(phase.mass.tanks):
+        row[f"slosh_{tank}_y_ft"] = slosh[4 * kt]
+        row[f"slosh_{tank}_z_ft"] = slosh[4 * kt + 1]
+    for j in range(4):
+        row[f"rcs_{j + 1}_lbf"] = float(held.jets[j]) if j < len(held.jets) else 0.0
+    return row
