@@ -64,6 +64,7 @@ from robustlv.sim6dof.winds import gust_samples, wind_east_north
 
 EVENTS = ("lift_off", "fairing_jettison", "separation", "ignition", "cut_off")
 PLANES_PER_VECTOR = 9
+RECORD_PERIOD_S = 0.1
 
 
 @dataclasses.dataclass
@@ -253,7 +254,7 @@ def _target_axis_ft(vehicle):
     return re + 0.5 * (vehicle.orbit.perigee_nmi + vehicle.orbit.apogee_nmi) * NMI_FT
 
 
-def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0):
+def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECORD_PERIOD_S):
     """Fly ``vehicle`` from lift-off to insertion (or ``until_s``).
 
     Parameters
@@ -265,6 +266,8 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0):
         Seed of the gusts.
     max_time_s : float
         Stop here if no cut-off came.
+    record_period_s : float
+        Record the signals every this many seconds (a multiple of the step), at every event and at the end.
 
     Returns
     -------
@@ -287,11 +290,12 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0):
     ignition_time = None
     rcs_mode = None
     accelerations = {"acc_y": 0.0, "acc_z": 0.0}
+    record_every = max(1, round(record_period_s / dt))
     k = 0
     t = 0.0
     while True:
         t = k * dt
-        # events
+        events_before = len(events)
         if phase.fairing_on and t >= vehicle.fairing_time_s and phase.stage.number == 2:
             new = Phase(stage2, phase.burning, False, phase.rcs)
             x = _restage(x, phase, new, x[MASS] - vehicle.fairing_mass_slug)
@@ -357,11 +361,13 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0):
             x[SIZE + 4 * phase.n_tanks:] = act
         k1, signals = rates(vehicle, phase, held, t, x, record=True)
         accelerations = {"acc_y": signals["acc_y"], "acc_z": signals["acc_z"]}
-        row = _row(vehicle, phase, t, x, signals, elements, errors, demands, held, q_cmd, table_time)
-        if names is None:
-            names = tuple(row)
-        rows.append([row[n] for n in names])
-        if "cut_off" in events or t >= end - 1e-9:
+        last = "cut_off" in events or t >= end - 1e-9
+        if k % record_every == 0 or len(events) > events_before or last:
+            row = _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_time)
+            if names is None:
+                names = tuple(row)
+            rows.append([row[n] for n in names])
+        if last:
             break
         held.torques = load_torques(phase, signals)
         x = _rk4(vehicle, phase, held, t, x, dt, k1)
@@ -370,7 +376,7 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0):
     return Flight(history, events, time.perf_counter() - start)
 
 
-def _row(vehicle, phase, t, x, signals, elements, errors, demands, held, q_cmd, table_time):
+def _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_time):
     """The recorded signals of one step (units in the names)."""
     stage = phase.stage
     frame = signals["frame"]
