@@ -15,7 +15,9 @@ per tank and the actuators' ``(x, delta, delta')`` per gimbal plane:
    from its pivot (the hinge station of the mass schedule) and feels the specific force at the
    pivot, ``F/m + w' x d + w x (w x d)`` (``w'`` of the rigid body before the slosh loads);
    its force ``m_s (-(A + r''))`` acts at the mass. The rigid body's translational mass is the
-   vehicle's minus the slosh masses (the linear model's convention).
+   vehicle's minus the slosh masses (the linear model's convention). Below an axial specific force of
+   ``SLOSH_MIN_ACCEL_FT_S2`` (coasting: the liquid floats, which a pendulum cannot represent) the
+   masses are held where they are, moving with the tank (force ``-m_s A``).
 4. Actuators: :class:`robustlv.sim.gimbal.GimbalActuators` driven by the held commands and the
    held load torques ``T = -I_e e . w' + m_e l_e e . (d x f_g)`` (the linear model's tail-wags-dog
    torque: ``e`` the gimbal axis, ``d`` the thrust axis, ``f_g`` the specific force at the gimbal).
@@ -65,6 +67,7 @@ from robustlv.sim6dof.winds import gust_samples, wind_east_north
 EVENTS = ("lift_off", "fairing_jettison", "separation", "ignition", "cut_off")
 PLANES_PER_VECTOR = 9
 RECORD_PERIOD_S = 0.1
+SLOSH_MIN_ACCEL_FT_S2 = 1.0
 
 
 @dataclasses.dataclass
@@ -160,7 +163,13 @@ def rates(vehicle, phase, held, t, x, record=False):
         length = lengths[k]
         friction = 2.0 * held.damping[k] * math.sqrt(max(a_pivot[0], 0.0) / length)
         lateral = slosh[4 * k:4 * k + 4]
-        position, acceleration, reaction = pendulum_dynamics(length, friction, lateral, a_pivot)
+        if a_pivot[0] < SLOSH_MIN_ACCEL_FT_S2:
+            y, z = lateral[0], lateral[1]
+            position = np.array([-math.sqrt(max(length * length - y * y - z * z, 0.0)), y, z])
+            acceleration, reaction = np.zeros(3), -a_pivot
+            lateral = np.array([y, z, 0.0, 0.0])
+        else:
+            position, acceleration, reaction = pendulum_dynamics(length, friction, lateral, a_pivot)
         f = masses[k] * reaction
         slosh_force += f
         slosh_moment += cross(d + position, f)
@@ -430,3 +439,46 @@ def _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_t
     for j in range(4):
         row[f"rcs_{j + 1}_lbf"] = float(held.jets[j]) if j < len(held.jets) else 0.0
     return row
+
+
+def fly_unguided(vehicle, *, max_time_s=3000.0, record_period_s=RECORD_PERIOD_S):
+    """Stage 1 alone from the pad, uncontrolled (gimbals held at zero, no FCS, no RCS): it burns its propellant
+    and coasts until its vertical velocity turns negative (the apogee). For comparisons with other simulators.
+
+    Returns
+    -------
+    Flight
+        Events ``lift_off``, ``cut_off`` (burnout) and ``apogee``.
+    """
+    start = time.perf_counter()
+    dt = vehicle.parameters.step_s
+    stage = vehicle.stages[0]
+    phase = Phase(stage, True, True, None)
+    x = initial_state(vehicle, phase)
+    held = Held(np.zeros(phase.n_planes), np.zeros(phase.n_planes), np.zeros(0), 0.0, _damping(stage, 0.0),
+                stage.actuators.initial_mode())
+    events, rows, names = {"lift_off": 0.0}, [], None
+    record_every = max(1, round(record_period_s / dt))
+    k = 0
+    while True:
+        t = k * dt
+        if phase.burning and x[MASS] <= phase.mass.dry_mass_slug:
+            phase = Phase(stage, False, True, None)
+            events["cut_off"] = t
+        k1, signals = rates(vehicle, phase, held, t, x, record=True)
+        climbing = float(x[VELOCITY] @ signals["frame"][2])
+        last = (not phase.burning and climbing < 0.0) or t >= max_time_s
+        if last:
+            events["apogee"] = t
+        if k % record_every == 0 or last:
+            r_eci, v_eci = ecef_to_eci(vehicle.earth, t, x[POSITION], x[VELOCITY])
+            row = _row(vehicle, phase, t, x, signals, orbit_elements(vehicle.earth, r_eci, v_eci), np.zeros(3),
+                       np.zeros(3), held, t)
+            names = names or tuple(row)
+            rows.append([row[n] for n in names])
+        if last:
+            break
+        x = _rk4(vehicle, phase, held, t, x, dt, k1)
+        k += 1
+    history = TimeHistory(np.array([r[0] for r in rows]), names[1:], np.array(rows).T[1:].copy())
+    return Flight(history, events, time.perf_counter() - start)
