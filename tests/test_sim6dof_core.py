@@ -12,12 +12,27 @@ from robustlv.data import load_case
 from robustlv.sim6dof import quaternion
 from robustlv.sim6dof.aerodynamics import aero_tables, coefficients
 from robustlv.sim6dof.air_data import air_data
-from robustlv.sim6dof.earth import WGS84, Earth, ecef_to_eci, ecef_to_geodetic, eci_to_ecef, geodetic_to_ecef
+from robustlv.sim6dof.earth import (
+    WGS84,
+    Earth,
+    ecef_to_eci,
+    ecef_to_geodetic,
+    eci_to_ecef,
+    geodetic_to_ecef,
+)
 from robustlv.sim6dof.gravity import gravity_ft_s2
 from robustlv.sim6dof.orbit import NMI_FT, orbit_elements
 from robustlv.sim6dof.parameters import AeroScales
 from robustlv.sim6dof.propulsion import EngineSet, engine_loads
-from robustlv.sim6dof.rigid_body import ATTITUDE, MASS, POSITION, RATE, SIZE, VELOCITY, body_derivative
+from robustlv.sim6dof.rigid_body import (
+    ATTITUDE,
+    MASS,
+    POSITION,
+    RATE,
+    SIZE,
+    VELOCITY,
+    body_derivative,
+)
 
 FT = 1.0 / 0.3048
 

@@ -12,7 +12,7 @@ from robustlv.data import load_case
 
 pytest.importorskip("rocketpy")
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from sim6dof_rocketpy import robustlv_ascent, rocketpy_ascent  # noqa: E402
+from sim6dof_rocketpy import robustlv_ascent, rocketpy_ascent
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SITE = "\n[launch_site]\nlatitude_deg = 28.5\nlongitude_deg = -80.6\nazimuth_deg = 86.8\n"

@@ -54,7 +54,7 @@ def aero_tables(table, scales):
 
 
 def _bracket(grid, x):
-    k = int(np.clip(np.searchsorted(grid, x) - 1, 0, len(grid) - 2))
+    k = min(max(int(np.searchsorted(grid, x)) - 1, 0), len(grid) - 2)
     w = min(max((x - grid[k]) / (grid[k + 1] - grid[k]), 0.0), 1.0)
     return k, w
 

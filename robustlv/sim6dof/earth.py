@@ -89,7 +89,7 @@ def ecef_to_eci(earth, time_s, r_ecef, v_ecef):
     angle = earth.rotation_rad_s * time_s
     c, s = math.cos(angle), math.sin(angle)
     rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    v_inertial = np.asarray(v_ecef, float) + np.cross(earth.omega, r_ecef)
+    v_inertial = np.asarray(v_ecef, float) + earth.rotation_rad_s * np.array([-float(r_ecef[1]), float(r_ecef[0]), 0.0])
     return rot @ np.asarray(r_ecef, float), rot @ v_inertial
 
 
@@ -99,4 +99,4 @@ def eci_to_ecef(earth, time_s, r_eci, v_eci):
     c, s = math.cos(angle), math.sin(angle)
     rot = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
     r = rot @ np.asarray(r_eci, float)
-    return r, rot @ np.asarray(v_eci, float) - np.cross(earth.omega, r)
+    return r, rot @ np.asarray(v_eci, float) - earth.rotation_rad_s * np.array([-r[1], r[0], 0.0])

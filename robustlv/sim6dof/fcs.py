@@ -18,6 +18,7 @@ scheduled continuous forms.
 """
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -59,16 +60,47 @@ class Schedule:
     mixing: np.ndarray
     loop_gains: np.ndarray
 
+    @functools.cached_property
+    def _packed(self):
+        """Every scheduled column side by side, and where each quantity sits (one interpolation per sample)."""
+        columns, layout = [], {}
+
+        def add(key, c):
+            c = c.reshape(len(self.velocity_ft_s), -1)
+            start = sum(x.shape[1] for x in columns)
+            layout[key] = (start, start + c.shape[1], c.shape[1] == 1 and key[-1] != "gains_vector")
+            columns.append(c)
+
+        for d, g in self.gains.items():
+            add(("gains", d), g)
+        add(("lowpass_bandwidth_rad_s",), self.lowpass_bandwidth_rad_s)
+        add(("lowpass_damping",), self.lowpass_damping)
+        for i, e in self.estimators.items():
+            for k, c in e.items():
+                add(("estimators", i, k), c)
+        add(("loop_gains",), self.loop_gains)
+        return np.hstack(columns), layout
+
     def at(self, velocity_ft_s):
-        """Every column interpolated at ``V0`` (a dict of the same keys, one row each)."""
+        """Every column interpolated at ``V0`` (a dict of the same keys, one row each), held beyond the ends."""
         v = self.velocity_ft_s
-        lerp = (lambda c: np.array([np.interp(velocity_ft_s, v, c[:, j]) for j in range(c.shape[1])])
-                if c.ndim == 2 else float(np.interp(velocity_ft_s, v, c)))
-        return {"gains": {d: lerp(g) for d, g in self.gains.items()},
-                "lowpass_bandwidth_rad_s": lerp(self.lowpass_bandwidth_rad_s),
-                "lowpass_damping": lerp(self.lowpass_damping),
-                "estimators": {i: {k: lerp(c) for k, c in e.items()} for i, e in self.estimators.items()},
-                "loop_gains": lerp(self.loop_gains)}
+        table, layout = self._packed
+        if len(v) == 1:
+            row = table[0]
+        else:
+            k = int(min(max(np.searchsorted(v, velocity_ft_s) - 1, 0), len(v) - 2))
+            w = min(max((velocity_ft_s - v[k]) / (v[k + 1] - v[k]), 0.0), 1.0)
+            row = table[k] + w * (table[k + 1] - table[k])
+        out = {"gains": {}, "estimators": {i: {} for i in self.estimators}}
+        for key, (a, b, scalar) in layout.items():
+            value = float(row[a]) if scalar and key[0] != "gains" else row[a:b]
+            if key[0] == "gains":
+                out["gains"][key[1]] = value
+            elif key[0] == "estimators":
+                out["estimators"][key[1]][key[2]] = value
+            else:
+                out[key[0]] = value
+        return out
 
 
 def stage_schedule(slices, fixed_slice, planes, *, pitch_yaw_only):
@@ -120,21 +152,21 @@ def stage_schedule(slices, fixed_slice, planes, *, pitch_yaw_only):
 
 
 def tustin(numerator, denominator, dt):
-    """Discrete biquad ``(b0, b1, b2), (a1, a2)`` (``a0 = 1``) of ``(n2 s^2 + n1 s + n0) / (s^2 + d1 s + d0)``
+    """Discrete biquad ``(b0, b1, b2, a1, a2)`` (``a0 = 1``) of ``(n2 s^2 + n1 s + n0) / (s^2 + d1 s + d0)``
     by the bilinear transform ``s = (2/dt)(z - 1)/(z + 1)``."""
     n2, n1, n0 = numerator
     d1, d0 = denominator
     k = 2.0 / dt
     a0 = k * k + d1 * k + d0
-    return (np.array([n2 * k * k + n1 * k + n0, 2.0 * (n0 - n2 * k * k), n2 * k * k - n1 * k + n0]) / a0,
-            np.array([2.0 * (d0 - k * k), k * k - d1 * k + d0]) / a0)
+    return ((n2 * k * k + n1 * k + n0) / a0, 2.0 * (n0 - n2 * k * k) / a0, (n2 * k * k - n1 * k + n0) / a0,
+            2.0 * (d0 - k * k) / a0, (k * k - d1 * k + d0) / a0)
 
 
 def biquad_step(state, coefficients, u):
     """One step of the transposed direct form II; returns ``(y, new_state)``."""
-    b, a = coefficients
-    y = b[0] * u + state[0]
-    return y, (b[1] * u - a[0] * y + state[1], b[2] * u - a[1] * y)
+    b0, b1, b2, a1, a2 = coefficients
+    y = b0 * u + state[0]
+    return y, (b1 * u - a1 * y + state[1], b2 * u - a2 * y)
 
 
 @dataclasses.dataclass
@@ -188,7 +220,7 @@ def fcs_step(schedule, memory, dt, velocity_ft_s, signals, deflections, accelera
     lowpass = tustin((0.0, 0.0, w * w), (2.0 * zeta * w, w * w), dt)
     demands = np.zeros(3)
     for k, demand in enumerate(DEMANDS):
-        raw = -float(np.dot(now["gains"][demand], [values.get(n, 0.0) for n in schedule.feedback[demand]]))
+        raw = -sum(g * values.get(n, 0.0) for g, n in zip(now["gains"][demand].tolist(), schedule.feedback[demand]))
         demands[k], memory.lowpass[demand] = biquad_step(memory.lowpass.get(demand, (0.0, 0.0)), lowpass, raw)
     for name in {n for names in schedule.feedback.values() for n in names if n.endswith("_int")}:
         memory.integrals[name] = values[name] + dt * values.get(name[:-4], 0.0)

@@ -22,7 +22,7 @@ per tank and the actuators' ``(x, delta, delta')`` per gimbal plane:
    held load torques ``T = -I_e e . w' + m_e l_e e . (d x f_g)`` (the linear model's tail-wags-dog
    torque: ``e`` the gimbal axis, ``d`` the thrust axis, ``f_g`` the specific force at the gimbal).
 
-Between steps (sample period = step): guidance and FCS from the IMU (attitude and rates of the
+Between steps (sample period = step; the guidance every ``GUIDANCE_PERIOD_S``): guidance and FCS from the IMU (attitude and rates of the
 state, accelerometer of the last step), the RCS phase plane, the friction logic, then events:
 fairing jettison at its time, stage-1 cut-off and separation when its usable propellant is out,
 stage-2 ignition after the coast, and cut-off when the osculating orbit's semi-major axis reaches
@@ -39,9 +39,9 @@ import numpy as np
 from robustlv.casegen.atmosphere import standard_atmosphere
 from robustlv.sim.history import TimeHistory
 from robustlv.sim.pendulum import pendulum_dynamics
-from robustlv.sim6dof import quaternion
+from robustlv.sim6dof import kernel, quaternion
 from robustlv.sim6dof.aerodynamics import aero_loads
-from robustlv.sim6dof.air_data import air_data
+from robustlv.sim6dof.air_data import AirData, air_data
 from robustlv.sim6dof.earth import (
     ecef_to_eci,
     ecef_to_geodetic,
@@ -67,7 +67,9 @@ from robustlv.sim6dof.winds import gust_samples, wind_east_north
 EVENTS = ("lift_off", "fairing_jettison", "separation", "ignition", "cut_off")
 PLANES_PER_VECTOR = 9
 RECORD_PERIOD_S = 0.1
+GUIDANCE_PERIOD_S = 0.1
 SLOSH_MIN_ACCEL_FT_S2 = 1.0
+_ATMOSPHERE = kernel.atmosphere_table()
 
 
 @dataclasses.dataclass
@@ -263,6 +265,72 @@ def _target_axis_ft(vehicle):
     return re + 0.5 * (vehicle.orbit.perigee_nmi + vehicle.orbit.apogee_nmi) * NMI_FT
 
 
+def kernel_inputs(vehicle, phase):
+    """The static inputs of :func:`robustlv.sim6dof.kernel.derivative` for a phase (a dict of packed tuples)."""
+    stage, earth, mass = phase.stage, vehicle.earth, phase.mass
+    wind = vehicle.parameters.wind
+    engines = stage.engines
+    aero = stage.aero
+    block = stage.actuators
+    return {
+        "earth": (earth.equatorial_radius_ft, earth.flattening, earth.gm_ft3_s2, earth.rotation_rad_s, earth.j2),
+        "atmosphere": _ATMOSPHERE,
+        "wind": (wind.peak_speed_ft_s, wind.peak_altitude_ft, wind.shear_band_ft,
+                 math.radians(wind.toward_azimuth_deg)),
+        "mass": (mass.mass_slug, mass.cg_x_ft, mass.ixx_slug_ft2, mass.iyy_slug_ft2,
+                 np.ascontiguousarray(mass.slosh_mass_slug), np.ascontiguousarray(mass.pendulum_length_ft),
+                 np.ascontiguousarray(mass.hinge_x_ft)),
+        "engines": (engines.positions_ft, engines.pitch_plane, engines.yaw_plane,
+                    engines.vacuum_thrust_lbf * (1.0 if phase.burning else 0.0), engines.exit_area_ft2,
+                    engines.mass_flow_slug_s, phase.burning),
+        "aero": (aero.mach, aero.alpha_rad, aero.beta_rad, aero.table, aero.cmq_per_rad, aero.ref_area_ft2,
+                 aero.ref_length_ft, aero.mrc_ft),
+        "actuators": (block.loop_gain_per_s, block.moment_arm_ft, block.stiffness_ft_lbf_rad, block.inertia_slug_ft2,
+                      block.damping_ft_lbf_s_rad, block.max_deflection_rad, block.rate_limit_rad_s,
+                      block.dynamic_friction_ft_lbf),
+    }
+
+
+def _kernel_args(static, phase, held):
+    stuck, direction, noise = held.mode
+    return (static["earth"], static["atmosphere"], static["wind"], held.gust_ft_s * phase.stage.gust_direction,
+            static["mass"], static["engines"], static["aero"],
+            (phase.stage.jet_positions_ft, phase.stage.jet_directions, _jets(phase, held)),
+            static["actuators"] + (np.asarray(stuck, bool), np.asarray(direction, float), np.asarray(noise, float),
+                                   held.commands, held.torques),
+            held.damping, phase.stage.accelerometer_ft, SLOSH_MIN_ACCEL_FT_S2)
+
+
+def _jets(phase, held):
+    n = len(phase.stage.jet_positions_ft)
+    return held.jets if len(held.jets) == n else np.zeros(n)
+
+
+def kernel_rates(vehicle, phase, held, t, x, static=None):
+    """The compiled derivative and its AUX signals (:mod:`robustlv.sim6dof.kernel`) at ``(t, x)``."""
+    static = static or kernel_inputs(vehicle, phase)
+    return kernel.derivative(t, x.copy(), *_kernel_args(static, phase, held))
+
+
+def _signals(vehicle, phase, held, x, aux):
+    """The recorded and fed-back signals of a step from the kernel's AUX (as ``rates(record=True)`` gives them)."""
+    aux = dict(zip(kernel.AUX, aux))
+    n_t = phase.n_tanks
+    act = x[SIZE + 4 * n_t:]
+    lat, lon = aux["latitude"], aux["longitude"]
+    dy, dz = gimbal_angles(phase.stage.engines, act[1::3])
+    cy = np.cos(dy)
+    return {"lat": lat, "lon": lon, "height": aux["height"], "frame": local_frame(lat, lon),
+            "air": AirData(aux["airspeed"], aux["alpha"], aux["beta"], aux["qbar"], aux["mach"]),
+            "thrust": aux["thrust"], "specific": np.array([aux["f_x"], aux["f_y"], aux["f_z"]]),
+            "wdot": np.array([aux["wdot_x"], aux["wdot_y"], aux["wdot_z"]]), "acc_y": aux["acc_y"],
+            "acc_z": aux["acc_z"], "axes": np.column_stack([cy * np.cos(dz), cy * np.sin(dz), -np.sin(dy)]),
+            "cg": np.array([phase.mass.at(x[MASS])[0], 0.0, 0.0]), "slosh": x[SIZE:SIZE + 4 * n_t], "act": act,
+            "act_rates": phase.stage.actuators.derivative(0.0, act, np.concatenate([held.commands, held.torques]),
+                                                          held.mode),
+            "c": quaternion.to_matrix(x[ATTITUDE])}
+
+
 def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECORD_PERIOD_S):
     """Fly ``vehicle`` from lift-off to insertion (or ``until_s``).
 
@@ -289,6 +357,7 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECO
     end = min(until_s if until_s is not None else max_time_s, max_time_s)
     gusts = gust_samples(p.wind, end, dt, seed)
     phase = Phase(stage1, True, True, None)
+    static = kernel_inputs(vehicle, phase)
     x = initial_state(vehicle, phase)
     held = Held(np.zeros(phase.n_planes), np.zeros(phase.n_planes), np.zeros(0), 0.0, _damping(stage1, 0.0),
                 stage1.actuators.initial_mode())
@@ -300,8 +369,9 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECO
     rcs_mode = None
     accelerations = {"acc_y": 0.0, "acc_z": 0.0}
     record_every = max(1, round(record_period_s / dt))
+    guidance_every = max(1, round(GUIDANCE_PERIOD_S / dt))
+    sampled = {s.number: s.actuators.sample_s is not None for s in vehicle.stages}
     k = 0
-    t = 0.0
     while True:
         t = k * dt
         events_before = len(events)
@@ -326,26 +396,25 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECO
             rcs_mode = stage2.roll_rcs.initial_mode() if stage2.roll_rcs else None
             events["ignition"] = t
             ignition_time = None
-        burnt_out = phase.stage.number == 2 and phase.burning and x[MASS] <= phase.mass.dry_mass_slug
-        r_eci, v_eci = ecef_to_eci(vehicle.earth, t, x[POSITION], x[VELOCITY])
-        elements = orbit_elements(vehicle.earth, r_eci, v_eci)
-        reached = phase.stage.number == 2 and phase.burning and elements.semi_major_axis_ft >= target_a
-        if burnt_out or reached:
-            events["cut_off"] = t
-            phase = Phase(stage2, False, phase.fairing_on, None)
-        # guidance and FCS
+        elements = None
+        if phase.stage.number == 2 and phase.burning:
+            r_eci, v_eci = ecef_to_eci(vehicle.earth, t, x[POSITION], x[VELOCITY])
+            elements = orbit_elements(vehicle.earth, r_eci, v_eci)
+            if x[MASS] <= phase.mass.dry_mass_slug or elements.semi_major_axis_ft >= target_a:
+                events["cut_off"] = t
+                phase = Phase(stage2, False, phase.fairing_on, None)
+        if len(events) > events_before:
+            static = kernel_inputs(vehicle, phase)
         stage = phase.stage
-        if stage.number == 1:
-            table_time = t
-        else:
-            table_time = stage.trajectory_start_s + (t - events.get("ignition", t))
-        q_cmd = attitude_command(vehicle.guidance, vehicle.earth, stage.number, table_time, t, x[POSITION],
-                                 x[VELOCITY])
+        table_time = t if stage.number == 1 else stage.trajectory_start_s + (t - events.get("ignition", t))
+        if k % guidance_every == 0 or len(events) > events_before:
+            q_cmd = attitude_command(vehicle.guidance, vehicle.earth, stage.number, table_time, t, x[POSITION],
+                                     x[VELOCITY])
         errors = quaternion.error_angles(q_cmd, x[ATTITUDE])
         w = x[RATE]
-        deflections = x[SIZE + 4 * phase.n_tanks + 1::3]
-        airspeed = float(np.linalg.norm(x[VELOCITY]))
         if phase.burning:
+            deflections = x[SIZE + 4 * phase.n_tanks + 1::3]
+            airspeed = float(np.linalg.norm(x[VELOCITY]))
             commands, demands = fcs_step(stage.schedule, memory, dt, airspeed,
                                          {"phi": errors[0], "theta": errors[1], "psi": errors[2], "p": w[0],
                                           "q": w[1], "r": w[2]}, deflections, accelerations)
@@ -363,26 +432,39 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECO
             held.jets = rcs_mode[1]
         elif len(held.jets):
             held.jets = np.zeros_like(held.jets)
-        if stage.actuators.sample_s is not None:
+        if sampled[stage.number]:
             act = x[SIZE + 4 * phase.n_tanks:]
             act, held.mode = stage.actuators.update(k, t, act, np.concatenate([held.commands, held.torques]),
                                                     held.mode)
             x[SIZE + 4 * phase.n_tanks:] = act
-        k1, signals = rates(vehicle, phase, held, t, x, record=True)
-        accelerations = {"acc_y": signals["acc_y"], "acc_z": signals["acc_z"]}
         last = "cut_off" in events or t >= end - 1e-9
+        x_new, aux = kernel.rk4_step(t, x, dt, *_kernel_args(static, phase, held))
+        accelerations = {"acc_y": aux[0], "acc_z": aux[1]}
+        signals = None
         if k % record_every == 0 or len(events) > events_before or last:
+            signals = _signals(vehicle, phase, held, x, aux)
+            if elements is None:
+                r_eci, v_eci = ecef_to_eci(vehicle.earth, t, x[POSITION], x[VELOCITY])
+                elements = orbit_elements(vehicle.earth, r_eci, v_eci)
             row = _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_time)
-            if names is None:
-                names = tuple(row)
+            names = names or tuple(row)
             rows.append([row[n] for n in names])
         if last:
             break
-        held.torques = load_torques(phase, signals)
-        x = _rk4(vehicle, phase, held, t, x, dt, k1)
+        held.torques = _load_torques(phase, x, aux)
+        x = x_new
         k += 1
     history = TimeHistory(np.array([r[0] for r in rows]), names[1:], np.array(rows).T[1:].copy())
     return Flight(history, events, time.perf_counter() - start)
+
+
+def _load_torques(phase, x, aux):
+    """:func:`load_torques` from the kernel's AUX (compiled)."""
+    stage = phase.stage
+    return kernel.load_torques(x, aux, phase.n_tanks, stage.engines.positions_ft, stage.engines.pitch_plane,
+                               stage.engines.yaw_plane, stage.plane_engine, stage.plane_axis,
+                               phase.mass.at(x[MASS])[0], stage.nozzle_mass_slug, stage.nozzle_arm_ft,
+                               stage.nozzle_inertia_slug_ft2)
 
 
 def _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_time):
@@ -459,18 +541,23 @@ def fly_unguided(vehicle, *, max_time_s=3000.0, record_period_s=RECORD_PERIOD_S)
                 stage.actuators.initial_mode())
     events, rows, names = {"lift_off": 0.0}, [], None
     record_every = max(1, round(record_period_s / dt))
+    static = kernel_inputs(vehicle, phase)
     k = 0
     while True:
         t = k * dt
         if phase.burning and x[MASS] <= phase.mass.dry_mass_slug:
             phase = Phase(stage, False, True, None)
+            static = kernel_inputs(vehicle, phase)
             events["cut_off"] = t
-        k1, signals = rates(vehicle, phase, held, t, x, record=True)
-        climbing = float(x[VELOCITY] @ signals["frame"][2])
+        x_new, aux = kernel.rk4_step(t, x, dt, *_kernel_args(static, phase, held))
+        lat, lon = aux[8], aux[9]
+        up = (math.cos(lat) * math.cos(lon), math.cos(lat) * math.sin(lon), math.sin(lat))
+        climbing = x[3] * up[0] + x[4] * up[1] + x[5] * up[2]
         last = (not phase.burning and climbing < 0.0) or t >= max_time_s
         if last:
             events["apogee"] = t
         if k % record_every == 0 or last:
+            signals = _signals(vehicle, phase, held, x, aux)
             r_eci, v_eci = ecef_to_eci(vehicle.earth, t, x[POSITION], x[VELOCITY])
             row = _row(vehicle, phase, t, x, signals, orbit_elements(vehicle.earth, r_eci, v_eci), np.zeros(3),
                        np.zeros(3), held, t)
@@ -478,7 +565,7 @@ def fly_unguided(vehicle, *, max_time_s=3000.0, record_period_s=RECORD_PERIOD_S)
             rows.append([row[n] for n in names])
         if last:
             break
-        x = _rk4(vehicle, phase, held, t, x, dt, k1)
+        x = x_new
         k += 1
     history = TimeHistory(np.array([r[0] for r in rows]), names[1:], np.array(rows).T[1:].copy())
     return Flight(history, events, time.perf_counter() - start)

@@ -54,7 +54,7 @@ class MassSchedule:
     def at(self, mass_slug):
         """``(cg_x, ixx, iyy, d iyy/dm, d ixx/dm)`` at vehicle mass ``mass_slug``."""
         m = self.mass_slug
-        k = int(np.clip(np.searchsorted(m, mass_slug) - 1, 0, len(m) - 2))
+        k = min(max(int(np.searchsorted(m, mass_slug)) - 1, 0), len(m) - 2)
         w = (mass_slug - m[k]) / (m[k + 1] - m[k])
         dm = m[k + 1] - m[k]
         lerp = (lambda c: c[k] + w * (c[k + 1] - c[k]))
@@ -65,7 +65,7 @@ class MassSchedule:
     def slosh_at(self, mass_slug):
         """Per tank ``(mass, station, pendulum length, pivot station)`` at vehicle mass ``mass_slug``."""
         m = self.mass_slug
-        k = int(np.clip(np.searchsorted(m, mass_slug) - 1, 0, len(m) - 2))
+        k = min(max(int(np.searchsorted(m, mass_slug)) - 1, 0), len(m) - 2)
         w = (mass_slug - m[k]) / (m[k + 1] - m[k])
         return tuple(c[:, k] + w * (c[:, k + 1] - c[:, k]) for c in
                      (self.slosh_mass_slug, self.slosh_x_ft, self.pendulum_length_ft, self.hinge_x_ft))
