@@ -1,0 +1,125 @@
+"""The 6-DOF flight of classic_lv: the compiled kernel against the Python right-hand side and the sim blocks it
+repeats, and the whole flight from the pad to cut-off (events, inclination, loads, insertion)."""
+
+import dataclasses
+import math
+import pathlib
+import shutil
+
+import numpy as np
+import pytest
+
+from robustlv.data import load_case
+from robustlv.sim.pendulum import pendulum_dynamics
+from robustlv.sim6dof import flight_vehicle, fly, nominal_parameters
+from robustlv.sim6dof.flight import Held, Phase, initial_state, kernel_rates, rates
+from robustlv.sim6dof.parameters import WindProfile
+from robustlv.static.performance import Dispersions
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SITE = """
+[launch_site]
+latitude_deg = 28.5
+longitude_deg = -80.6
+azimuth_deg = 86.8
+
+[orbit]
+perigee_nmi = 100.0
+apogee_nmi = 100.0
+inclination_deg = 28.5
+"""
+
+
+@pytest.fixture(scope="module")
+def case(tmp_path_factory):
+    """classic_lv, with a launch site and target orbit added to a copy while the bundled case has none."""
+    bundled = load_case(ROOT / "cases" / "classic_lv")
+    if bundled.launch_site is not None and bundled.orbit is not None:
+        return bundled
+    folder = tmp_path_factory.mktemp("case") / "classic_lv"
+    shutil.copytree(ROOT / "cases" / "classic_lv", folder)
+    (folder / "case.toml").write_text((folder / "case.toml").read_text() + SITE)
+    return load_case(folder)
+
+
+@pytest.fixture(scope="module")
+def whole_flight(case):
+    vehicle = flight_vehicle(case)
+    return vehicle, fly(vehicle)
+
+
+def _disturbed_state(vehicle, phase, rng):
+    """A state off the pad: moving, rotating, gimbals deflected, slosh masses displaced."""
+    x = initial_state(vehicle, phase)
+    x[3:6] += rng.normal(0.0, 300.0, 3)
+    x[10:13] += rng.normal(0.0, 0.02, 3)
+    x[0:3] += 20000.0 * x[0:3] / np.linalg.norm(x[0:3])
+    n_t = phase.n_tanks
+    for k in range(n_t):
+        x[14 + 4 * k:18 + 4 * k] = rng.normal(0.0, [0.3, 0.3, 0.2, 0.2])
+    x[14 + 4 * n_t:] = rng.normal(0.0, 0.01, 3 * phase.n_planes)
+    return x
+
+
+@pytest.mark.parametrize("stage_number", [1, 2])
+def test_compiled_kernel_matches_the_python_right_hand_side(case, stage_number):
+    """Source: a second implementation side by side: flight.rates, which calls robustlv.sim.pendulum and
+    robustlv.sim.gimbal themselves, at a disturbed state with wind, gust, RCS and load torques. The only
+    difference is the kernel's tabulated atmosphere (log-linear every 100 ft: 1e-6 relative)."""
+    parameters = dataclasses.replace(nominal_parameters(case), wind=WindProfile(peak_speed_ft_s=150.0))
+    vehicle = flight_vehicle(case, parameters)
+    stage = vehicle.stages[stage_number - 1]
+    phase = Phase(stage, True, True, stage.roll_rcs)
+    rng = np.random.default_rng(stage_number)
+    x = _disturbed_state(vehicle, phase, rng)
+    jets = rng.choice([-3.0, 0.0, 3.0], len(stage.jet_positions_ft)).astype(float)
+    held = Held(rng.normal(0.0, 0.02, phase.n_planes), rng.normal(0.0, 50.0, phase.n_planes), jets, 12.0,
+                np.full(phase.n_tanks, 0.01), stage.actuators.initial_mode())
+    reference = rates(vehicle, phase, held, 30.0, x)
+    compiled, _ = kernel_rates(vehicle, phase, held, 30.0, x)
+    scale = np.maximum(np.abs(reference), 1e-6)
+    assert np.max(np.abs(compiled - reference) / scale) < 1e-4
+    assert np.allclose(compiled, reference, rtol=1e-4, atol=1e-9)
+
+
+def test_the_pendulum_block_agrees_with_the_kernel_small_angle_frequency():
+    """Source: robustlv.sim.pendulum (the reused block): at small angles its lateral acceleration is
+    -(A_x / l) y, the spring-mass slosh frequency w^2 = A_x / l that the mass schedule's l = g0 / w_1g^2 gives."""
+    length = 32.174 / 3.11 ** 2
+    _, acceleration, _ = pendulum_dynamics(length, 0.0, (1e-4, 0.0, 0.0, 0.0), (2 * 32.174, 0.0, 0.0))
+    assert acceleration[1] == pytest.approx(-(2 * 32.174 / length) * 1e-4, rel=1e-6)
+
+
+def test_whole_flight_events_inclination_and_loads(case, whole_flight):
+    """Source: the issue's whole-flight checks. The events follow the description (stage-1 burn of its usable
+    propellant at n F_vac / (Isp g0), the coast, the fairing at its time); the inclination control brings the
+    orbit plane within 0.1 deg of the target's; the largest Q-alpha stays below the static analysis's dispersed
+    bound Qbar_max x alpha_max (robustlv.static.performance with its default 4 deg dispersion)."""
+    vehicle, flight = whole_flight
+    events = flight.events
+    assert list(events) == ["lift_off", "separation", "ignition", "fairing_jettison", "cut_off"]
+    engines = vehicle.stages[0].engines
+    schedule = vehicle.stages[0].mass[True]
+    burn = (schedule.full_mass_slug - schedule.dry_mass_slug) / engines.mass_flow_slug_s
+    assert events["separation"] == pytest.approx(burn, abs=0.02)
+    assert events["ignition"] == pytest.approx(events["separation"] + vehicle.parameters.coast_s, abs=1e-9)
+    h = flight.history
+    assert h["inclination_deg"][-1] == pytest.approx(case.orbit.inclination_deg, abs=0.1)
+    bound = max(case.stage(1).trajectory.qbar_psf) * Dispersions().alpha_max_deg
+    assert np.max(np.abs(h["qalpha_psf_deg"])) < bound
+    assert np.max(np.abs(h["theta_error_deg"][h.time_s > 30.0])) < 5.0
+
+
+def test_whole_flight_reaches_the_target_orbit(case, whole_flight):
+    """Source: the issue's insertion check (perigee and apogee within a few nmi, here 5). It needs a reference
+    trajectory that reaches the target's energy; the check is skipped, saying so, while the case's does not."""
+    trajectory = case.stage(2).trajectory
+    vehicle, flight = whole_flight
+    mu, re = vehicle.earth.gm_ft3_s2, vehicle.earth.equatorial_radius_ft
+    r_end = re + trajectory.altitude_ft[-1]
+    if trajectory.velocity_ft_s[-1] < 0.95 * math.sqrt(mu / r_end):
+        pytest.skip(f"the case's reference trajectory ends at {trajectory.velocity_ft_s[-1]:.0f} ft/s, below orbital "
+                    f"speed ({math.sqrt(mu / r_end):.0f} ft/s): no orbit to reach yet")
+    h = flight.history
+    assert h["perigee_nmi"][-1] == pytest.approx(case.orbit.perigee_nmi, abs=5.0)
+    assert h["apogee_nmi"][-1] == pytest.approx(case.orbit.apogee_nmi, abs=5.0)
