@@ -108,11 +108,12 @@ class Held:
 
 @dataclasses.dataclass(frozen=True)
 class Flight:
-    """A flown trajectory: the histories, the event times, and the run's wall-clock time."""
+    """A flown trajectory: the histories, the event times, the run's wall-clock time and the final state."""
 
     history: TimeHistory
     events: dict
     wall_s: float
+    state: np.ndarray
 
     @property
     def realtime_factor(self):
@@ -455,7 +456,7 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECO
         x = x_new
         k += 1
     history = TimeHistory(np.array([r[0] for r in rows]), names[1:], np.array(rows).T[1:].copy())
-    return Flight(history, events, time.perf_counter() - start)
+    return Flight(history, events, time.perf_counter() - start, x.copy())
 
 
 def _load_torques(phase, x, aux):
@@ -568,4 +569,4 @@ def fly_unguided(vehicle, *, max_time_s=3000.0, record_period_s=RECORD_PERIOD_S)
         x = x_new
         k += 1
     history = TimeHistory(np.array([r[0] for r in rows]), names[1:], np.array(rows).T[1:].copy())
-    return Flight(history, events, time.perf_counter() - start)
+    return Flight(history, events, time.perf_counter() - start, x.copy())

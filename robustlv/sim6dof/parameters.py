@@ -61,8 +61,9 @@ class FlightParameters:
     payload_mass_slug: float = spec("slug", "payload mass", low=0, low_open=True)
     coast_s: float = spec("s", "coast from stage-1 cut-off and separation to stage-2 ignition", default=2.0,
                           low=0, high=60)
-    step_s: float = spec("s", "integration step (fixed-step RK4; the FCS, RCS and noise sample at it too)",
-                         default=0.01, low=1e-4, high=0.05)
+    step_s: float = spec("s", "integration step (fixed-step RK4; the FCS, RCS and friction logic sample at it); "
+                         "0.02 s flies classic_lv's insertion within 1 ft/s and 100 ft of a 0.01 s flight",
+                         default=0.02, low=1e-4, high=0.05)
 
     def stage(self, number):
         """The :class:`StagePerformance` of stage ``number``."""
