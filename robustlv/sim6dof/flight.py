@@ -13,7 +13,9 @@ per tank and the actuators' ``(x, delta, delta')`` per gimbal plane:
    (:mod:`~robustlv.sim6dof.aerodynamics`), RCS jets.
 3. Slosh: each tank's spherical pendulum (:func:`robustlv.sim.pendulum.pendulum_dynamics`) hangs
    from its pivot (the hinge station of the mass schedule) and feels the specific force at the
-   pivot, ``F/m + w' x d + w x (w x d)`` (``w'`` of the rigid body before the slosh loads);
+   pivot, ``a + w' x d + w x (w x d)``, with the rigid body's acceleration ``a`` and ``w'`` including
+   the slosh loads themselves (the coupling that raises the coupled slosh frequencies above the
+   tanks' own): ``kernel.SLOSH_PASSES`` passes from the quasi-static estimate ``F / m``;
    its force ``m_s (-(A + r''))`` acts at the mass. The rigid body's translational mass is the
    vehicle's minus the slosh masses (the linear model's convention). Below an axial specific force of
    ``SLOSH_MIN_ACCEL_FT_S2`` (coasting: the liquid floats, which a pendulum cannot represent) the
@@ -114,6 +116,7 @@ class Flight:
     events: dict
     wall_s: float
     state: np.ndarray
+    snapshots: dict = dataclasses.field(default_factory=dict)
 
     @property
     def realtime_factor(self):
@@ -159,24 +162,29 @@ def rates(vehicle, phase, held, t, x, record=False):
     specific = force / m
     out = np.empty_like(x)
     masses, _, lengths, hinges = phase.mass.slosh_at(m)
-    slosh_force, slosh_moment = np.zeros(3), np.zeros(3)
-    for k in range(n_t):
-        d = np.array([hinges[k] - cg_x, 0.0, 0.0])
-        a_pivot = specific + cross(wdot0, d) + cross(w, cross(w, d))
-        length = lengths[k]
-        friction = 2.0 * held.damping[k] * math.sqrt(max(a_pivot[0], 0.0) / length)
-        lateral = slosh[4 * k:4 * k + 4]
-        if a_pivot[0] < SLOSH_MIN_ACCEL_FT_S2:
-            y, z = lateral[0], lateral[1]
-            position = np.array([-math.sqrt(max(length * length - y * y - z * z, 0.0)), y, z])
-            acceleration, reaction = np.zeros(3), -a_pivot
-            lateral = np.array([y, z, 0.0, 0.0])
-        else:
-            position, acceleration, reaction = pendulum_dynamics(length, friction, lateral, a_pivot)
-        f = masses[k] * reaction
-        slosh_force += f
-        slosh_moment += cross(d + position, f)
-        out[SIZE + 4 * k:SIZE + 4 * k + 4] = (lateral[2], lateral[3], acceleration[1], acceleration[2])
+    rigid_mass = m - masses.sum()
+    acc_body, wdot_est = specific, wdot0
+    for _ in range(kernel.SLOSH_PASSES):
+        slosh_force, slosh_moment = np.zeros(3), np.zeros(3)
+        for k in range(n_t):
+            d = np.array([hinges[k] - cg_x, 0.0, 0.0])
+            a_pivot = acc_body + cross(wdot_est, d) + cross(w, cross(w, d))
+            length = lengths[k]
+            friction = 2.0 * held.damping[k] * math.sqrt(max(a_pivot[0], 0.0) / length)
+            lateral = slosh[4 * k:4 * k + 4]
+            if a_pivot[0] < SLOSH_MIN_ACCEL_FT_S2:
+                y, z = lateral[0], lateral[1]
+                position = np.array([-math.sqrt(max(length * length - y * y - z * z, 0.0)), y, z])
+                acceleration, reaction = np.zeros(3), -a_pivot
+                lateral = np.array([y, z, 0.0, 0.0])
+            else:
+                position, acceleration, reaction = pendulum_dynamics(length, friction, lateral, a_pivot)
+            f = masses[k] * reaction
+            slosh_force += f
+            slosh_moment += cross(d + position, f)
+            out[SIZE + 4 * k:SIZE + 4 * k + 4] = (lateral[2], lateral[3], acceleration[1], acceleration[2])
+        acc_body = (force + slosh_force) / rigid_mass
+        wdot_est = (moment + slosh_moment - gyroscopic) / np.array([ixx, iyy, iyy])
     rigid = x[:SIZE].copy()
     rigid[MASS] = m - masses.sum()
     out[:SIZE] = body_derivative(earth, rigid, force + slosh_force, moment + slosh_moment, inertia, inertia_rate,
@@ -332,7 +340,7 @@ def _signals(vehicle, phase, held, x, aux):
             "c": quaternion.to_matrix(x[ATTITUDE])}
 
 
-def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECORD_PERIOD_S):
+def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECORD_PERIOD_S, snapshot_times_s=()):
     """Fly ``vehicle`` from lift-off to insertion (or ``until_s``).
 
     Parameters
@@ -346,6 +354,9 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECO
         Stop here if no cut-off came.
     record_period_s : float
         Record the signals every this many seconds (a multiple of the step), at every event and at the end.
+    snapshot_times_s : sequence of float
+        Keep ``(state, phase, held inputs)`` at the first step at or after each of these times, in
+        ``Flight.snapshots`` (for :mod:`robustlv.sim6dof.linearisation`).
 
     Returns
     -------
@@ -353,6 +364,7 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECO
     """
     start = time.perf_counter()
     p = vehicle.parameters
+    snapshots, pending = {}, sorted(snapshot_times_s)
     dt = p.step_s
     stage1, stage2 = vehicle.stages
     end = min(until_s if until_s is not None else max_time_s, max_time_s)
@@ -439,6 +451,8 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECO
                                                     held.mode)
             x[SIZE + 4 * phase.n_tanks:] = act
         last = "cut_off" in events or t >= end - 1e-9
+        while pending and t >= pending[0] - 1e-9:
+            snapshots[pending.pop(0)] = (x.copy(), dataclasses.replace(phase), dataclasses.replace(held), t)
         x_new, aux = kernel.rk4_step(t, x, dt, *_kernel_args(static, phase, held))
         accelerations = {"acc_y": aux[0], "acc_z": aux[1]}
         signals = None
@@ -456,7 +470,7 @@ def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECO
         x = x_new
         k += 1
     history = TimeHistory(np.array([r[0] for r in rows]), names[1:], np.array(rows).T[1:].copy())
-    return Flight(history, events, time.perf_counter() - start, x.copy())
+    return Flight(history, events, time.perf_counter() - start, x.copy(), snapshots)
 
 
 def _load_torques(phase, x, aux):

@@ -20,6 +20,7 @@ from numba import njit
 from robustlv.casegen.atmosphere import standard_atmosphere
 
 ATMOSPHERE_STEP_FT = 100.0
+SLOSH_PASSES = 3
 ATMOSPHERE_RANGE_FT = (-4000.0, 1500000.0)
 AUX = ("acc_y", "acc_z", "wdot_x", "wdot_y", "wdot_z", "f_x", "f_y", "f_z", "latitude", "longitude", "height",
        "alpha", "beta", "qbar", "mach", "airspeed", "thrust")
@@ -175,35 +176,47 @@ def derivative(t, x, earth, atmosphere, wind, gust, mass, engines, aero, jets, a
     gyro = _cross(w, inertia_diag * w) + inertia_rate * w
     wdot0 = (moment - gyro) / inertia_diag
     specific = force / m
+    ms_k = np.empty(n_t)
+    ls_k = np.empty(n_t)
+    d_k = np.empty(n_t)
+    for kt in range(n_t):
+        ms_k[kt] = s_mass[kt, km] + wm * (s_mass[kt, km + 1] - s_mass[kt, km])
+        ls_k[kt] = s_len[kt, km] + wm * (s_len[kt, km + 1] - s_len[kt, km])
+        d_k[kt] = s_hinge[kt, km] + wm * (s_hinge[kt, km + 1] - s_hinge[kt, km]) - cg_x
+    moving = ms_k.sum()
+    acc_body = specific
+    wdot_est = wdot0
     slosh_force = np.zeros(3)
     slosh_moment = np.zeros(3)
-    moving = 0.0
-    for kt in range(n_t):
-        ms = s_mass[kt, km] + wm * (s_mass[kt, km + 1] - s_mass[kt, km])
-        ls = s_len[kt, km] + wm * (s_len[kt, km + 1] - s_len[kt, km])
-        hinge = s_hinge[kt, km] + wm * (s_hinge[kt, km + 1] - s_hinge[kt, km])
-        moving += ms
-        d = np.array([hinge - cg_x, 0.0, 0.0])
-        a_pivot = specific + _cross(wdot0, d) + _cross(w, _cross(w, d))
-        base = 14 + 4 * kt
-        y, z, ydot, zdot = x[base], x[base + 1], x[base + 2], x[base + 3]
-        if a_pivot[0] < slosh_min:
-            xs = -math.sqrt(max(ls * ls - y * y - z * z, 0.0))
-            reaction = -a_pivot
-            out[base], out[base + 1], out[base + 2], out[base + 3] = 0.0, 0.0, 0.0, 0.0
-        else:
-            fr = 2.0 * damping[kt] * math.sqrt(max(a_pivot[0], 0.0) / ls)
-            l2 = ls * ls
-            depth2 = l2 - y * y - z * z
-            xs = -math.sqrt(max(depth2, 1e-12))
-            xdot = -(y * ydot + z * zdot) / xs
-            lam = (xs * a_pivot[0] + y * a_pivot[1] + z * a_pivot[2] - xdot * xdot - ydot * ydot - zdot * zdot) / l2
-            reaction = np.array([fr * xdot - lam * xs, fr * ydot - lam * y, fr * zdot - lam * z])
-            acc = -reaction - a_pivot
-            out[base], out[base + 1], out[base + 2], out[base + 3] = ydot, zdot, acc[1], acc[2]
-        fs = ms * reaction
-        slosh_force += fs
-        slosh_moment += _cross(d + np.array([xs, y, z]), fs)
+    for _ in range(SLOSH_PASSES):
+        slosh_force = np.zeros(3)
+        slosh_moment = np.zeros(3)
+        for kt in range(n_t):
+            ls = ls_k[kt]
+            d = np.array([d_k[kt], 0.0, 0.0])
+            a_pivot = acc_body + _cross(wdot_est, d) + _cross(w, _cross(w, d))
+            base = 14 + 4 * kt
+            y, z, ydot, zdot = x[base], x[base + 1], x[base + 2], x[base + 3]
+            if a_pivot[0] < slosh_min:
+                xs = -math.sqrt(max(ls * ls - y * y - z * z, 0.0))
+                reaction = -a_pivot
+                out[base], out[base + 1], out[base + 2], out[base + 3] = 0.0, 0.0, 0.0, 0.0
+            else:
+                fr = 2.0 * damping[kt] * math.sqrt(max(a_pivot[0], 0.0) / ls)
+                l2 = ls * ls
+                depth2 = l2 - y * y - z * z
+                xs = -math.sqrt(max(depth2, 1e-12))
+                xdot = -(y * ydot + z * zdot) / xs
+                lam = (xs * a_pivot[0] + y * a_pivot[1] + z * a_pivot[2] - xdot * xdot - ydot * ydot
+                       - zdot * zdot) / l2
+                reaction = np.array([fr * xdot - lam * xs, fr * ydot - lam * y, fr * zdot - lam * z])
+                acc = -reaction - a_pivot
+                out[base], out[base + 1], out[base + 2], out[base + 3] = ydot, zdot, acc[1], acc[2]
+            fs = ms_k[kt] * reaction
+            slosh_force += fs
+            slosh_moment += _cross(d + np.array([xs, y, z]), fs)
+        acc_body = (force + slosh_force) / (m - moving)
+        wdot_est = (moment + slosh_moment - gyro) / inertia_diag
     total_force = force + slosh_force
     total_moment = moment + slosh_moment
     out[0:3] = v

@@ -1,0 +1,48 @@
+"""The 6-DOF linearised about the flown trajectory (finite differences, loop open) against
+robustlv.vehicle.build_model of the slice: rigid-body and slosh poles at a stage-1 and a stage-2 slice."""
+
+import pathlib
+import shutil
+
+import pytest
+
+from robustlv.data import load_case
+from robustlv.sim6dof import flight_vehicle, fly
+from robustlv.sim6dof.linearisation import compare_poles
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+SITE = "\n[launch_site]\nlatitude_deg = 28.5\nlongitude_deg = -80.6\nazimuth_deg = 86.8\n"
+
+
+@pytest.fixture(scope="module")
+def flown(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("case") / "classic_lv"
+    shutil.copytree(ROOT / "cases" / "classic_lv", folder)
+    text = (folder / "case.toml").read_text()
+    if "[launch_site]" not in text:
+        (folder / "case.toml").write_text(text + SITE)
+    case = load_case(folder)
+    vehicle = flight_vehicle(case)
+    flight = fly(vehicle, until_s=351.0, snapshot_times_s=(80.0, 350.0), record_period_s=50.0)
+    return case, vehicle, flight
+
+
+@pytest.mark.parametrize("slice_name, rigid_tolerance, slosh_tolerance", [("T80", 0.03, 0.005), ("T350", None, 0.03)])
+def test_rigid_and_slosh_poles_agree_with_the_linear_slice_model(flown, slice_name, rigid_tolerance,
+                                                                 slosh_tolerance):
+    """Source: robustlv.vehicle.build_model of the slice (an independent, linear derivation of the same physics).
+    Tolerances, and their cause: the linear model freezes speed, dynamic pressure and thrust, linearises the
+    aero tables at the slice's point-mass trajectory and has no Earth rotation, the 6-DOF flies its own state
+    (2.5 % on the max-Q aerodynamic roots; 3 % on the stage-2 slosh frequencies, whose axial acceleration the
+    6-DOF's lofted, rotating-Earth flight changes)."""
+    case, vehicle, flight = flown
+    dataset = case.slice(slice_name)
+    matches = compare_poles(vehicle, flight.snapshots[dataset.flight.time_s], dataset)
+    kinds = {m.kind for m in matches}
+    assert "slosh" in kinds
+    for m in matches:
+        tolerance = rigid_tolerance if m.kind == "rigid" else slosh_tolerance
+        assert m.relative_difference < tolerance, m
+    if rigid_tolerance is not None:
+        unstable = [m for m in matches if m.kind == "rigid" and m.linear.real > 0.5]
+        assert unstable and unstable[0].six_dof.real > 0.5  # the max-Q aerodynamic instability is there in both
