@@ -12,15 +12,21 @@ import sys
 
 from robustlv.data import load_case
 from robustlv.errors import RobustlvError
+from robustlv.io import DEFAULT_DAMPING, is_nastran_output, read_nastran_modes
 from robustlv.modes import (above_threshold, by_number, check_nodes, default_target, flex_mode_set,
                             load_selection_map, mode_strength, read_modal_data, scale_modes, strength_chart,
                             strongest, vehicle_locations, with_locations, write_selection)
 
 EXAMPLES = """Examples:
   robustlv modes list --mod Stage2_100.mod --nod Stage2_100.nod
+  robustlv modes list --mod stage2_sol103.f06 --nod stage2_grids.nod --damping 0.005
   robustlv modes strength --mod Stage2_100.mod --nod Stage2_100.nod --map stage2_map.toml --chart strength.png
   robustlv modes select cases/classic_lv T180 --mod M.mod --nod M.nod --map stage2_map.toml --threshold 0.01
   robustlv modes select cases/classic_lv T180 --mod M.mod --nod M.nod --map stage2_map.toml --modes 1,2,5 --write
+
+--mod also takes the outputs of a Nastran SOL 103 run (.f06, .pch punch, .op2):
+the node map's node IDs are then grid IDs, rigid-body modes are left out, the
+eigenvectors are mass-normalised and every mode gets the --damping ratio.
 
 The map file (TOML) gives the excitation and sensing points used to compare
 mode strengths and the node of each vehicle location; see robustlv.modes.selection_map.
@@ -28,8 +34,13 @@ mode strengths and the node of each vehicle location; see robustlv.modes.selecti
 
 
 def _modal_arguments(parser, with_map):
-    parser.add_argument("--mod", required=True, type=pathlib.Path, help="modal data file (.mod)")
-    parser.add_argument("--nod", required=True, type=pathlib.Path, help="node map file (.nod)")
+    parser.add_argument("--mod", required=True, type=pathlib.Path,
+                        help="modal data: a .mod file, or a Nastran SOL 103 .f06, .pch or .op2 file")
+    parser.add_argument("--nod", required=True, type=pathlib.Path,
+                        help="node map file (.nod); for a Nastran output its node IDs are grid IDs")
+    parser.add_argument("--damping", type=float, metavar="ZETA",
+                        help=f"damping ratio of every mode of a Nastran output (SOL 103 computes none; default "
+                             f"{DEFAULT_DAMPING:g}, the reference's); a .mod file carries its own")
     if with_map:
         parser.add_argument("--map", required=True, type=pathlib.Path,
                             help="selection map (TOML): excitation, sensing, locations, scaling")
@@ -95,8 +106,24 @@ def _describe_points(points):
     return ", ".join(f"node {p.node} {p.direction} {p.kind}" for p in points)
 
 
+def _read_modal(args):
+    """The modal data of ``--mod``/``--nod`` and a line saying how a Nastran output was read (else empty)."""
+    if not is_nastran_output(args.mod):
+        if args.damping is not None:
+            raise RobustlvError(f"--damping {args.damping:g}: found a .mod file ({args.mod}), which gives every "
+                                "mode's damping itself; expected --damping only with a Nastran .f06, .pch or .op2")
+        return read_modal_data(args.mod, args.nod), ""
+    damping = DEFAULT_DAMPING if args.damping is None else args.damping
+    read = read_nastran_modes(args.mod, args.nod, damping=damping)
+    rigid = ", ".join(str(n) for n in read.rigid_body_modes) or "none"
+    return read.modal, (f"Nastran SOL 103 output: eigenvectors mass-normalised (generalized mass 1 lbf-s^2/in), "
+                        f"damping {damping:g} given to every mode, rigid-body modes left out: {rigid}")
+
+
 def run(args):
-    modal = read_modal_data(args.mod, args.nod)
+    modal, how = _read_modal(args)
+    if how:
+        print(how)
     if args.action == "list":
         print(f"{args.mod}: {len(modal.modes)} modes at {len(modal.nodes)} nodes (finite-element units)")
         for node in modal.nodes:
