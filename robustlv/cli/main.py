@@ -23,7 +23,8 @@ from robustlv.mu.errors import MuError  # noqa: E402
 EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 # Subcommand name -> module under robustlv.cli with add_parser(subparsers) and run(args) -> int.
-SUBCOMMANDS = ("summary", "report", "check", "design", "uncertainty", "static", "modes", "simulate", "casegen")
+SUBCOMMANDS = ("summary", "report", "check", "design", "uncertainty", "static", "modes", "simulate", "casegen",
+               "export")
 
 
 def build_parser():

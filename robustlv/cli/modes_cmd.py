@@ -13,9 +13,22 @@ import sys
 from robustlv.data import load_case
 from robustlv.errors import RobustlvError
 from robustlv.io import DEFAULT_DAMPING, is_nastran_output, read_nastran_modes
-from robustlv.modes import (above_threshold, by_number, check_nodes, default_target, flex_mode_set,
-                            load_selection_map, mode_strength, read_modal_data, scale_modes, strength_chart,
-                            strongest, vehicle_locations, with_locations, write_selection)
+from robustlv.modes import (
+    above_threshold,
+    by_number,
+    check_nodes,
+    default_target,
+    flex_mode_set,
+    load_selection_map,
+    mode_strength,
+    read_modal_data,
+    scale_modes,
+    strength_chart,
+    strongest,
+    vehicle_locations,
+    with_locations,
+    write_selection,
+)
 
 EXAMPLES = """Examples:
   robustlv modes list --mod Stage2_100.mod --nod Stage2_100.nod
