@@ -22,6 +22,7 @@ import pytest
 import scipy.optimize
 
 import robustlv.cli.main as cli
+from robustlv.data import load_case
 from robustlv.errors import DatasetError
 from robustlv.io import read_f06, read_nastran_modes, read_op2, read_punch
 from robustlv.modes import scale_modes
@@ -159,3 +160,14 @@ def test_modes_commands_accept_nastran_outputs(capsys):
     assert cli.main(["modes", "list", "--mod", str(pathlib.Path(__file__).parent / "fixtures" / "modal" / "beam5.mod"),
                      "--nod", str(pathlib.Path(__file__).parent / "fixtures" / "modal" / "beam5.nod"),
                      "--damping", "0.01"]) == 2
+
+
+def test_select_writes_a_flex_set_from_a_punch_file(mini_case, capsys):
+    """modes select --write from beam.pch: the slice's flex modes are the beam's two lowest x-z modes, in slug."""
+    assert cli.main(["modes", "select", str(mini_case), "T10", "--mod", str(FIXTURES / "beam.pch"), "--nod", str(NOD),
+                     "--map", str(FIXTURES / "beam_map.toml"), "--strongest", "2", "--write"]) == 0
+    capsys.readouterr()
+    modes = load_case(mini_case).slice("T10").flex_modes
+    xz = [omega for omega, plane, _ in expected_modes() if plane == "xz"]
+    assert [m.frequency_rad_s for m in modes] == pytest.approx(xz[:2], rel=1e-4)
+    assert all(m.generalized_mass_slug == pytest.approx(12.0) and m.damping == 0.005 for m in modes)

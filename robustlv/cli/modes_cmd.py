@@ -174,7 +174,8 @@ def run(args):
              f"({selection_map.measure} sensing). Scaled: generalized mass x{scaling.generalized_mass_factor:g}, "
              f"slopes x{scaling.slope_factor:g}, shapes x{scaling.shape_factor:g}, axis signs "
              f"{list(scaling.axis_signs)}. Locations: "
-             + ", ".join(f"{name} node {node}" for name, node in locations.items()) + ".")
+             + ", ".join(f"{name} node {node}" for name, node in locations.items()) + "."
+             + (f" {how}." if how else ""))
     title = args.title or f"{dataset.name}: {len(chosen)} of {len(numbers)} modes of {args.mod.name}"
     mode_set = flex_mode_set(modal, chosen, locations, title=title, notes=notes)
     print(_strength_table(modal, strengths, chosen))
