@@ -22,6 +22,10 @@ instead stand alone on the next line. A node line holds the three translations
 and three rotations of the mode at that node, optionally after the node number.
 Blank lines and lines starting with ``#`` are skipped everywhere. Numbers may
 use Fortran ``D`` exponents.
+
+The outputs of a Nastran SOL 103 run itself (``.f06``, punch, OP2) are read by
+:func:`robustlv.io.read_nastran_modes` on the same node map, its node IDs then
+being grid IDs; ``robustlv modes`` chooses the reader by the file's suffix.
 """
 
 import pathlib
