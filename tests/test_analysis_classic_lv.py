@@ -28,7 +28,7 @@ MAX_Q_PARAMETERS = {
     "mass", "cg_x", "iyy", "izz", "qbar", "cz_alpha", "cm_alpha", "cy_beta", "cn_beta", "thrust",
     "lox_mass", "lh2_mass", "lox_frequency", "lh2_frequency", "lox_damping", "lh2_damping", "lox_x", "lh2_x",
     "bending1_frequency", "bending1_frequency_yaw", "bending1_damping", "bending1_imu_slope",
-    "bending1_imu_slope_yaw", "rocking_frequency"}
+    "bending1_imu_slope_yaw", "bending1_gimbal_slope", "bending1_gimbal_slope_yaw", "rocking_frequency"}
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +44,8 @@ def test_unstable_nominal_loop_is_refused():
 
 def test_max_q_set_is_the_detailed_set():
     """Source: reference document 4.3: the max-Q analysis varies mass, CG, inertias, Q-bar, aerodynamics,
-    thrust, slosh mass, frequency, damping and position, bending frequency, damping and slope, and rocking."""
+    thrust, slosh mass, frequency, damping and position, bending frequency, damping and slope (at the IMU and the
+    gimbal), and rocking."""
     names = {p.name for p in load_case(CLASSIC_CASE).slice("T80").uncertainty_set.parameters}
     assert names == MAX_Q_PARAMETERS
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from robustlv.analysis import PerformanceScaling, analyse_slice, largest_pole_real
+from robustlv.report.verdict import checks_of, robust
 from robustlv.errors import RobustlvError
 from robustlv.uncertainty import (PITCH, extract_ifl, lower_lft, named_ss, subsystem,
                                   upper_lft)
@@ -127,7 +128,10 @@ def test_one_at_a_time_ends_agree_with_mu_verdict(nominal_result, scaled_result)
     of nominal, the moment slope reversed against the LQR gains) does on its own."""
     assert nominal_result.axes[PITCH].rs_peak.upper < 1 and not nominal_result.one_at_a_time.destabilising
     assert ("cm_alpha", -1.0) in scaled_result.one_at_a_time.destabilising
-    assert not scaled_result.robust
+    checks = checks_of("toy", scaled_result)
+    assert not robust(checks)
+    alone = [c for c in checks if getattr(c, "figure", "").startswith("one-at-a-time") and c.axis == PITCH]
+    assert alone[0].verdict == "FAIL" and "cm_alpha -1" in alone[0].where
 
 
 def test_robust_performance_worst_case_misses_the_scaled_requirement(nominal_result):

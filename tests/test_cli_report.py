@@ -59,9 +59,9 @@ def test_check_fails_a_slice_that_cannot_be_analysed(mini_case, tmp_path, capsys
     junit = tmp_path / "mu.xml"
     assert main(["check", str(mini_case), "--slices", "T10", "--junit", str(junit), "--jobs", "1"]) == 1
     out = capsys.readouterr().out
-    assert "T10    not analysed" in out and "0 passed, 0 waived, 6 failed (T10 lateral, T10 pitch)" in out
+    assert "T10    not analysed" in out and "0 passed, 0 waived, 10 failed (T10 lateral, T10 pitch)" in out
     xml = junit.read_text()
-    assert 'tests="6" failures="6"' in xml and 'name="T10.pitch.rp"' in xml
+    assert 'tests="10" failures="10"' in xml and 'name="T10.pitch.rp"' in xml
 
 
 def test_check_names_a_variation_scaled_past_the_valid_range(mini_case, capsys):

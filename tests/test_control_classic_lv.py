@@ -11,7 +11,7 @@ between two critical points) and the LOX slosh mode phase-unstable at T30
 
 import pytest
 
-from robustlv.control.slice_analysis import analyze_slice
+from robustlv.control.slice_analysis import analyse_loops
 from robustlv.data import load_case
 
 from conftest import CLASSIC_CASE
@@ -25,7 +25,7 @@ NEUTRAL_POLE = 1e-7
 @pytest.fixture(scope="module")
 def analyses():
     case = load_case(CLASSIC_CASE)
-    return {name: analyze_slice(case.slice(name)) for name in SLICES}
+    return {name: analyse_loops(case.slice(name)) for name in SLICES}
 
 
 @pytest.mark.parametrize("name", SLICES)

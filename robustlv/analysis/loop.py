@@ -7,24 +7,26 @@ flown by the nominal flight software.
 
 import numpy as np
 
-from robustlv.control.analysis_law import analysis_law
-from robustlv.control.loops import close_loop
 from robustlv.analysis.performance import LOAD_OUTPUT
+from robustlv.control.slice_analysis import slice_loops
 
 
-def control_layer_close(dataset):
+def control_layer_close(dataset, *, loops=None):
     """A ``close(plant, extra_inputs, extra_outputs)`` callable with the nominal FCS of ``dataset``.
 
-    The returned loop has the inputs ``gust`` + ``extra_inputs`` (commands are
-    dropped: they are zero in a robustness analysis) and the outputs
+    The returned loop has the inputs ``gust`` + ``extra_inputs`` (after the
+    commands, which a robustness analysis leaves at zero) and the outputs
     ``qalpha``, ``qbeta`` + ``extra_outputs``; see
-    :func:`robustlv.control.loops.close_loop`.
+    :func:`robustlv.control.loops.close_loop`. ``loops`` is the slice's
+    control layer (:func:`robustlv.control.slice_analysis.slice_loops`),
+    built here when not given: its law, FCS, mixing and actuators serve every
+    closing.
     """
-    law = analysis_law(dataset)
+    loops = slice_loops(dataset) if loops is None else loops
 
     def close(plant, extra_inputs=(), extra_outputs=()):
-        return close_loop(plant, dataset, extra_inputs=list(extra_inputs), extra_outputs=list(extra_outputs),
-                          outputs=list(LOAD_OUTPUT.values()), law=law)
+        return loops.close(plant, extra_inputs=list(extra_inputs), extra_outputs=list(extra_outputs),
+                           outputs=list(LOAD_OUTPUT.values()))
 
     return close
 

@@ -55,12 +55,16 @@ class PerformanceScaling:
 
 
 def performance_scaling(dataset):
-    """The slice's scaling: gust speed and allowed dispersion from its FCS settings, its dynamic pressure.
+    """The slice's scaling: gust speed and allowed incidence from its FCS settings, its dynamic pressure.
 
-    Without a control design the reference document's max-Q values apply.
+    The allowed incidence is the FCS settings' ``gust_dispersion_rad``, or
+    under a load requirement ``qalpha_max_psf_rad / Q`` (then the scaled
+    output is ``Q alpha / qalpha_max``). Without a control design the
+    reference document's max-Q values apply.
     """
     design = dataset.control_design
     if design is None:
         return PerformanceScaling(qbar_psf=dataset.flight.qbar_psf)
     return PerformanceScaling(gust_ft_s=design.fcs.gust_velocity_ft_s,
-                              incidence_max_rad=design.fcs.gust_dispersion_rad, qbar_psf=dataset.flight.qbar_psf)
+                              incidence_max_rad=design.fcs.incidence_max_rad(dataset.flight.qbar_psf),
+                              qbar_psf=dataset.flight.qbar_psf)

@@ -1,7 +1,8 @@
 """Frozen result records of the robustness analysis, as the report layer reads them.
 
-Every frequency is in rad/s, every mu value dimensionless. A verdict is
-"robust" when the certified upper bound is below 1 at every frequency.
+Every frequency is in rad/s, every mu value dimensionless. The records hold
+figures, not verdicts: pass and fail are decided once, by
+:mod:`robustlv.report.verdict`.
 """
 
 import dataclasses
@@ -134,7 +135,11 @@ class AxisRobustness:
     response (``gust`` times the design gust speed in, ``alpha`` or ``beta``
     divided by the allowed incidence out); ``robust_stability`` is mu of the
     uncertainty channels with one real scalar block per parameter;
-    ``robust_performance`` adds a full complex block on the performance channel.
+    ``robust_performance`` adds a full complex block on the performance channel;
+    ``margins`` the classical and disk margins of the axis's full loops
+    (:class:`robustlv.analysis.margins.AxisMargins`) when they were asked for.
+    Whether the axis passes is the verdict's (:mod:`robustlv.report.verdict`),
+    against the design's limits and waivers.
     """
 
     axis: str
@@ -148,12 +153,7 @@ class AxisRobustness:
     rp_peak: Peak
     rs_worst_case: WorstCase | None
     rp_worst_case: WorstCase | None
-    margins: dict = dataclasses.field(default_factory=dict)
-
-    @property
-    def robust(self):
-        """Nominal performance, robust stability and robust performance all certified (< 1)."""
-        return self.np_peak.upper < 1.0 and self.rs_peak.upper < 1.0 and self.rp_peak.upper < 1.0
+    margins: object = None
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
@@ -176,9 +176,3 @@ class SliceRobustness:
     axes: dict
     sampling: SamplingCheck | None
     one_at_a_time: OneAtATimeCheck | None = None
-
-    @property
-    def robust(self):
-        """Every axis certified and no single parameter end destabilising the rebuilt vehicle."""
-        alone = self.one_at_a_time is None or not self.one_at_a_time.destabilising
-        return alone and all(axis.robust for axis in self.axes.values())

@@ -39,12 +39,12 @@ from robustlv.analysis.nested_peaks import nested_sweeps, padded_delta, ray_seed
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, performance_scaling
 from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck, SliceRobustness
 from robustlv.analysis.worst_case import performance_gain, worst_case
-from robustlv.control.margins import loop_margins
+from robustlv.analysis.margins import axis_margins
 from robustlv.control.plant import analysis_vehicle
 from robustlv.control.slice_analysis import slice_loops
 from robustlv.errors import RobustlvError
 from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, mu_sweep
-from robustlv.uncertainty import (AXES, LATERAL, PITCH, REPEATED, dataset_at, extract_ifl, scaled_channels,
+from robustlv.uncertainty import (AXES, REPEATED, dataset_at, extract_ifl, scaled_channels,
                                   subsystem)
 
 GRID_POINTS = 400
@@ -190,18 +190,6 @@ def sampling_check(ifl, axes, rebuild, *, samples=16, seed=0):
     return SamplingCheck(samples=samples, radius=radius, max_pole_real=float(worst))
 
 
-AXIS_DEMANDS = {PITCH: ("pitch",), LATERAL: ("roll", "yaw")}
-"""Acceleration demands whose broken-loop margins each axis reports."""
-
-
-def nominal_margins(dataset):
-    """Margins of the nominal loops broken at each demand (control layer, slosh and flex included), by axis."""
-    loops = slice_loops(dataset)
-    demands = set(loops.fcs.output_labels)
-    return {axis: {d: loop_margins(loops.broken_loop(d)) for d in names if d in demands}
-            for axis, names in AXIS_DEMANDS.items()}
-
-
 def one_at_a_time_check(ifl, rebuild):
     """The rebuilt closed loop with each parameter alone at delta = -1 and +1 (reference section 4.2, step 2).
 
@@ -213,7 +201,8 @@ def one_at_a_time_check(ifl, rebuild):
 
 
 def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, convention=REPEATED, build=None,
-                  close=None, samples=16, seed=0, margins=False, options=ANALYSIS_MU_OPTIONS, **build_options):
+                  close=None, loops=None, samples=16, seed=0, margins=False, options=ANALYSIS_MU_OPTIONS,
+                  **build_options):
     """Robustness of one time slice: NP, RS, RP per axis, worst cases and a sampling check.
 
     Parameters
@@ -234,11 +223,15 @@ def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, c
         the tail-wags-dog load torques on the actuators).
     close : callable, optional
         ``close(plant, extra_inputs, extra_outputs)``; default the nominal
-        FCS of the slice (:func:`robustlv.analysis.loop.control_layer_close`).
+        FCS of the slice (:func:`robustlv.analysis.loop.control_layer_close`) on ``loops``.
+    loops : SliceLoops, optional
+        The slice's control layer (:func:`robustlv.control.slice_analysis.slice_loops`), built once here
+        when not given and reused by every closing and by the margins.
     samples, seed : int
         Sampling check size and seed (0 samples: no check).
     margins : bool
-        Add the nominal broken-loop margins of each axis (:func:`nominal_margins`).
+        Add the classical and disk margins of each axis's full loops
+        (:func:`robustlv.analysis.margins.axis_margins`, on the design file's requirements).
     options : MuOptions
         Effort of the sweeps; default ``ANALYSIS_MU_OPTIONS``.
     **build_options
@@ -254,7 +247,9 @@ def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, c
         If the slice has no uncertainty set or its nominal closed loop is unstable.
     """
     build = analysis_vehicle if build is None else build
-    close = control_layer_close(dataset) if close is None else close
+    if loops is None and (close is None or margins):
+        loops = slice_loops(dataset)
+    close = control_layer_close(dataset, loops=loops) if close is None else close
     scaling = performance_scaling(dataset) if scaling is None else scaling
     if dataset.uncertainty_set is None:
         raise RobustlvError(f"slice {dataset.name}: found no uncertainty set; expected the dataset's "
@@ -276,8 +271,8 @@ def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, c
 
     axes = {axis: analyse_axis(axis, loop, ifl, scaling, omega, rebuild, options=options) for axis in AXES}
     if margins:
-        by_axis = nominal_margins(dataset)
-        axes = {axis: dataclasses.replace(result, margins=by_axis[axis]) for axis, result in axes.items()}
+        axes = {axis: dataclasses.replace(result, margins=axis_margins(dataset, axis, loops=loops))
+                for axis, result in axes.items()}
     sampling = sampling_check(ifl, axes, rebuild, samples=samples, seed=seed) if samples else None
     alone = one_at_a_time_check(ifl, rebuild)
     return SliceRobustness(slice_name=dataset.name, scale_uncertainty=float(scale_uncertainty),

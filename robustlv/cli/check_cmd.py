@@ -1,23 +1,25 @@
-"""``robustlv check CASE``: a CI gate per slice, axis and criterion on certified mu bounds.
+"""``robustlv check CASE``: a CI gate per slice, axis and criterion on certified mu bounds and loop margins.
 
-Exit 0 when every check passes (each pass is proven by a certified upper
-bound below the limit) or is waived by the slice's design (its reason is
-printed; --strict ignores waivers), 1 when any fails (proven by an attained
-lower bound, or not proven either way when the bounds straddle the limit), 2
-on bad input.
+Criteria: ``np``, ``rs``, ``rp`` (mu peaks below the limit; a pass is proven
+by a certified upper bound, a fail by an attained lower bound), ``margins``
+(the classical margins of each full loop with slosh and flex: rigid gain and
+phase margins, each mode's attenuation or phase margin, no Nichols
+exclusion-zone entry) and ``disk`` (disk margins of each loop and of the
+loops together), against the requirements of the slice's design file.
+Exit 0 when every check passes or is waived by the slice's design (its
+reason is printed; --strict ignores waivers), 1 when any fails, 2 on bad
+input.
 """
 
 import argparse
-import dataclasses
 
 from robustlv.cli.report_cmd import add_common_options, positive_float, slice_list
 from robustlv.data import load_case, write_atomic
+from robustlv.data.design import AXES, CRITERIA
 from robustlv.errors import RobustlvError
 from robustlv.report.run import run_slices
-from robustlv.report.verdict import WAIVED, Check, junit_xml
+from robustlv.report.verdict import WAIVED, gate, junit_xml, unanalysed_checks
 from robustlv.report.write import select_slices
-
-AXES, CRITERIA = ("pitch", "lateral"), ("np", "rs", "rp")
 
 
 def add_parser(sub):
@@ -31,8 +33,9 @@ def add_parser(sub):
     parser.add_argument("--slices", type=slice_list, default=None, help="comma-separated slice names (default all)")
     parser.add_argument("--axes", type=choice_list(AXES), default=list(AXES), help="pitch,lateral (default both)")
     parser.add_argument("--criteria", type=choice_list(CRITERIA), default=list(CRITERIA),
-                        help="np,rs,rp (default all)")
-    parser.add_argument("--max", type=positive_float, default=1.0, dest="limit", help="limit on the peaks (default 1)")
+                        help=f"{','.join(CRITERIA)} (default all)")
+    parser.add_argument("--max", type=positive_float, default=1.0, dest="limit",
+                        help="limit on the mu peaks np, rs, rp (default 1)")
     parser.add_argument("--scale-uncertainty", type=positive_float, default=1.0, metavar="K",
                         help="multiply every variation of the uncertainty sets by K")
     parser.add_argument("--junit", metavar="FILE", help="also write JUnit XML to FILE")
@@ -56,21 +59,15 @@ def run(args):
     case = load_case(args.case)
     names = select_slices(case, args.slices)
     checks, lines = [], []
-    for name, summary, slice_checks, _ in run_slices(case, names, scale_uncertainty=args.scale_uncertainty,
-                                                     with_pages=False, workers=args.jobs, points=args.points):
-        if summary["error"]:
-            for axis in args.axes:
-                for criterion in args.criteria:
-                    c = Check(slice=name, axis=axis, criterion=criterion, upper=float("inf"),
-                              lower=float("inf"), freq_rad_s=float("nan"), limit=args.limit)
-                    checks.append(c)
-            lines.append(f"{name:<6} not analysed: {summary['error']}  FAIL")
-            continue
-        for c in slice_checks:
-            if c.axis in args.axes and c.criterion in args.criteria:
-                c = dataclasses.replace(c, limit=args.limit, waiver=None if args.strict else c.waiver)
-                checks.append(c)
-                lines.append(c.line())
+    for result in run_slices(case, names, scale_uncertainty=args.scale_uncertainty, with_pages=False,
+                             workers=args.jobs, points=args.points):
+        if result.error:
+            lines.append(f"{result.name:<6} not analysed: {result.error}  FAIL")
+        judged = gate(unanalysed_checks(result.name) if result.error else result.checks, axes=args.axes,
+                      criteria=args.criteria, limit=args.limit, strict=args.strict)
+        checks += judged
+        if not result.error:
+            lines += [c.line() for c in judged]
     print("\n".join(lines))
     failed = [c for c in checks if not c.passed]
     if args.junit:

@@ -3,6 +3,7 @@
 import argparse
 import sys
 
+from robustlv.data.design import AXES
 from robustlv.report.evaluate import REPORT_POINTS
 from robustlv.report.verdict import FAIL
 from robustlv.report.write import write_report
@@ -11,8 +12,8 @@ from robustlv.report.write import write_report
 def add_parser(sub):
     parser = sub.add_parser(
         "report", help="robustness report per time slice (HTML + summary.json)",
-        description="Analyse nominal performance, robust stability and robust performance per slice and axis, "
-                    "and write DIR/index.html, DIR/<slice>.html and DIR/summary.json.",
+        description="Analyse nominal performance, robust stability, robust performance and the loop and disk "
+                    "margins per slice and axis, and write DIR/index.html, DIR/<slice>.html and DIR/summary.json.",
         epilog="Example: robustlv report cases/classic_lv --slices T80,T100 --out report",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("case", help="case folder (holding case.toml)")
@@ -56,10 +57,10 @@ def positive_float(text):
 
 
 def run(args):
-    summary = write_report(args.case, args.out, slices=args.slices, scale_uncertainty=args.scale_uncertainty,
-                           workers=args.jobs, points=args.points)
-    failed = [name + (" (waived)" if s["axes"] and all(a["verdict"] != FAIL for a in s["axes"].values()) else "")
-              for name, s in summary["slices"].items() if not s["robust"]]
-    print(f"wrote {args.out}/index.html ({len(summary['slices'])} slices; "
+    _, results = write_report(args.case, args.out, slices=args.slices, scale_uncertainty=args.scale_uncertainty,
+                              workers=args.jobs, points=args.points)
+    failed = [r.name + ("" if any(r.verdict(axis) == FAIL for axis in AXES) else " (waived)")
+              for r in results if not r.robust]
+    print(f"wrote {args.out}/index.html ({len(results)} slices; "
           f"{len(failed)} not robust{': ' + ', '.join(failed) if failed else ''})", file=sys.stderr)
     return 0

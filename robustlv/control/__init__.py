@@ -23,11 +23,11 @@ from robustlv.control.margins import LoopMargins, exclusion_zone_violations, loo
 from robustlv.control.modes import ModePeak, SloshDamping, mode_peaks, slosh_damping
 from robustlv.control.plant import analysis_vehicle, assemble_plant, demand_model, rigid_vehicle
 from robustlv.control.responses import attitude_step_response, gust_response
-from robustlv.control.slice_analysis import SliceAnalysis, SliceLoops, analyze_slice, slice_loops, write_slice_plots
+from robustlv.control.slice_analysis import SliceAnalysis, SliceLoops, analyse_loops, slice_loops, write_slice_plots
 
 __all__ = [
     "AxisLaw", "ControlError", "FlightControlLaw", "LoopMargins", "ModePeak", "SliceAnalysis", "SliceLoops",
-    "SloshDamping", "WeightIteration", "analysis_law", "analysis_vehicle", "analyze_slice", "assemble_plant",
+    "SloshDamping", "WeightIteration", "analysis_law", "analysis_vehicle", "analyse_loops", "assemble_plant",
     "attitude_step_response", "augment_with_integrals", "break_loop", "close_loop", "demand_model", "design_axis",
     "design_control", "design_file", "design_model", "exclusion_zone_violations", "flight_control_system",
     "gust_response", "gust_sensitivity", "iterate_weights", "join", "loop_margins", "lqr_gains", "mode_peaks",

@@ -15,7 +15,7 @@ def gust_sensitivity(closed_loop, dataset, omega=None):
     (ft/s) to the aerodynamic incidences ``qalpha / Q``, ``qbeta / Q`` (rad,
     the incidences of the air flow, wind included, which make the loads),
     ``W_in = gust_velocity_ft_s`` and ``W_out = 1 / gust_dispersion_rad``
-    from the slice's FCS settings: below 1 at every frequency, a gust of
+    (``Q / qalpha_max_psf_rad`` under a load requirement) from the slice's FCS settings: below 1 at every frequency, a gust of
     that size keeps both incidences within the dispersion.
 
     Parameters
@@ -37,6 +37,7 @@ def gust_sensitivity(closed_loop, dataset, omega=None):
                            "a slice with aerodynamics (Q-bar > 0)")
     fcs = dataset.control_design.fcs
     g = subsystem(closed_loop, ["gust"], ["qalpha", "qbeta"], "gust sensitivity")
-    scaled = g * (fcs.gust_velocity_ft_s / (fcs.gust_dispersion_rad * dataset.flight.qbar_psf))
+    qbar = dataset.flight.qbar_psf
+    scaled = g * (fcs.gust_velocity_ft_s / (fcs.incidence_max_rad(qbar) * qbar))
     sigma = np.atleast_2d(control.singular_values_response(scaled, omega=omega).magnitude)[0]
     return omega, np.asarray(sigma, float)

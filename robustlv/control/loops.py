@@ -32,8 +32,7 @@ def _scaled_fcs(fcs, loop_gains):
 
 
 def _components(vehicle, dataset, law):
-    rigid = rigid_vehicle(dataset)
-    law = analysis_law(dataset, rigid=rigid) if law is None else law
+    law = analysis_law(dataset, rigid=rigid_vehicle(dataset)) if law is None else law
     plant = assemble_plant(vehicle, mixing_system(dataset), actuator_system(dataset))
     return plant, flight_control_system(law)
 
@@ -106,11 +105,23 @@ def close_loop(vehicle, dataset, *, extra_inputs=(), extra_outputs=(), outputs=N
 
 def break_loop(plant, fcs, demand, *, name=None):
     """The loop transfer L at ``demand`` (the other loops closed) from plant and FCS systems."""
-    if demand not in fcs.output_labels:
-        raise ControlError("broken loop", f'the demand "{demand}"', f"one of {list(fcs.output_labels)}")
-    opened = renamed(fcs, outputs={demand: f"{demand}_fcs"})
-    negate = gain_block([[-1.0]], [f"{demand}_fcs"], [f"{demand}_loop"], "negate")
-    return connect([plant, opened, negate], [demand], [f"{demand}_loop"], name=name or f"{demand}_loop")
+    return break_loops(plant, fcs, [demand], name=name or f"{demand}_loop")
+
+
+def break_loops(plant, fcs, demands, *, name="broken_loops"):
+    """The loop transfer matrix L broken at every one of ``demands`` at once (the other loops closed).
+
+    Inputs ``demands`` (what enters the mixing logic), outputs ``<demand>_loop``
+    = minus what the FCS demands; ``(I + L)^-1`` closes it back.
+    """
+    wrong = [d for d in demands if d not in fcs.output_labels]
+    if wrong or not demands:
+        raise ControlError("broken loop", f"the demands {wrong or list(demands)}",
+                           f"one or more of {list(fcs.output_labels)}")
+    opened = renamed(fcs, outputs={d: f"{d}_fcs" for d in demands})
+    negate = gain_block([[-1.0 if d == e else 0.0 for e in demands] for d in demands], [f"{d}_fcs" for d in demands],
+                        [f"{d}_loop" for d in demands], "negate")
+    return connect([plant, opened, negate], list(demands), [f"{d}_loop" for d in demands], name=name)
 
 
 def open_loop(vehicle, dataset, demand, *, law=None):

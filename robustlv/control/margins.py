@@ -54,12 +54,38 @@ class LoopMargins:
                 and abs(self.phase_margin_deg) >= phase_deg and self.phase_margin_deg > 0)
 
 
+MODAL_CONDITION_MAX = 1e8
+"""Largest condition number of the eigenvector matrix for which :func:`frequency_response` uses the modal form."""
+
+
+def frequency_response(system, omega):
+    """Complex frequency response ``H(j w)`` of a StateSpace, shape ``(len(omega), outputs, inputs)``.
+
+    In modal form when ``A`` is diagonalisable with well-conditioned
+    eigenvectors (``A = V diag(lambda) V^-1``, condition of ``V`` below
+    ``MODAL_CONDITION_MAX``): ``H(j w) = (C V) diag(1 / (j w - lambda)) (V^-1 B) + D``,
+    one decomposition for the whole grid; otherwise python-control's
+    ``frequency_response`` (a Hessenberg solve per frequency).
+    """
+    omega = np.asarray(omega, float).reshape(-1)
+    a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
+    if a.shape[0]:
+        values, vectors = np.linalg.eig(a)
+        if np.linalg.cond(vectors) < MODAL_CONDITION_MAX:
+            left, right = c @ vectors, np.linalg.solve(vectors, b)
+            resolvent = 1.0 / (1j * omega[:, None] - values[None, :])
+            return np.einsum("on,kn,ni->koi", left, resolvent, right) + d[None]
+        response = np.asarray(control.frequency_response(system, omega).complex)
+        return np.moveaxis(response.reshape(system.noutputs, system.ninputs, omega.size), -1, 0)
+    return np.broadcast_to(d, (omega.size, *d.shape)).astype(complex)
+
+
 def loop_response(loop, omega):
-    """Complex frequency response L(j w) of a SISO StateSpace on the grid ``omega``."""
+    """Complex frequency response L(j w) of a SISO StateSpace on the grid ``omega`` (:func:`frequency_response`)."""
     if loop.ninputs != 1 or loop.noutputs != 1:
         raise ControlError(f"loop {loop.name}", f"{loop.noutputs} outputs and {loop.ninputs} inputs",
                            "a single-input single-output broken loop")
-    return np.asarray(control.frequency_response(loop, omega).complex).reshape(-1)
+    return frequency_response(loop, omega)[:, 0, 0]
 
 
 def _response_data(loop, omega):
@@ -143,3 +169,102 @@ def exclusion_zone_violations(response, omega, *, phase_deg=NICHOLS_ZONE_DEG, ga
     offset = (phase + 180.0 + 180.0) % 360.0 - 180.0
     inside = np.abs(offset) / phase_deg + np.abs(gain) / gain_db < 1.0
     return np.asarray(omega)[inside]
+
+
+@dataclasses.dataclass(frozen=True)
+class Crossing:
+    """A point where the loop transfer L(j w) crosses 0 dB or a critical phase -180 + k 360 deg.
+
+    Attributes
+    ----------
+    kind : str
+        ``"gain"`` (|L| = 1: a phase margin is read here) or ``"phase"`` (a critical phase: a gain margin).
+    frequency_rad_s : float
+    gain_db : float
+        20 log10 |L| there (0 for a gain crossing).
+    phase_deg : float
+        Phase of L there, in (-360, 0].
+    """
+
+    kind: str
+    frequency_rad_s: float
+    gain_db: float
+    phase_deg: float
+
+    @property
+    def critical_offset_deg(self):
+        """Signed phase distance from the nearest critical point, in [-180, 180): the phase margin at a gain
+        crossing (positive: the phase lies above -180 + k 360)."""
+        return (self.phase_deg + 180.0 + 180.0) % 360.0 - 180.0
+
+
+CROSSING_REFINE_POINTS = 41
+
+
+def _levels(kind, gain_db, phase_deg):
+    """What changes at a crossing: the sign of the gain in dB, or the number of critical phases passed."""
+    return np.sign(gain_db) if kind == "gain" else np.floor((phase_deg + 180.0) / 360.0)
+
+
+def _resampled(loop, brackets, phase_left):
+    """Frequencies, gain (dB) and phase (deg) at ``CROSSING_REFINE_POINTS`` points across each bracket, the phase
+    unwrapped continuously from its value ``phase_left`` at the bracket's left end."""
+    grid = np.stack([np.linspace(a, b, CROSSING_REFINE_POINTS) for a, b in brackets])
+    response = loop_response(loop, grid.reshape(-1)).reshape(grid.shape)
+    phase = np.degrees(np.unwrap(np.angle(response), axis=1))
+    phase += 360.0 * np.round((phase_left[:, None] - phase[:, :1]) / 360.0)
+    return grid, 20.0 * np.log10(np.abs(response)), phase
+
+
+def _first_change(levels):
+    """Per row, the first index i where ``levels[i] != levels[i + 1]`` (0 when none)."""
+    change = np.diff(levels, axis=1) != 0
+    return np.where(change.any(axis=1), change.argmax(axis=1), 0)
+
+
+def loop_crossings(loop, omega, *, passes=2):
+    """Every 0 dB and critical-phase crossing of a SISO loop transfer on ``omega``, refined between grid points.
+
+    A crossing is found where the gain changes sign in dB, or the unwrapped
+    phase passes -180 + k 360 deg, between neighbouring points of ``omega``;
+    each such interval is resampled ``passes`` times on
+    ``CROSSING_REFINE_POINTS`` points (it shrinks 40 times each pass) and the
+    crossing interpolated linearly in the last. The grid must resolve the
+    lightly damped modes (points within their half-power bands): two
+    crossings within one grid step can be missed.
+
+    Returns
+    -------
+    tuple of Crossing
+        Ordered by frequency.
+    """
+    omega = np.unique(np.asarray(omega, float))
+    omega = omega[omega > 0]
+    response = loop_response(loop, omega)
+    gain = 20.0 * np.log10(np.abs(response))
+    phase = np.degrees(np.unwrap(np.angle(response)))
+    found = []
+    for kind in ("gain", "phase"):
+        index = np.flatnonzero(np.diff(_levels(kind, gain, phase)) != 0)
+        if not index.size:
+            continue
+        brackets, left = np.stack([omega[index], omega[index + 1]], axis=1), phase[index]
+        rows = np.arange(index.size)
+        for _ in range(passes + 1):
+            grid, g, p = _resampled(loop, brackets, left)
+            levels = _levels(kind, g, p)
+            i = _first_change(levels)
+            brackets, left = np.stack([grid[rows, i], grid[rows, i + 1]], axis=1), p[rows, i]
+        if kind == "gain":
+            values, target = g, np.zeros(index.size)
+        else:
+            values, target = p, -180.0 + 360.0 * np.maximum(levels[rows, i], levels[rows, i + 1])
+        low, high = values[rows, i], values[rows, i + 1]
+        t = np.clip(np.divide(target - low, high - low, out=np.full(index.size, 0.5), where=high != low), 0.0, 1.0)
+        w = grid[rows, i] + t * (grid[rows, i + 1] - grid[rows, i])
+        at_gain = g[rows, i] + t * (g[rows, i + 1] - g[rows, i])
+        at_phase = p[rows, i] + t * (p[rows, i + 1] - p[rows, i])
+        for k in rows:
+            found.append(Crossing(kind, float(w[k]), 0.0 if kind == "gain" else float(at_gain[k]),
+                                  float(-((-at_phase[k]) % 360.0)) if kind == "gain" else -180.0))
+    return tuple(sorted(found, key=lambda c: c.frequency_rad_s))

@@ -8,8 +8,8 @@ import numpy as np
 from robustlv.control.analysis_law import analysis_law
 from robustlv.control.fcs import flight_control_system
 from robustlv.control.gust import gust_sensitivity
-from robustlv.control.loops import break_loop, join
-from robustlv.control.margins import exclusion_zone_violations, frequency_grid, loop_margins, loop_response
+from robustlv.control.loops import break_loop, break_loops, join
+from robustlv.control.margins import loop_margins
 from robustlv.control.modes import mode_peaks, slosh_damping
 from robustlv.control.plant import actuator_system, analysis_vehicle, assemble_plant, mixing_system, rigid_vehicle
 from robustlv.control.plots import plot_bode, plot_gust_sensitivity, plot_nichols, plot_nyquist, plot_time_response
@@ -20,20 +20,44 @@ COMMANDS = ("phi_cmd", "theta_cmd", "psi_cmd")
 
 @dataclasses.dataclass(frozen=True)
 class SliceLoops:
-    """The plants, FCS and loops of one slice, built once for analysis and plots.
+    """The control layer of one slice, built once and reused by every analysis and plot of the slice.
 
     Attributes
     ----------
     law : FlightControlLaw
     fcs : control.StateSpace
+    vehicle : control.StateSpace
+        The analysis vehicle (:func:`robustlv.control.plant.analysis_vehicle`: slosh, flex, tail-wags-dog).
+    mixing, actuators : control.StateSpace
+        The slice's mixing logic and actuators.
     plant, rigid_plant : control.StateSpace
         With slosh and flex, and without (the rigid-body margins), both with actuators and mixing.
     """
 
     law: object
     fcs: object
+    vehicle: object
+    mixing: object
+    actuators: object
     plant: object
     rigid_plant: object
+
+    @property
+    def demands(self):
+        """The acceleration demands of the FCS, in roll, pitch, yaw order."""
+        return tuple(d for d in ("roll", "pitch", "yaw") if d in self.fcs.output_labels)
+
+    def close(self, vehicle, *, extra_inputs=(), extra_outputs=(), outputs=()):
+        """The FCS, mixing and actuators of the slice closed around another vehicle model (e.g. one with
+        uncertainty wires), as :func:`robustlv.control.loops.close_loop` with the slice's own law: inputs the
+        commands, ``gust`` and ``extra_inputs``, outputs ``outputs`` + ``extra_outputs``."""
+        plant = assemble_plant(vehicle, self.mixing, self.actuators)
+        commands = [c for c in COMMANDS if c in self.fcs.input_labels]
+        return join(plant, self.fcs, inputs=[*commands, "gust", *extra_inputs], outputs=[*outputs, *extra_outputs])
+
+    def broken_loops(self, demands, *, rigid=False):
+        """Loop transfer matrix broken at all of ``demands`` at once (:func:`robustlv.control.loops.break_loops`)."""
+        return break_loops(self.rigid_plant if rigid else self.plant, self.fcs, list(demands))
 
     def closed_loop(self, *, rigid=False, outputs=None):
         """Closed loop from the commands and ``gust`` to ``outputs`` (default rigid states, gimbals, demands)."""
@@ -54,8 +78,9 @@ def slice_loops(dataset, *, law=None):
     """Build :class:`SliceLoops` for a slice from its datasets (vehicle with tail-wags-dog, actuators, mixing)."""
     law = analysis_law(dataset, rigid=rigid_vehicle(dataset)) if law is None else law
     mixing, actuators = mixing_system(dataset), actuator_system(dataset)
-    return SliceLoops(law=law, fcs=flight_control_system(law),
-                      plant=assemble_plant(analysis_vehicle(dataset), mixing, actuators),
+    vehicle = analysis_vehicle(dataset)
+    return SliceLoops(law=law, fcs=flight_control_system(law), vehicle=vehicle, mixing=mixing, actuators=actuators,
+                      plant=assemble_plant(vehicle, mixing, actuators),
                       rigid_plant=assemble_plant(analysis_vehicle(dataset, slosh=False, flex=False), mixing, actuators))
 
 
@@ -66,45 +91,37 @@ class SliceAnalysis:
     Attributes
     ----------
     rigid_margins : dict
-        Demand name to :class:`~robustlv.control.margins.LoopMargins` of the rigid loop.
-    margins : dict
-        The same with slosh and flex (crossings of the mode peaks included).
+        Demand name to :class:`~robustlv.control.margins.LoopMargins` of the rigid loop (the margins of the
+        loops with slosh and flex, their modes and exclusion-zone entries are
+        :func:`robustlv.analysis.margins.axis_margins`).
     max_real_pole : float
         Largest real part of the closed-loop poles with slosh and flex (1/s); negative: stable.
     mode_peaks : dict
         Demand name to :class:`~robustlv.control.modes.ModePeak` tuple.
     slosh : tuple of SloshDamping
-    zone_entries : dict
-        Demand name to the frequencies (rad/s) where the Nichols locus of the loop with slosh and flex
-        enters a 40 deg / 8 dB diamond (empty: clear).
     gust_peak : float
         Peak over frequency of the scaled gust sensitivity (1: the allowed dispersion); 0 without aerodynamics.
     """
 
     rigid_margins: dict
-    margins: dict
     max_real_pole: float
     mode_peaks: dict
     slosh: tuple
-    zone_entries: dict
     gust_peak: float
 
 
-def analyze_slice(dataset, *, loops=None):
-    """Margins, stability, mode peaks, slosh damping and gust sensitivity of a slice's design."""
+def analyse_loops(dataset, *, loops=None):
+    """Rigid margins, stability, mode peaks, slosh damping and gust sensitivity of a slice's design."""
     loops = slice_loops(dataset) if loops is None else loops
-    demands = [d for d in ("roll", "pitch", "yaw") if d in loops.fcs.output_labels]
+    demands = loops.demands
     closed = loops.closed_loop()
     broken = {d: loops.broken_loop(d) for d in demands}
-    omega = frequency_grid(1e-2, 1e3, 1200)
     _, sigma = gust_sensitivity(closed, dataset) if dataset.flight.qbar_psf > 0 else (None, [0.0])
     return SliceAnalysis(
         rigid_margins={d: loop_margins(loops.broken_loop(d, rigid=True)) for d in demands},
-        margins={d: loop_margins(broken[d]) for d in demands},
         max_real_pole=float(np.max(np.linalg.eigvals(np.asarray(closed.A)).real)),
         mode_peaks={d: mode_peaks(broken[d], dataset) for d in demands},
         slosh=slosh_damping(closed, dataset),
-        zone_entries={d: exclusion_zone_violations(loop_response(broken[d], omega), omega) for d in demands},
         gust_peak=float(np.max(sigma)))
 
 

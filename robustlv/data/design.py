@@ -61,10 +61,51 @@ class FcsSettings:
                                      default=25.0, low=0, low_open=True)
     gust_dispersion_rad: float = spec("rad", "allowed alpha and beta dispersion that the gust sensitivity "
                                       "divides its outputs by", default=0.068, low=0, low_open=True)
+    qalpha_max_psf_rad: float = spec("psf rad", "load requirement: the largest Q-bar alpha (and Q-bar beta) a gust "
+                                     "may cause; replaces gust_dispersion_rad by this divided by the slice's "
+                                     "Q-bar (0: none)", default=0.0, low=0)
+
+    def incidence_max_rad(self, qbar_psf):
+        """The allowed incidence: ``qalpha_max_psf_rad / qbar_psf`` under a load requirement, else
+        ``gust_dispersion_rad``."""
+        if self.qalpha_max_psf_rad > 0 and qbar_psf > 0:
+            return self.qalpha_max_psf_rad / qbar_psf
+        return self.gust_dispersion_rad
 
 
-WAIVER_AXES = ("pitch", "lateral")
-WAIVER_CRITERIA = ("np", "rs", "rp")
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class MarginRequirements:
+    """Classical and disk margins a design review asks of each loop with slosh and flex.
+
+    Defaults are the usual launch-vehicle review figures: 6 dB and 30 deg for
+    the rigid-body loop, 6 dB attenuation for a gain-stabilised mode, 30 deg
+    for a phase-stabilised one, no entry into the 8 dB / 40 deg Nichols
+    exclusion zones (reference document 2.2), and a disk margin of at least
+    alpha = 0.34 (+-3 dB, +-19 deg guaranteed for simultaneous gain and phase
+    changes; Seiler, Packard and Gahinet 2020).
+    """
+
+    rigid_gain_db: float = spec("dB", "gain margin of the rigid loop, both ways", default=6.0, low=0)
+    rigid_phase_deg: float = spec("deg", "phase margin at the rigid-body crossover", default=30.0, low=0)
+    mode_attenuation_db: float = spec("dB", "attenuation of a gain-stabilised slosh or flex mode",
+                                      default=6.0, low=0)
+    mode_phase_deg: float = spec("deg", "phase margin of a phase-stabilised slosh or flex mode", default=30.0,
+                                 low=0)
+    zone_gain_db: float = spec("dB", "half-height of the Nichols exclusion zone around each critical point",
+                               default=8.0, low=0)
+    zone_phase_deg: float = spec("deg", "half-width of the Nichols exclusion zone", default=40.0, low=0)
+    zone_entries_allowed: bool = spec("-", "whether the loop may enter an exclusion zone", default=False)
+    disk_alpha_min: float = spec("-", "disk margin alpha of each loop alone and of the loops together",
+                                 default=0.34, low=0)
+    disk_skew: float = spec("-", "skew of the disk margins (0: balanced; 1: gain increases, -1: decreases)",
+                            default=0.0, low=-1, high=1)
+
+
+AXES = ("pitch", "lateral")
+"""The analysis axes: every per-axis record, check and waiver names one of these."""
+CRITERIA = ("np", "rs", "rp", "margins", "disk")
+"""What ``robustlv check`` gates: nominal performance, robust stability, robust performance (mu), the classical
+margins of the full loops and their disk margins."""
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -77,7 +118,7 @@ class Waiver:
     """
 
     axes: tuple[str, ...] = spec("-", "axes the waiver covers (pitch, lateral)")
-    criteria: tuple[str, ...] = spec("-", "criteria it covers (np, rs, rp)")
+    criteria: tuple[str, ...] = spec("-", "criteria it covers (np, rs, rp, margins, disk)")
     reason: str = spec("-", "why the failing check is accepted")
     evidence: str = spec("-", "where the acceptance is shown (an analysis, a simulation, a test)")
 
@@ -90,6 +131,7 @@ class ControlDesign:
     pitch: AxisDesign = spec("-", "pitch LQR design")
     lateral: AxisDesign = spec("-", "lateral (roll and yaw) LQR design")
     fcs: FcsSettings = spec("-", "analysis-phase FCS settings", default=FcsSettings())
+    requirements: MarginRequirements = spec("-", "margins each loop must meet", default=MarginRequirements())
     waivers: tuple[Waiver, ...] = spec("-", "robustness checks accepted failing, with the reason", default=())
 
     def waiver_for(self, axis, criterion):
@@ -103,8 +145,7 @@ class ControlDesign:
 def check_waivers(design):
     """``(key, found, expected)`` of the first waiver naming an unknown axis or criterion, or an empty reason."""
     for k, waiver in enumerate(design.waivers):
-        for key, names, allowed in (("axes", waiver.axes, WAIVER_AXES), ("criteria", waiver.criteria,
-                                                                          WAIVER_CRITERIA)):
+        for key, names, allowed in (("axes", waiver.axes, AXES), ("criteria", waiver.criteria, CRITERIA)):
             wrong = [n for n in names if n not in allowed]
             if wrong or not names:
                 return (f"waivers[{k}].{key}", repr(list(names)),

@@ -1,7 +1,9 @@
-"""Everything a report shows about one slice, computed once: robustness, loop margins and plots.
+"""Everything a report shows about one slice, computed once: robustness, loop margins, plots and the checks.
 
 The numbers come from :mod:`robustlv.analysis` (NP, RS, RP, worst cases) and
-:mod:`robustlv.control` (margins, mode peaks, loop plots); this module only
+:mod:`robustlv.control` (mode peaks, slosh damping, loop plots), on one
+control layer of the slice built once; the checks are made once, here, and
+every page, summary and gate reads them from the outcome; this module only
 gathers them. A slice that cannot be analysed (no design, an unstable nominal
 loop) becomes an outcome with an ``error`` instead of stopping the report.
 """
@@ -12,10 +14,14 @@ import tempfile
 
 from robustlv.analysis import analyse_slice, frequency_grid
 from robustlv.analysis.robustness import ANALYSIS_MU_OPTIONS, GRID_POINTS
-from robustlv.control.slice_analysis import analyze_slice, slice_loops, write_slice_plots
+from robustlv.control.slice_analysis import (
+    analyse_loops,
+    slice_loops,
+    write_slice_plots,
+)
 from robustlv.errors import RobustlvError
 from robustlv.mu.errors import MuError
-from robustlv.vehicle import build_model
+from robustlv.report.verdict import axis_verdict, checks_of, robust
 
 REPORT_POINTS = GRID_POINTS
 """Frequency points of a report's mu sweeps: the analysis grid (400 points from 0.1 to 200 rad/s). On a grid this
@@ -37,9 +43,12 @@ class SliceOutcome:
     loop_plots : dict
         Plot name (``pitch_nichols``, ``gust_sensitivity``, ...) to PNG bytes.
     model_size : dict
-        States, inputs and outputs of the vehicle model.
+        States, inputs and outputs of the analysis vehicle model.
     error : str or None
         Why the slice could not be analysed.
+    checks : tuple
+        Every check of the slice (:func:`robustlv.report.verdict.checks_of`), computed once; empty when the
+        slice could not be analysed.
     """
 
     dataset: object
@@ -48,25 +57,41 @@ class SliceOutcome:
     loop_plots: dict
     model_size: dict
     error: str | None
+    checks: tuple = ()
+
+    def axis_checks(self, axis):
+        """The checks of one axis."""
+        return [c for c in self.checks if c.axis == axis]
+
+    def axis_verdict(self, axis):
+        """PASS, WAIVED or FAIL of one axis (:func:`robustlv.report.verdict.axis_verdict`)."""
+        return axis_verdict(self.axis_checks(axis))
+
+    @property
+    def robust(self):
+        """Analysed, and every check passes on its figures (waivers aside)."""
+        return self.error is None and robust(self.checks)
 
 
 def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True, points=REPORT_POINTS, options=ANALYSIS_MU_OPTIONS):
     """Analyse one slice for the report (see :class:`SliceOutcome`) on ``points`` frequencies."""
-    model = build_model(dataset)
-    size = {"states": model.nstates, "inputs": model.ninputs, "outputs": model.noutputs}
-    loops, loop_plots = None, {}
+    loops, loop_plots, size = None, {}, {}
     try:
         built = slice_loops(dataset)
-        loops = analyze_slice(dataset, loops=built)
+        vehicle = built.vehicle
+        size = {"states": vehicle.nstates, "inputs": vehicle.ninputs, "outputs": vehicle.noutputs}
+        loops = analyse_loops(dataset, loops=built)
         if plots:
             with tempfile.TemporaryDirectory() as folder:
                 for path in write_slice_plots(dataset, folder, loops=built):
                     path = pathlib.Path(path)
                     loop_plots[path.stem.removeprefix(f"{dataset.name}_")] = path.read_bytes()
         omega = frequency_grid(dataset, points=points)
-        robustness = analyse_slice(dataset, scale_uncertainty=scale_uncertainty, omega=omega, options=options)
+        robustness = analyse_slice(dataset, scale_uncertainty=scale_uncertainty, omega=omega, options=options,
+                                   loops=built, margins=True)
     except (RobustlvError, MuError) as exc:
         return SliceOutcome(dataset=dataset, robustness=None, loops=loops, loop_plots=loop_plots,
                             model_size=size, error=str(exc))
     return SliceOutcome(dataset=dataset, robustness=robustness, loops=loops, loop_plots=loop_plots,
-                        model_size=size, error=None)
+                        model_size=size, error=None,
+                        checks=tuple(checks_of(dataset.name, robustness, design=dataset.control_design)))

@@ -1,25 +1,45 @@
 """Running the slices of a case in parallel processes, with a progress bar on a terminal."""
 
 import concurrent.futures
+import dataclasses
 import os
 import sys
 
 from robustlv.data import load_case
 from robustlv.report.evaluate import REPORT_POINTS, evaluate_slice
 from robustlv.report.slice_page import slice_page
-from robustlv.report.verdict import checks_of
 from robustlv.report.summary import slice_summary
+from robustlv.report.verdict import axis_verdict, robust
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class SliceResult:
+    """What a worker hands back for one slice: its checks (made once, by the evaluation), its ``summary.json``
+    entry, its page, and why it could not be analysed (None when it was)."""
+
+    name: str
+    checks: tuple
+    summary: dict
+    html: str | None
+    error: str | None
+
+    def verdict(self, axis):
+        """PASS, WAIVED or FAIL of one axis (FAIL when the slice was not analysed)."""
+        checks = [c for c in self.checks if c.axis == axis]
+        return axis_verdict(checks) if self.error is None and checks else "FAIL"
+
+    @property
+    def robust(self):
+        """Analysed, and every check passes on its figures (waivers aside)."""
+        return self.error is None and robust(self.checks)
 
 
 def slice_job(case_root, name, scale_uncertainty, with_page, points):
-    """Evaluate one slice in a worker: ``(name, summary, checks, page_html_or_None)``."""
+    """Evaluate one slice in a worker: its :class:`SliceResult`."""
     case = load_case(case_root)
     outcome = evaluate_slice(case.slice(name), scale_uncertainty=scale_uncertainty, plots=with_page, points=points)
-    summary = slice_summary(outcome.dataset, outcome.robustness, outcome.loops, outcome.error)
-    checks = checks_of(name, outcome.robustness, design=outcome.dataset.control_design) \
-        if outcome.robustness is not None else []
-    html = slice_page(outcome, case.name) if with_page else None
-    return name, summary, checks, html
+    return SliceResult(name=name, checks=outcome.checks, summary=slice_summary(outcome), error=outcome.error,
+                       html=slice_page(outcome, case.name) if with_page else None)
 
 
 class Progress:

@@ -5,7 +5,7 @@ import numpy as np
 from robustlv.control.modes import mode_frequencies
 from robustlv.report.figures import mu_plot, sigma_plot
 from robustlv.report.html import esc, figure, fmt, heading, page, paragraph, table
-from robustlv.report.verdict import PASS, WAIVED, checks_of
+from robustlv.report.verdict import PASS, WAIVED, Check
 
 LOOP_PLOTS = (("roll", "roll loop"), ("pitch", "pitch loop"), ("yaw", "yaw loop"))
 VERDICT_CLASS = {PASS: "pass", WAIVED: "waived"}
@@ -38,7 +38,7 @@ def _flight_table(outcome):
             ("altitude (ft)", fmt(f.altitude_ft, 5)), ("mass (slug)", fmt(d.mass.mass_slug, 5)),
             ("total thrust (lbf)", fmt(sum(e.thrust_lbf for e in d.engines), 6)),
             ("vehicle model", f"{outcome.model_size['states']} states, {outcome.model_size['inputs']} inputs, "
-                              f"{outcome.model_size['outputs']} outputs"),
+                              f"{outcome.model_size['outputs']} outputs" if outcome.model_size else "not built"),
             ("slosh tanks / flex modes", f"{len(d.slosh)} / {d.flex.n_modes}")]
     return table(("quantity", "value"), rows)
 
@@ -56,7 +56,7 @@ def _robustness_section(outcome):
     labels = dict(CRITERIA)
     rows, classes = [], []
     waived = []
-    for check in checks_of(outcome.dataset.name, r, design=outcome.dataset.control_design):
+    for check in [c for c in outcome.checks if isinstance(c, Check)]:
         result = r.axes[check.axis]
         rows.append((f"{check.axis} {labels[check.criterion]}", fmt(check.upper, 4), fmt(check.lower, 4),
                      fmt(check.freq_rad_s, 4), explain(check.freq_rad_s, named),
@@ -130,27 +130,77 @@ def _uncertainty_section(outcome):
                              "non-linearity", "axes", "note"), rows)])
 
 
+def _figure(value, digits=3):
+    return fmt(value, digits) if value is not None and np.isfinite(value) else ("none" if value is None else
+                                                                               ("+inf" if value > 0 else "-inf"))
+
+
+def _full_margins_section(outcome):
+    """Classical margins of the full loops, the modes' stabilisation, disk margins and every margin check."""
+    r = outcome.robustness
+    if r is None or all(a.margins is None for a in r.axes.values()):
+        return ""
+    requirements = outcome.dataset.control_design.requirements
+    loops, modes, disks, checks, classes = [], [], [], [], []
+    for axis, result in r.axes.items():
+        m = result.margins
+        if m is None:
+            continue
+        for loop in m.loops:
+            loops.append((f"{axis}: {loop.loop}", _figure(loop.gain_low_db), _figure(loop.gain_high_db),
+                          _figure(loop.phase_deg), _figure(loop.crossover_rad_s), _figure(loop.delay_s, 3),
+                          ", ".join(f"{e.freq_rad_s:.4g}" for e in loop.nichols_entries) or "none"))
+            for mode in loop.modes:
+                margin = (f"{_figure(mode.margin_db)} dB attenuation" if mode.stabilised == "gain"
+                          else f"{_figure(mode.margin_deg)} deg from critical")
+                modes.append((f"{loop.loop}: {mode.name.replace('_', ' ')}", mode.kind, f"{mode.stabilised}-stabilised",
+                              margin, _figure(mode.freq_rad_s, 4)))
+        for d in (*m.loop_at_a_time, *((m.multiloop,) if len(m.loop_at_a_time) > 1 else ())):
+            disks.append((f"{axis}: {d.loop}", _figure(d.alpha, 3), f"{_figure(d.gain_db[0])} / {_figure(d.gain_db[1])}",
+                          _figure(d.phase_deg), _figure(d.freq_rad_s, 4), _figure(d.skew, 2)))
+    for c in outcome.checks:
+        if c.criterion in ("margins", "disk") and c.status != PASS:
+            checks.append((c.axis, c.criterion, c.loop, c.figure, _figure(c.value, 4), _figure(c.required, 3),
+                           _figure(c.freq_rad_s, 4), c.status))
+            classes.append([None] * 7 + [VERDICT_CLASS.get(c.status, "fail")])
+    body = [heading("Loop margins with slosh and flex"),
+            paragraph("Each loop broken at its acceleration demand (the common input of its actuators), the other "
+                      "loops closed, on the same model the mu analysis closes: rigid body, aerodynamics, slosh, "
+                      "flex, actuators, sensors, filters and estimators (robustlv.analysis.broken_loop). "
+                      f"Requirements of the design file: rigid {requirements.rigid_gain_db:g} dB / "
+                      f"{requirements.rigid_phase_deg:g} deg, gain-stabilised modes "
+                      f"{requirements.mode_attenuation_db:g} dB, phase-stabilised modes "
+                      f"{requirements.mode_phase_deg:g} deg, Nichols zones {requirements.zone_gain_db:g} dB / "
+                      f"{requirements.zone_phase_deg:g} deg "
+                      f"({'entries allowed' if requirements.zone_entries_allowed else 'no entry'}), disk margin "
+                      f"alpha at least {requirements.disk_alpha_min:g} (skew {requirements.disk_skew:g})."),
+            table(("loop", "low-frequency gain margin (dB)", "rigid gain margin (dB)", "phase margin (deg)",
+                   "crossover (rad/s)", "delay margin (s)", "Nichols zone entries (rad/s)"), loops)]
+    if modes:
+        body.append(table(("loop: mode", "kind", "stabilised", "margin", "at (rad/s)"), modes))
+    if disks:
+        body.append(table(("disk margin", "alpha", "gain range (dB)", "phase (deg)", "at (rad/s)", "skew"), disks))
+    body.append(table(("axis", "criterion", "loop", "figure", "value", "required", "at (rad/s)", "verdict"), checks,
+                      classes=classes) if checks else paragraph("Every margin and disk-margin check passes."))
+    return "\n".join(body)
+
+
 def _margins_section(outcome):
     loops = outcome.loops
     if loops is None:
         return ""
     rows = []
-    for kind, margins in (("rigid", loops.rigid_margins), ("slosh and flex", loops.margins)):
-        for loop, m in margins.items():
-            rows.append((f"{loop} ({kind})", fmt(m.gain_margin_db, 3), fmt(m.gain_reduction_margin_db, 3),
-                         fmt(m.phase_margin_deg, 3), fmt(m.crossover_rad_s, 3)))
-    peaks = [(f"{loop}: {p.name.replace('_', ' ')}", fmt(p.frequency_rad_s, 4), fmt(p.gain_db, 3),
-              fmt(p.phase_deg, 4), p.stabilisation) for loop, items in loops.mode_peaks.items() for p in items]
+    for loop, m in loops.rigid_margins.items():
+        rows.append((f"{loop} (rigid)", fmt(m.gain_margin_db, 3), fmt(m.gain_reduction_margin_db, 3),
+                     fmt(m.phase_margin_deg, 3), fmt(m.crossover_rad_s, 3)))
     slosh = [(s.tank, fmt(s.open_loop_damping, 3), fmt(s.closed_loop_damping, 3),
               fmt(s.closed_loop_frequency_rad_s, 4), "phase-stable" if s.phase_stable else "phase-unstable")
              for s in loops.slosh]
-    body = [heading("Stability margins"),
+    body = [heading("Rigid-body margins and slosh damping"),
             paragraph(f"Closed loop with slosh and flex: largest pole real part {loops.max_real_pole:.4g} 1/s; "
                       f"gust sensitivity peak {loops.gust_peak:.3g} (1 = the allowed dispersion)."),
             table(("loop", "gain margin (dB)", "gain reduction (dB)", "phase margin (deg)", "crossover (rad/s)"),
                   rows)]
-    if peaks:
-        body.append(table(("loop: mode", "peak at (rad/s)", "gain (dB)", "phase (deg)", "stabilised by"), peaks))
     if slosh:
         body.append(table(("slosh tank", "open-loop damping", "closed-loop damping", "frequency (rad/s)", "effect"),
                           slosh))
@@ -162,8 +212,8 @@ def _loop_plots_section(outcome):
     if not plots:
         return ""
     body = [heading("Loop plots"),
-            paragraph("Each loop broken at its acceleration demand with the other loops closed. Nichols charts "
-                      "show the 40 deg / 8 dB exclusion diamonds around the critical points.")]
+            paragraph("Each loop with slosh and flex broken at its acceleration demand with the other loops closed. "
+                      "Nichols charts show the 40 deg / 8 dB exclusion diamonds around the critical points.")]
     for loop, label in LOOP_PLOTS:
         for kind in ("nichols", "bode", "nyquist"):
             key = f"{loop}_{kind}"
@@ -186,5 +236,5 @@ def slice_page(outcome, case_name):
         parts.append(f'<p class="note"><b>{esc(outcome.error)}</b></p>')
     else:
         parts += [_robustness_section(outcome), _worst_case_section(outcome), _uncertainty_section(outcome)]
-    parts += [_margins_section(outcome), _loop_plots_section(outcome)]
+    parts += [_full_margins_section(outcome), _margins_section(outcome), _loop_plots_section(outcome)]
     return page(title, "\n".join(p for p in parts if p), nav=(("summary", "index.html"),))

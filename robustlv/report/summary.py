@@ -1,22 +1,31 @@
-"""The machine-readable summary of a robustness run (``summary.json``), from analysis results.
+"""The machine-readable summary of a robustness run (``summary.json``), from a slice's outcome.
 
 Shape::
 
     {"case": ..., "robustlv_version": ..., "slices": {"T80": {"time_s": ..., "qbar_psf": ..., "axes": {
         "pitch": {"np": {"peak", "freq_rad_s"}, "rs": {"upper", "lower", "freq_rad_s"},
                   "rp": {"upper", "lower", "freq_rad_s"},
-                  "margins": {"gain_db", "phase_deg", "crossover_rad_s", "loop"},
-                  "worst_case": {"rs": {...}, "rp": {...}}},
+                  "margins": {"loop", "gain_low_db", "gain_high_db", "phase_deg", "delay_s", "crossover_rad_s",
+                              "modes": [{"name", "kind", "stabilised", "margin_db" | "margin_deg", "freq_rad_s"}],
+                              "nichols_entries": [{"freq_rad_s", "gain_db", "phase_deg", "depth"}],
+                              "loops": {demand: {the same figures}}},
+                  "disk": {"loop_at_a_time": {"loop", "alpha", "gain_db": [low, high], "phase_deg", "freq_rad_s"},
+                           "multiloop": {...}, "worst_case": null},
+                  "rigid_margins": {"gain_db", "gain_reduction_db", "phase_deg", "crossover_rad_s", "loop"},
+                  "worst_case": {"rs": {...}, "rp": {...}}, "parameters": [...],
+                  "robust", "verdict", "waived", "failed": [check lines]},
         "lateral": {...}}}}}
 
-Non-finite numbers (an infinite gain margin) are written as null.
+Each axis entry is built from ``AXIS_FIELDS``, one function per key: a new
+per-axis figure is one more entry there. For the lateral axis ``margins``
+gives the weakest of the roll and yaw loops at the top (its name in
+``loop``) and both under ``loops``; ``disk.loop_at_a_time`` the loop of the
+smaller disk. Non-finite numbers (an infinite gain margin) are written as null.
 """
 
 import math
 
-from robustlv.report.verdict import WAIVED, axis_verdict, checks_of
-
-AXIS_LOOPS = {"pitch": ("pitch",), "lateral": ("roll", "yaw")}
+from robustlv.report.verdict import WAIVED, axis_verdict, robust
 
 
 def number(value):
@@ -42,50 +51,108 @@ def worst_case_summary(case):
     }
 
 
-def margins_summary(margins, axis):
-    """Rigid-body margins of an axis: the weakest of its loops (gain margin, then phase margin)."""
-    loops = [name for name in AXIS_LOOPS[axis] if name in margins]
-    if not loops:
+def rigid_margins_summary(margins):
+    """Rigid-body margins of an axis (loop without slosh and flex): the weakest of its loops (gain margin, then
+    phase margin)."""
+    if margins is None or not margins.rigid:
         return None
-    weakest = min(loops, key=lambda n: (margins[n].gain_margin_db, abs(margins[n].phase_margin_deg)))
-    m = margins[weakest]
+    weakest = min(margins.rigid, key=lambda n: (margins.rigid[n].gain_margin_db,
+                                                abs(margins.rigid[n].phase_margin_deg)))
+    m = margins.rigid[weakest]
     return {"gain_db": number(m.gain_margin_db), "gain_reduction_db": number(m.gain_reduction_margin_db),
             "phase_deg": number(m.phase_margin_deg), "crossover_rad_s": number(m.crossover_rad_s),
             "loop": weakest}
 
 
-def axis_summary(result, margins, checks):
-    """One axis of a slice: NP, RS and RP peaks, margins, worst cases, its verdict from ``checks`` (the axis's
-    :class:`~robustlv.report.verdict.Check` list) and the design's waivers of its failing criteria (criterion to
-    reason)."""
-    return {
-        "np": {"peak": number(result.np_peak.upper), "freq_rad_s": number(result.np_peak.frequency_rad_s)},
-        "rs": {"upper": number(result.rs_peak.upper), "lower": number(result.rs_peak.lower),
-               "freq_rad_s": number(result.rs_peak.frequency_rad_s)},
-        "rp": {"upper": number(result.rp_peak.upper), "lower": number(result.rp_peak.lower),
-               "freq_rad_s": number(result.rp_peak.frequency_rad_s)},
-        "margins": margins_summary(margins, result.axis) if margins is not None else None,
-        "worst_case": {"rs": worst_case_summary(result.rs_worst_case),
-                       "rp": worst_case_summary(result.rp_worst_case)},
-        "parameters": list(result.parameters),
-        "robust": bool(result.robust),
-        "verdict": axis_verdict(checks),
-        "waived": {c.criterion: c.waiver for c in checks if c.status == WAIVED},
-    }
+def mode_summary(mode):
+    """One slosh or flex mode: how it is stabilised and its margin."""
+    out = {"name": mode.name, "kind": mode.kind, "stabilised": mode.stabilised, "freq_rad_s": number(mode.freq_rad_s)}
+    if mode.stabilised == "gain":
+        out["margin_db"] = number(mode.margin_db)
+    else:
+        out["margin_deg"] = number(mode.margin_deg)
+    return out
 
 
-def slice_summary(dataset, robustness, loop_analysis, error=None):
-    """Summary of one slice; ``error`` says why it could not be analysed (then ``axes`` is empty)."""
+def loop_summary(m):
+    """Classical margins of one full loop (:class:`robustlv.analysis.margins.FullLoopMargins`)."""
+    return {"loop": m.loop, "gain_low_db": number(m.gain_low_db), "gain_high_db": number(m.gain_high_db),
+            "phase_deg": number(m.phase_deg), "delay_s": number(m.delay_s),
+            "crossover_rad_s": number(m.crossover_rad_s), "modes": [mode_summary(x) for x in m.modes],
+            "nichols_entries": [{"freq_rad_s": number(e.freq_rad_s), "gain_db": number(e.gain_db),
+                                 "phase_deg": number(e.phase_deg), "depth": number(e.depth)}
+                                for e in m.nichols_entries]}
+
+
+def _failures(loop, checks):
+    return sum(not c.passed for c in checks if getattr(c, "loop", None) == loop.loop and c.criterion == "margins")
+
+
+def margins_summary(result, checks):
+    """Full-loop margins of an axis: the loop with the most failing margin checks (then the smaller phase
+    margin) at the top, every loop under ``loops``."""
+    margins = result.margins
+    if margins is None:
+        return None
+    weakest = max(margins.loops, key=lambda m: (_failures(m, checks), -m.phase_deg))
+    return {**loop_summary(weakest), "loops": {m.loop: loop_summary(m) for m in margins.loops}}
+
+
+def disk_entry(d):
+    """One disk margin: alpha, the gain range and phase it guarantees, where it is smallest."""
+    return {"loop": d.loop, "alpha": number(d.alpha), "skew": number(d.skew),
+            "gain_db": [number(d.gain_db[0]), number(d.gain_db[1])], "phase_deg": number(d.phase_deg),
+            "freq_rad_s": number(d.freq_rad_s)}
+
+
+def disk_summary(result, checks):
+    """Disk margins of an axis: the weaker loop alone, the loops at once; no worst case over the uncertainty set
+    is computed yet (null)."""
+    margins = result.margins
+    if margins is None:
+        return None
+    return {"loop_at_a_time": disk_entry(margins.weakest_disk), "multiloop": disk_entry(margins.multiloop),
+            "worst_case": None}
+
+
+def _peak_bounds(peak):
+    return {"upper": number(peak.upper), "lower": number(peak.lower), "freq_rad_s": number(peak.frequency_rad_s)}
+
+
+AXIS_FIELDS = (
+    ("np", lambda r, c: {"peak": number(r.np_peak.upper), "freq_rad_s": number(r.np_peak.frequency_rad_s)}),
+    ("rs", lambda r, c: _peak_bounds(r.rs_peak)),
+    ("rp", lambda r, c: _peak_bounds(r.rp_peak)),
+    ("margins", margins_summary),
+    ("disk", disk_summary),
+    ("rigid_margins", lambda r, c: rigid_margins_summary(r.margins)),
+    ("worst_case", lambda r, c: {"rs": worst_case_summary(r.rs_worst_case),
+                                 "rp": worst_case_summary(r.rp_worst_case)}),
+    ("parameters", lambda r, c: list(r.parameters)),
+    ("robust", lambda r, c: robust(c)),
+    ("verdict", lambda r, c: axis_verdict(c)),
+    ("waived", lambda r, c: {x.criterion: x.waiver for x in c if x.status == WAIVED}),
+    ("failed", lambda r, c: [x.line() for x in c if x.verdict != "PASS"]),
+)
+"""``(key, function(axis result, axis checks))`` of every per-axis entry of ``summary.json``."""
+
+
+def axis_summary(result, checks):
+    """One axis of a slice (:class:`robustlv.analysis.AxisRobustness`) with its checks."""
+    return {key: make(result, checks) for key, make in AXIS_FIELDS}
+
+
+def slice_summary(outcome):
+    """Summary of one slice's :class:`robustlv.report.evaluate.SliceOutcome`; a slice that could not be
+    analysed has its ``error`` and empty ``axes``."""
+    dataset, robustness = outcome.dataset, outcome.robustness
     out = {"stage": dataset.stage, "time_s": number(dataset.flight.time_s),
            "qbar_psf": number(dataset.flight.qbar_psf), "mach": number(dataset.flight.mach)}
-    if error is not None:
-        return {**out, "error": error, "robust": False, "axes": {}}
-    margins = loop_analysis.rigid_margins if loop_analysis is not None else None
-    checks = checks_of(dataset.name, robustness, design=dataset.control_design)
-    return {**out, "error": None, "robust": bool(robustness.robust),
+    if outcome.error is not None:
+        return {**out, "error": outcome.error, "robust": False, "axes": {}}
+    return {**out, "error": None, "robust": outcome.robust,
             "scale_uncertainty": number(robustness.scale_uncertainty),
             "sampling": None if robustness.sampling is None else {
                 "samples": robustness.sampling.samples, "all_stable": bool(robustness.sampling.all_stable),
                 "max_pole_real": number(robustness.sampling.max_pole_real)},
-            "axes": {name: axis_summary(axis, margins, [c for c in checks if c.axis == name])
-                     for name, axis in robustness.axes.items()}}
+            "axes": {name: axis_summary(axis, outcome.axis_checks(name)) for name, axis in robustness.axes.items()}}

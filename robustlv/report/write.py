@@ -35,17 +35,18 @@ def prepare_folder(out):
 
 
 def write_report(case_path, out, *, slices=None, scale_uncertainty=1.0, workers=None, points=REPORT_POINTS):
-    """Analyse the case's slices and write the report into folder ``out``; return the summary dict."""
+    """Analyse the case's slices and write the report into folder ``out``; return the summary dict and the
+    :class:`robustlv.report.run.SliceResult` of each slice."""
     case = load_case(case_path)
     names = select_slices(case, slices)
     out = prepare_folder(out)
     results = run_slices(case, names, scale_uncertainty=scale_uncertainty, workers=workers, points=points)
     summaries = {}
-    for name, summary, _, html in results:
-        summaries[name] = summary
-        write_atomic(out / f"{name}.html", html)
+    for result in results:
+        summaries[result.name] = result.summary
+        write_atomic(out / f"{result.name}.html", result.html)
     summary = {"case": case.name, "robustlv_version": __version__, "frequency_points": points,
                "slices": summaries}
     write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     write_atomic(out / "index.html", index_page(case.name, summaries, __version__))
-    return summary
+    return summary, results
