@@ -10,19 +10,27 @@ Every 0 dB and critical-phase crossing of the loop is found
 (:func:`robustlv.control.margins.loop_crossings`) and attributed:
 
 * to the rigid body when it is the crossing of that kind nearest (within a
-  factor ``RIGID_MATCH``) to a crossing of the loop without slosh and flex:
-  these give the low-frequency (aerodynamic) gain margin, the high-frequency
-  rigid gain margin, the phase margin and the crossover;
-* otherwise to the slosh or flex mode nearest in frequency.
+  factor ``RIGID_MATCH``) to a crossing of the loop without slosh and flex,
+  and nearer to it than to any mode: these give the low-frequency
+  (aerodynamic) gain margin, the high-frequency rigid gain margin, the phase
+  margin and the crossover (a rigid crossing that a mode has moved or taken
+  over counts as the mode's, so the rigid figure can be absent, +-inf);
+* otherwise to the slosh or flex mode nearest in frequency; a mode's
+  frequency is that of its pole pair in the broken loop
+  (:func:`loop_modes`).
 
 Each mode is then *gain-stabilised* or *phase-stabilised* (reference document
-2.2.2, the first bending mode and the LOX slosh): phase-stabilised when its
-loop reaches 0 dB (a 0 dB crossing of its own, or its resonance peak above
-0 dB), its margin the smallest phase distance from a critical point at its
-0 dB crossings (at its peak when it has none); below 0 dB gain-stabilised,
-its margin the attenuation (minus the gain at its own critical-phase
-crossings, or at its peak when it has none), unless its attenuation misses the
-requirement and its phase distance meets it, when it is phase-stabilised.
+2.2.2, the first bending mode and the LOX slosh):
+
+* with a 0 dB crossing of its own, phase-stabilised: its margin the smallest
+  phase distance from a critical point at those crossings;
+* else with a critical-phase crossing of its own (below 0 dB),
+  gain-stabilised: its margin the attenuation there (minus the gain);
+* else by its resonance peak (the largest ``|L / L_rigid|`` near its pole):
+  above 0 dB phase-stabilised (the phase distance at the peak);
+  below, gain-stabilised (minus the peak gain) unless that attenuation misses
+  the requirement and the phase distance meets it.
+
 The delay margin is the smallest delay that brings any 0 dB crossing, rigid
 or not, onto a critical point.
 """
