@@ -2,10 +2,11 @@
 
 The toy builder below is a textbook rigid launch-vehicle model (pitch:
 theta, q, alpha; yaw: psi, r, beta; roll: phi, p) whose matrices are affine in
-cm_alpha, thrust and the CG station, and not affine in the airspeed, so the
-extraction can be checked against analytic expectations: exact LFTs for the
-affine parameters, a rank-2 CG shift (one pitch and one yaw wire, reference
-document section 4.5), and the matrix residual of the non-affine one.
+cm_alpha, thrust and the CG station, and rational (1 / V) in the airspeed, so
+the extraction can be checked against analytic expectations: exact LFTs for
+the affine parameters, a rank-2 CG shift (one pitch and one yaw wire,
+reference document section 4.5); the rational airspeed is tested in
+test_uncertainty_rational.
 """
 
 import dataclasses
@@ -16,8 +17,15 @@ import pytest
 
 from robustlv.data import UncertainParameter, UncertaintySet, load_case
 from robustlv.errors import RobustlvError
-from robustlv.uncertainty import (LATERAL, PITCH, dataset_at, extract_ifl, perturbed_model, stacked,
-                                  upper_lft)
+from robustlv.uncertainty import (
+    LATERAL,
+    PITCH,
+    dataset_at,
+    extract_ifl,
+    perturbed_model,
+    stacked,
+    upper_lft,
+)
 from robustlv.uncertainty.named import named_ss
 
 STATES = ["theta", "q", "alpha", "psi", "r", "beta", "phi", "p"]
@@ -111,22 +119,6 @@ def test_cm_alpha_singular_value_is_the_analytic_change():
                 * 0.2 * abs(dataset.aero.cm_alpha_per_rad) / dataset.mass.iyy_slug_ft2
                 * np.sqrt(1 + 1 / dataset.flight.velocity_ft_s ** 2))
     assert ifl.parameter("cm_alpha").singular_values[0] == pytest.approx(expected, rel=1e-12)
-
-
-def test_nonaffine_asymmetric_parameter_error_is_the_reported_nonlinearity():
-    """Source: the rebuilt toy model at +10 % and -5 % airspeed; the LFT error at both ends is the residual R."""
-    dataset = mini_t10()
-    ifl = extract_ifl(dataset, with_velocity(dataset), build=toy_build)
-    velocity = ifl.parameter("velocity")
-    assert velocity.skew == pytest.approx((10 - 5) / (10 + 5))
-    assert 1e-4 < velocity.nonlinearity < 0.2
-    values = {+1.0: 1.10 * dataset.flight.velocity_ft_s, -1.0: 0.95 * dataset.flight.velocity_ft_s}
-    for delta, value in values.items():
-        assert velocity.values_at(delta)[0] == pytest.approx(value, rel=1e-14)
-        lft = perturbed_model(ifl, {"velocity": delta})
-        rebuilt = toy_build(dataset_at(dataset, ifl.parameters, {"velocity": delta}))
-        error = np.linalg.norm(stacked(lft) - stacked(rebuilt), 2)
-        assert error == pytest.approx(velocity.nonlinearity * velocity.change_norm, rel=1e-6)
 
 
 def test_independent_convention_has_one_block_per_wire():

@@ -1,34 +1,45 @@
-"""IFL extraction: one-at-a-time perturbations of a slice dataset pulled out into normalised wires.
+"""IFL extraction: one-at-a-time perturbations of a slice dataset pulled out into normalised wires, exactly.
 
-Reference document, sections 4.1-4.2. For each uncertain parameter the
-vehicle model is rebuilt at the upper and lower ends of the parameter's
-range, ``dP+ = P(+) - P0`` and ``dP- = P(-) - P0`` with ``P = [A B; C D]``.
-The parameter enters the model through the normalised delta ``|delta| <= 1``
-by the bilinear map
+Reference document, sections 4.1-4.2, made exact. For each uncertain
+parameter the vehicle model is rebuilt at several levels of its normalised
+delta, ``dP(delta) = P(delta) - P0`` with ``P = [A B; C D]``. The parameter
+enters the model through the normalised delta ``|delta| <= 1`` by the
+bilinear map
 
-    value(delta) = nominal + a delta / (1 - b delta),
+    value(delta) = nominal + a t,   t = delta / (1 - b delta),
     a = 2 up down / (up + down),  b = (up - down) / (up + down),
 
 which gives the nominal value at 0, ``nominal + up`` at +1 and
 ``nominal - down`` at -1 (``up``, ``down`` the stated variation sizes; for a
-symmetric variation ``a = up``, ``b = 0``, a straight line). With
-``t(delta) = delta / (1 - b delta)`` the first-order (secant) term is
+symmetric variation ``a = up``, ``b = 0``, a straight line).
 
-    W = (dP+ - dP-) / (t(+1) - t(-1)),
+The LFT is an exact realisation of the parameter dependence, not a
+first-order cover: ``dP`` is fitted as a rational function of ``t`` from the
+levels ``FIT_LEVELS`` (:func:`robustlv.uncertainty.rational.fit_rational`,
+denominator degree 1 to ``MAX_ORDER``, the smallest that reproduces the
+rebuilt model to ``EXACT`` at the levels ``CHECK_LEVELS`` not used in the
+fit), split into pitch, lateral and coupled entries
+(:mod:`robustlv.uncertainty.axes`), and each part realised by Ho-Kalman
+(:func:`robustlv.uncertainty.rational.realise`): SVD of its Hankel matrix,
+Hankel singular values below ``svd_tolerance`` times the largest dropped,
+every kept singular value a wire pair (column into the state derivatives and
+outputs, row from the states and inputs, both scaled by its square root).
+Closing ``wp = delta zp`` with the wire feedthrough ``zp = rows [x; u] + F wp``,
+``F = Q + b I``, gives
 
-so that ``P0 + t(delta) W`` is exact at both ends when P is affine in the
-parameter. ``W`` is split into pitch, lateral and coupled entries
-(:mod:`robustlv.uncertainty.axes`), each part is decomposed by SVD, singular
-values below ``svd_tolerance`` times the largest are dropped, and every kept
-singular triple ``sigma u v^T`` becomes a wire pair: column ``sqrt(sigma) u`` (into
-the state derivatives and outputs) and row ``sqrt(sigma) v^T`` (from the states
-and inputs). The wire loop ``wp = delta zp`` with the feedthrough ``zp = ... + b wp``
-then reproduces ``t(delta) W`` exactly.
+    dP(delta) = columns delta (I - F delta)^-1 rows = columns t (I - Q t)^-1 rows,
 
-The residual ``R = (t(+1) dP- - t(-1) dP+) / (t(+1) - t(-1))`` is the error of
-the LFT at both ends (the same matrix at +1 and -1); the reported
-non-linearity is ``||R||_2 / max(||dP+||_2, ||dP-||_2)``, zero to rounding for a
-parameter the model is affine in.
+the parameter repeated as often as its dependence needs (its McMillan degree
+in ``1/t``): once per wire for an affine parameter (``Q = 0``, the reference
+document's wires), the same count for ``1 / m`` (rank of the change, ``Q``
+the pole of ``1 / m``), twice the rank for a quadratic. This is how MATLAB's
+``ureal``-based LFTs represent rational dependence exactly; the minimal LFR
+construction follows Magni's LFR toolbox (ONERA TR 1/10101 DCSD, 2006).
+
+The reported non-linearity is the residual after the fit,
+``max ||dP_LFT(delta) - dP(delta)||_2 / max(||dP(+1)||_2, ||dP(-1)||_2)`` over
+every level built (the check levels included): rounding level for the
+rational dependence of mass, inertias, CG, slosh mass and frequency.
 """
 
 import dataclasses
@@ -41,11 +52,21 @@ from robustlv.errors import RobustlvError
 from robustlv.uncertainty.axes import COUPLED, LATERAL, PITCH, entry_axes, signal_axes
 from robustlv.uncertainty.lft import upper_lft
 from robustlv.uncertainty.named import named_ss, same_signals, stacked
+from robustlv.uncertainty.rational import fit_rational, realise
 
 REPEATED = "repeated"
+INDEPENDENT = "independent"
 _ROUNDING = 1e-13
 """Singular values below this fraction of the largest are rounding, not dropped information."""
-INDEPENDENT = "independent"
+
+FIT_LEVELS = (-1.0, -2.0 / 3.0, -1.0 / 3.0, 1.0 / 3.0, 2.0 / 3.0, 1.0)
+"""Normalised deltas the rational fit uses (six levels: enough for a denominator of degree up to 3)."""
+CHECK_LEVELS = (-1.5, -0.5, 0.5, 1.5)
+"""Deltas not used in the fit where the LFT is compared with the rebuilt model; +-1.5 (the certified region
+reaches beyond the stated range when mu < 1) only where the map and the field's valid range allow it."""
+MAX_ORDER = 3
+EXACT = 1e-9
+"""Residual (relative to the change at +-1) at which a fit's order is taken as exact."""
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
@@ -62,20 +83,24 @@ class ParameterUncertainty:
         Upward and downward variation sizes of each value, in ``unit``.
     skew : float
         ``b`` of the bilinear map (0 for a symmetric variation).
+    order : int
+        Degree of the rational fit's common denominator in ``t`` (1: affine or a single ``1 / m``).
     singular_values : tuple of float
-        Kept singular values, one per wire, in wire order.
+        Kept Hankel singular values, one per wire, in wire order.
     dropped : tuple of float
         Singular values dropped by the tolerance (largest first; rounding-level ones omitted).
     wire_axes : tuple of str
         ``"pitch"``, ``"lateral"`` or ``"coupled"`` for each wire.
     nonlinearity : float
-        ``||R||_2 / max ||dP+-||_2`` (see the module docstring).
+        Residual of the LFT after the fit, relative to ``change_norm`` (see the module docstring).
     change_norm : float
         ``max(||dP+||_2, ||dP-||_2)``.
     columns : ndarray, shape (n + p, rank)
         ``[Mx; My]``: wire columns into the state derivatives and outputs.
     rows : ndarray, shape (rank, n + m)
         ``[Nx Nu]``: wire rows from the states and inputs.
+    feedthrough : ndarray, shape (rank, rank)
+        ``F = Q + b I``: the wires' own feedthrough ``zp = ... + F wp``.
     """
 
     name: str
@@ -85,6 +110,7 @@ class ParameterUncertainty:
     plus: tuple
     minus: tuple
     skew: float
+    order: int
     singular_values: tuple
     dropped: tuple
     wire_axes: tuple
@@ -92,6 +118,7 @@ class ParameterUncertainty:
     change_norm: float
     columns: np.ndarray
     rows: np.ndarray
+    feedthrough: np.ndarray
 
     @property
     def rank(self):
@@ -245,34 +272,59 @@ def dataset_at(dataset, parameters, deltas):
     return dataset
 
 
-def _wires(w, axes_of_entries, tolerance):
-    """Wire columns, rows, singular values, axes of ``w`` split by entry axis; and dropped values."""
-    top = np.linalg.norm(w, 2)
-    columns, rows, kept, wire_axes, dropped = [], [], [], [], []
-    if top == 0.0:
-        return np.zeros((w.shape[0], 0)), np.zeros((0, w.shape[1])), (), (), ()
+def _realised(fit, axes_of_entries, tolerance, skew):
+    """Columns, rows, feedthrough ``F = Q + b I``, Hankel singular values, wire axes and dropped values of ``fit``,
+    each axis part of the change realised on its own wires."""
+    markov = fit.markov(2 * fit.order)
+    columns, rows, blocks, kept, wire_axes, dropped = [], [], [], [], [], []
     for axis in (PITCH, LATERAL, COUPLED):
-        part = np.where(axes_of_entries == axis, w, 0.0)
-        if not part.any():
+        part = [np.where(axes_of_entries == axis, m, 0.0) for m in markov]
+        if not any(m.any() for m in part):
             continue
-        u, s, vt = np.linalg.svd(part, full_matrices=False)
-        for k, sigma in enumerate(s):
-            if sigma > tolerance * top:
-                columns.append(u[:, k] * np.sqrt(sigma))
-                rows.append(vt[k] * np.sqrt(sigma))
-                kept.append(float(sigma))
-                wire_axes.append(axis)
-            elif sigma > _ROUNDING * top:
-                dropped.append(float(sigma))
-    return (np.array(columns).T.reshape(w.shape[0], len(kept)), np.array(rows).reshape(len(kept), w.shape[1]),
+        realisation = realise(part, tolerance, _ROUNDING)
+        columns.append(realisation.columns)
+        rows.append(realisation.rows)
+        blocks.append(realisation.feedthrough)
+        kept.extend(realisation.singular_values)
+        wire_axes.extend([axis] * len(realisation.singular_values))
+        dropped.extend(realisation.dropped)
+    shape = markov[0].shape
+    rank = len(kept)
+    feedthrough = np.zeros((rank, rank))
+    offset = 0
+    for block in blocks:
+        size = block.shape[0]
+        feedthrough[offset:offset + size, offset:offset + size] = block
+        offset += size
+    return (np.hstack(columns) if columns else np.zeros((shape[0], 0)),
+            np.vstack(rows) if rows else np.zeros((0, shape[1])), feedthrough + skew * np.eye(rank),
             tuple(kept), tuple(wire_axes), tuple(sorted(dropped, reverse=True)))
+
+
+def lft_change(columns, rows, feedthrough, delta):
+    """``columns delta (I - F delta)^-1 rows``: the change of ``[A B; C D]`` the wires give at ``delta``."""
+    rank = feedthrough.shape[0]
+    return columns @ np.linalg.solve(np.eye(rank) - delta * feedthrough, delta * rows)
+
+
+def _check_levels(dataset, probe):
+    """``CHECK_LEVELS`` where the bilinear map exists and every value stays in its field's valid range."""
+    levels = []
+    for delta in CHECK_LEVELS:
+        if probe.skew * delta >= 1.0 - 1e-9:
+            continue
+        ranges = value_ranges(dataset, probe.field)
+        if not any(out_of_range(v, meta) for (_, meta), v in zip(ranges, probe.values_at(delta))):
+            levels.append(delta)
+    return levels
 
 
 def extract_ifl(dataset, uncertainty_set=None, *, build=None, convention=REPEATED, **build_options):
     """Pull the uncertain parameters of ``dataset`` out of its vehicle model as normalised IFL wires.
 
     Builds the nominal model and, for each parameter, the models at the
-    upper and lower ends of its range (``1 + 2 n`` builds), then forms the
+    ``FIT_LEVELS`` and ``CHECK_LEVELS`` of its delta (at most ``1 + 10 n``
+    builds), fits and realises the exact rational dependence and forms the
     wires as the module docstring states.
 
     Parameters
@@ -310,23 +362,34 @@ def extract_ifl(dataset, uncertainty_set=None, *, build=None, convention=REPEATE
         plus, minus = _sizes(spec_, values)
         skew = _skew(spec_.name, plus, minus)
         probe = ParameterUncertainty(name=spec_.name, field=spec_.field, unit="", nominal=tuple(
-            (path, float(v)) for path, v in values), plus=plus, minus=minus, skew=skew, singular_values=(),
-            dropped=(), wire_axes=(), nonlinearity=0.0, change_norm=0.0, columns=None, rows=None)
-        changes = []
-        for delta in (1.0, -1.0):
+            (path, float(v)) for path, v in values), plus=plus, minus=minus, skew=skew, order=0,
+            singular_values=(), dropped=(), wire_axes=(), nonlinearity=0.0, change_norm=0.0, columns=None,
+            rows=None, feedthrough=None)
+        for delta in FIT_LEVELS:
             _check_in_range(dataset, probe, delta)
+        levels = list(FIT_LEVELS) + _check_levels(dataset, probe)
+        changes = {}
+        for delta in levels:
             model = build(dataset_at(dataset, [probe], {spec_.name: delta}), **build_options)
             same_signals(nominal, model, f"slice {dataset.name}, parameter '{spec_.name}' at delta {delta:+g}")
-            changes.append(stacked(model) - p0)
-        t_plus, t_minus = 1.0 / (1.0 - skew), -1.0 / (1.0 + skew)
-        w = (changes[0] - changes[1]) / (t_plus - t_minus)
-        residual = (t_plus * changes[1] - t_minus * changes[0]) / (t_plus - t_minus)
-        change_norm = max(np.linalg.norm(changes[0], 2), np.linalg.norm(changes[1], 2))
-        columns, rows, kept, wire_axes, dropped = _wires(w, axes_of_entries, uncertainty_set.svd_tolerance)
+            changes[delta] = stacked(model) - p0
+        change_norm = max(np.linalg.norm(changes[1.0], 2), np.linalg.norm(changes[-1.0], 2))
+        t = np.array([d / (1.0 - skew * d) for d in FIT_LEVELS])
+        best = None
+        for order in range(1, MAX_ORDER + 1):
+            fit = fit_rational(t, [changes[d] for d in FIT_LEVELS], order)
+            realised = _realised(fit, axes_of_entries, uncertainty_set.svd_tolerance, skew)
+            error = max(np.linalg.norm(lft_change(*realised[:3], d) - h, 2) for d, h in changes.items())
+            residual = error / change_norm if change_norm else 0.0
+            if best is None or residual < best[0]:
+                best = (residual, order, realised)
+            if residual <= EXACT:
+                break
+        residual, order, (columns, rows, feedthrough, kept, wire_axes, dropped) = best
         parameters.append(dataclasses.replace(
-            probe, unit=field_unit(dataset, spec_.field), singular_values=kept, dropped=dropped,
-            wire_axes=wire_axes, nonlinearity=float(np.linalg.norm(residual, 2) / change_norm) if change_norm else 0.0,
-            change_norm=float(change_norm), columns=columns, rows=rows))
+            probe, unit=field_unit(dataset, spec_.field), order=order, singular_values=kept, dropped=dropped,
+            wire_axes=wire_axes, nonlinearity=float(residual), change_norm=float(change_norm), columns=columns,
+            rows=rows, feedthrough=feedthrough))
     return IflModel(nominal=nominal, plant=augmented_plant(nominal, parameters), parameters=tuple(parameters),
                     convention=convention, svd_tolerance=uncertainty_set.svd_tolerance)
 
@@ -335,12 +398,17 @@ def augmented_plant(nominal, parameters):
     """The nominal model with the wires of ``parameters`` as extra inputs and outputs.
 
     ``x' = A x + B u + Mx wp``, ``y = C x + D u + My wp``,
-    ``zp = Nx x + Nu u + b wp`` (``b`` the skew of each parameter on its own wires).
+    ``zp = Nx x + Nu u + F wp`` (``F`` block diagonal: each parameter's feedthrough on its own wires).
     """
     n = nominal.nstates
     columns = np.hstack([p.columns for p in parameters]) if parameters else np.zeros((n + nominal.noutputs, 0))
     rows = np.vstack([p.rows for p in parameters]) if parameters else np.zeros((0, n + nominal.ninputs))
-    feedthrough = np.diag(np.concatenate([np.full(p.rank, p.skew) for p in parameters]))
+    rank = sum(p.rank for p in parameters)
+    feedthrough = np.zeros((rank, rank))
+    offset = 0
+    for p in parameters:
+        feedthrough[offset:offset + p.rank, offset:offset + p.rank] = p.feedthrough
+        offset += p.rank
     mx, my = columns[:n], columns[n:]
     nx, nu = rows[:, :n], rows[:, n:]
     wp = [name for p in parameters for name in p.wire_inputs]
