@@ -8,50 +8,14 @@ assigns every wire to the pitch or the lateral analysis; :mod:`.lft` closes
 wires or loops with names kept.
 """
 
-from robustlv.uncertainty.axes import (
-                                      AXES,
-                                      COUPLED,
-                                      LATERAL,
-                                      PITCH,
-                                      entry_axes,
-                                      signal_axes,
-)
-from robustlv.uncertainty.ifl import (
-                                      INDEPENDENT,
-                                      REPEATED,
-                                      DeltaBlock,
-                                      IflModel,
-                                      ParameterUncertainty,
-                                      augmented_plant,
-                                      dataset_at,
-                                      extract_ifl,
-                                      field_unit,
-                                      perturbed_model,
-)
+from robustlv.uncertainty.axes import AXES, COUPLED, LATERAL, PITCH, entry_axes, signal_axes
+from robustlv.uncertainty.ifl import (INDEPENDENT, REPEATED, DeltaBlock, IflModel, ParameterUncertainty,
+                                      augmented_plant, dataset_at, extract_ifl, field_unit, perturbed_model)
 from robustlv.uncertainty.lft import lower_lft, upper_lft
 from robustlv.uncertainty.named import named_ss, scaled_channels, stacked, subsystem
 
 __all__ = [
-                                      "AXES",
-                                      "COUPLED",
-                                      "INDEPENDENT",
-                                      "LATERAL",
-                                      "PITCH",
-                                      "REPEATED",
-                                      "DeltaBlock",
-                                      "IflModel",
-                                      "ParameterUncertainty",
-                                      "augmented_plant",
-                                      "dataset_at",
-                                      "entry_axes",
-                                      "extract_ifl",
-                                      "field_unit",
-                                      "lower_lft",
-                                      "named_ss",
-                                      "perturbed_model",
-                                      "scaled_channels",
-                                      "signal_axes",
-                                      "stacked",
-                                      "subsystem",
-                                      "upper_lft",
+    "AXES", "COUPLED", "DeltaBlock", "INDEPENDENT", "IflModel", "LATERAL", "PITCH", "ParameterUncertainty",
+    "REPEATED", "augmented_plant", "dataset_at", "entry_axes", "extract_ifl", "field_unit", "lower_lft",
+    "named_ss", "perturbed_model", "scaled_channels", "signal_axes", "stacked", "subsystem", "upper_lft",
 ]
