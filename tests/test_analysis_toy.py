@@ -11,7 +11,7 @@ import pytest
 
 from robustlv.analysis import PerformanceScaling, analyse_slice, largest_pole_real
 from robustlv.errors import RobustlvError
-from robustlv.uncertainty import (PITCH, extract_ifl, lower_lft, named_ss, subsystem,
+from robustlv.uncertainty import (PITCH, dataset_at, extract_ifl, lower_lft, named_ss, subsystem,
                                   upper_lft)
 from test_uncertainty_ifl import STATES, mini_t10, toy_build
 
@@ -110,12 +110,22 @@ def test_sampling_inside_certified_region_is_stable(nominal_result):
 
 
 def test_scaled_up_set_loses_robust_stability_on_the_rebuilt_vehicle(scaled_result):
-    """Source: the rebuilt toy vehicle at the mu lower bound's worst-case parameters (not the LFT)."""
+    """Source: the rebuilt toy vehicle at the mu lower bound's worst-case parameters (not the LFT). The toy's
+    TVC moment is thrust times the CG arm over Iyy, a product of two parameters that the one-at-a-time LFT
+    (exact in each parameter alone) does not hold: at 30 times the set the rebuilt vehicle crosses 2 % further
+    out along the LFT's worst case, so that case is not confirmed within 0.5 %; the vehicle's own worst case,
+    searched from it, is inside the stated box and destabilises the rebuilt toy."""
     axis = scaled_result.axes[PITCH]
     assert axis.rs_peak.lower > 1.0
     worst = axis.rs_worst_case
-    assert worst.verified and worst.rebuilt_pole_real > 0
+    assert not worst.verified and 1.005 < worst.destabilising_scale < 1.05
     assert all(abs(p.delta) <= 1.0 for p in worst.parameters)
+    assert worst.vehicle_size < 1.0
+    vehicle = {p.name: p.delta for p in worst.vehicle_parameters}
+    dataset = mini_t10()
+    ifl = extract_ifl(dataset, dataset.uncertainty_set.scaled(30.0), build=toy_build)
+    rebuilt = toy_close_for(dataset)(toy_build(dataset_at(dataset, ifl.parameters, vehicle)))
+    assert largest_pole_real(rebuilt) >= 0.0
     cm = next(p for p in worst.parameters if p.name == "cm_alpha")
     # cm_alpha moves by delta times 30 x 20 % of its nominal value
     assert cm.value[0] == pytest.approx(cm.nominal[0] * (1 + 6.0 * cm.delta), rel=1e-12)

@@ -7,15 +7,17 @@ here writes files.
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
 from robustlv.analysis.performance import LOAD_OUTPUT, PerformanceScaling, performance_scaling
+from robustlv.analysis.rebuilt import Rebuilder, rebuilt_closed_loop
 from robustlv.analysis.records import (AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck,
                                        SliceRobustness, WorstCase, WorstCaseParameter)
 from robustlv.analysis.robustness import (analyse_axis, analyse_case, analyse_slice, frequency_grid,
                                           nominal_performance, one_at_a_time_check, sampling_check)
+from robustlv.analysis.region_check import RegionCheck, RegionSample, region_check
 from robustlv.analysis.worst_case import worst_case
 
 __all__ = [
-    "AxisRobustness", "Curve", "LOAD_OUTPUT", "OneAtATimeCheck", "Peak", "PerformanceScaling", "SamplingCheck",
-    "SliceRobustness", "WorstCase", "WorstCaseParameter", "analyse_axis", "analyse_case", "analyse_slice",
+    "AxisRobustness", "Curve", "LOAD_OUTPUT", "OneAtATimeCheck", "Peak", "PerformanceScaling", "Rebuilder",
+    "RegionCheck", "RegionSample", "SamplingCheck", "SliceRobustness", "WorstCase", "WorstCaseParameter", "analyse_axis", "analyse_case", "analyse_slice",
     "control_layer_close", "frequency_grid", "largest_pole_real", "nominal_performance", "one_at_a_time_check",
-    "performance_scaling", "sampling_check", "worst_case",
+    "performance_scaling", "rebuilt_closed_loop", "region_check", "sampling_check", "worst_case",
 ]

@@ -8,6 +8,8 @@ import dataclasses
 
 import numpy as np
 
+from robustlv.analysis.region_check import RegionCheck
+
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
 class Curve:
@@ -75,9 +77,16 @@ class WorstCase:
         ``1 / mu`` is missed when it reaches ``mu_lower``.
     verified : bool
         The rebuilt vehicle confirms the bound: unstable from a scale within
-        the axis non-linearity of 1 (stability), or a performance gain at least
-        ``mu_lower`` within it or a loss of stability at ``Delta`` scaled by 1 + that
-        tolerance (performance).
+        0.5 % of 1 (stability), or a performance gain at least ``mu_lower``
+        within 0.5 % or a loss of stability at ``Delta`` scaled by 1.005
+        (performance).
+    vehicle_size : float or None
+        Robust stability: the size (largest ``|delta|``) of the rebuilt
+        vehicle's own worst case, searched on the rebuilt model from this one;
+        ``1 / vehicle_size`` is the attained lower bound of mu for the vehicle.
+        None for performance or when the rebuilt loop did not lose stability.
+    vehicle_parameters : tuple of WorstCaseParameter
+        That combination in physical units.
     """
 
     kind: str
@@ -89,6 +98,8 @@ class WorstCase:
     destabilising_scale: float | None
     performance_gain: float | None
     verified: bool
+    vehicle_size: float | None = None
+    vehicle_parameters: tuple = ()
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -134,7 +145,9 @@ class AxisRobustness:
     response (``gust`` times the design gust speed in, ``alpha`` or ``beta``
     divided by the allowed incidence out); ``robust_stability`` is mu of the
     uncertainty channels with one real scalar block per parameter;
-    ``robust_performance`` adds a full complex block on the performance channel.
+    ``robust_performance`` adds a full complex block on the performance channel;
+    ``region_check`` is the certified region sampled on the rebuilt vehicle
+    (:mod:`robustlv.analysis.region_check`; None when not run).
     """
 
     axis: str
@@ -149,11 +162,15 @@ class AxisRobustness:
     rs_worst_case: WorstCase | None
     rp_worst_case: WorstCase | None
     margins: dict = dataclasses.field(default_factory=dict)
+    region_check: RegionCheck | None = None
 
     @property
     def robust(self):
-        """Nominal performance, robust stability and robust performance all certified (< 1)."""
-        return self.np_peak.upper < 1.0 and self.rs_peak.upper < 1.0 and self.rp_peak.upper < 1.0
+        """Nominal performance, robust stability and robust performance all certified (< 1), and no rebuilt sample
+        inside the certified region unstable."""
+        contradicted = self.region_check is not None and not self.region_check.passed
+        return (self.np_peak.upper < 1.0 and self.rs_peak.upper < 1.0 and self.rp_peak.upper < 1.0
+                and not contradicted)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)

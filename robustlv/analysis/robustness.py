@@ -37,15 +37,16 @@ import numpy as np
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
 from robustlv.analysis.nested_peaks import nested_sweeps, padded_delta, ray_seeded_sweep
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, performance_scaling
+from robustlv.analysis.rebuilt import Rebuilder
 from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck, SliceRobustness
+from robustlv.analysis.region_check import with_region_checks
 from robustlv.analysis.worst_case import performance_gain, worst_case
 from robustlv.control.margins import loop_margins
 from robustlv.control.plant import analysis_vehicle
 from robustlv.control.slice_analysis import slice_loops
 from robustlv.errors import RobustlvError
 from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, mu_sweep
-from robustlv.uncertainty import (AXES, LATERAL, PITCH, REPEATED, dataset_at, extract_ifl, scaled_channels,
-                                  subsystem)
+from robustlv.uncertainty import AXES, LATERAL, PITCH, REPEATED, extract_ifl, scaled_channels, subsystem
 
 GRID_POINTS = 400
 GRID_LOW_RAD_S = 0.1
@@ -213,7 +214,8 @@ def one_at_a_time_check(ifl, rebuild):
 
 
 def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, convention=REPEATED, build=None,
-                  close=None, samples=16, seed=0, margins=False, options=ANALYSIS_MU_OPTIONS, **build_options):
+                  close=None, samples=16, seed=0, region=True, margins=False, options=ANALYSIS_MU_OPTIONS,
+                  **build_options):
     """Robustness of one time slice: NP, RS, RP per axis, worst cases and a sampling check.
 
     Parameters
@@ -236,7 +238,10 @@ def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, c
         ``close(plant, extra_inputs, extra_outputs)``; default the nominal
         FCS of the slice (:func:`robustlv.analysis.loop.control_layer_close`).
     samples, seed : int
-        Sampling check size and seed (0 samples: no check).
+        Sampling check size and seed (0 samples: no check); ``seed`` also seeds the region check.
+    region : bool
+        Sample each axis's certified region on the rebuilt vehicle
+        (:func:`robustlv.analysis.region_check.region_check`, the axis's ``region_check``).
     margins : bool
         Add the nominal broken-loop margins of each axis (:func:`nominal_margins`).
     options : MuOptions
@@ -271,10 +276,10 @@ def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, c
                             "a stabilising design).")
     omega = with_zero(frequency_grid(dataset) if omega is None else omega)
 
-    def rebuild(deltas):
-        return close(build(dataset_at(dataset, ifl.parameters, deltas), **build_options), (), ())
-
+    rebuild = Rebuilder(dataset, ifl.parameters, build=build, close=close, **build_options)
     axes = {axis: analyse_axis(axis, loop, ifl, scaling, omega, rebuild, options=options) for axis in AXES}
+    if region:
+        axes = with_region_checks(dataset, ifl, axes, rebuild, seed=seed)
     if margins:
         by_axis = nominal_margins(dataset)
         axes = {axis: dataclasses.replace(result, margins=by_axis[axis]) for axis, result in axes.items()}

@@ -9,11 +9,19 @@ real vehicle model there (not the LFT) and closes the nominal flight control
 system around it:
 
 * robust stability: the rebuilt loop along the ray ``s Delta`` must lose
-  stability at a scale ``s`` no larger than 1 (to the LFT's non-linearity);
+  stability at a scale ``s`` within ``CONFIRM_TOLERANCE`` (0.5 %) of 1: the
+  vehicle, not only its LFT, is destabilised at ``1 / mu_lower``;
 * robust performance: the rebuilt loop at ``Delta`` must have a scaled
-  gust-to-incidence gain at ``w*`` of at least ``mu_lower`` (to the same
+  gust-to-incidence gain at ``w*`` of at least ``mu_lower`` (within the same
   tolerance), i.e. miss the requirement scaled by ``1 / mu``, or lose
   stability at ``Delta`` scaled by ``1 + tolerance``.
+
+The LFT is exact (:mod:`robustlv.uncertainty.ifl`), so the tolerance covers
+the bisection and rounding only, not a model error. Then, for robust
+stability, :func:`vehicle_worst_case` searches the rebuilt vehicle itself
+from that point for a smaller destabilising combination: its size is the
+attained lower bound for the vehicle (``1 / size`` a lower bound of the
+vehicle's mu), whatever the LFT says.
 """
 
 import numpy as np
@@ -26,9 +34,11 @@ from robustlv.uncertainty import REPEATED, upper_lft
 SCALE_GRID = np.linspace(0.1, 1.5, 15)
 """Scales of the worst-case ray searched for the first unstable rebuilt loop (then bisected)."""
 
-BISECTIONS = 10
-BASE_TOLERANCE = 0.02
-"""Tolerance on the rebuilt verdict for an affine model; the axis non-linearity (twice) is added to it."""
+BISECTIONS = 12
+CONFIRM_TOLERANCE = 0.005
+"""A worst case is confirmed when the rebuilt vehicle loses stability within 0.5 % of its size."""
+SEARCH_STEPS = (0.5, 0.125)
+"""Steps on one normalised delta (as a fraction of the largest) of the vehicle's own worst-case search."""
 
 
 def block_deltas(ifl, blocks, delta):
@@ -51,12 +61,6 @@ def block_deltas(ifl, blocks, delta):
             strongest[block.parameter] = sigma
             out[block.parameter] = value
     return out
-
-
-def tolerance(ifl, blocks):
-    """Tolerance of a rebuilt-vehicle verdict: ``BASE_TOLERANCE + 2 max non-linearity`` of the axis parameters."""
-    names = {b.parameter for b in blocks}
-    return BASE_TOLERANCE + 2.0 * max((ifl.parameter(n).nonlinearity for n in names), default=0.0)
 
 
 def physical(ifl, deltas):
@@ -118,17 +122,21 @@ def worst_case(kind, sweep, ifl, blocks, loop, rebuild, performance=None):
     if not sweep.peak_lower > 0:
         return None
     deltas = block_deltas(ifl, blocks, sweep.peak_delta)
-    tol = tolerance(ifl, blocks)
+    tol = CONFIRM_TOLERANCE
     lft_pole = _lft_pole(loop, blocks, sweep.peak_delta) if kind == "stability" else np.nan
+    pole_of = getattr(rebuild, "largest_pole_real", None) or (lambda d: largest_pole_real(rebuild(d)))
 
     def pole_at(scale):
-        return largest_pole_real(rebuild({n: scale * d for n, d in deltas.items()}))
+        return pole_of({n: scale * d for n, d in deltas.items()})
 
+    vehicle = None
     if kind == "stability":
         scale = destabilising_scale(pole_at)
         pole = pole_at(1.0 + tol)
         gain = None
-        verified = scale is not None and scale <= 1.0 + tol
+        verified = scale is not None and abs(scale - 1.0) <= tol
+        if scale is not None:
+            vehicle = vehicle_worst_case(pole_of, {n: scale * d for n, d in deltas.items()})
     else:
         rebuilt = rebuild(deltas)
         pole = largest_pole_real(rebuilt)
@@ -139,7 +147,43 @@ def worst_case(kind, sweep, ifl, blocks, loop, rebuild, performance=None):
         verified = gain >= sweep.peak_lower * (1.0 - tol) or pole_at(1.0 + tol) >= 0.0
     return WorstCase(kind=kind, frequency_rad_s=float(sweep.peak_omega), size=1.0 / sweep.peak_lower,
                      parameters=physical(ifl, deltas), lft_pole_real=float(lft_pole), rebuilt_pole_real=pole,
-                     destabilising_scale=scale, performance_gain=gain, verified=bool(verified))
+                     destabilising_scale=scale, performance_gain=gain, verified=bool(verified),
+                     vehicle_size=None if vehicle is None else vehicle[0],
+                     vehicle_parameters=() if vehicle is None else physical(ifl, vehicle[1]))
+
+
+def vehicle_worst_case(largest_pole_real_at, start):
+    """The rebuilt vehicle's own smallest destabilising combination, searched from ``start`` (destabilising).
+
+    Minimises the size ``rho(u)`` (largest ``|delta|``) at which the rebuilt loop first loses stability along
+    a direction ``u`` (``max |u_i| = 1``) by coordinate steps of ``SEARCH_STEPS`` on ``u``, each accepted when
+    the loop is already unstable at ``0.9999 rho`` along the new direction and then bisected. Returns
+    ``(size, deltas)`` of a combination whose rebuilt loop has a pole of real part ``>= 0``.
+    """
+    names = list(start)
+    size = max(abs(d) for d in start.values())
+    u = np.array([start[n] / size for n in names])
+
+    def unstable(direction, radius):
+        return largest_pole_real_at({n: float(radius * d) for n, d in zip(names, direction)}) >= 0.0
+
+    for step in SEARCH_STEPS:
+        for k in range(len(names)):
+            for move in (-step, step):
+                trial = u.copy()
+                trial[k] = np.clip(trial[k] + move, -1.0, 1.0)
+                top = np.abs(trial).max()
+                if top == 0.0:
+                    continue
+                trial /= top
+                if not unstable(trial, 0.9999 * size):
+                    continue
+                low, high = 0.0, 0.9999 * size
+                for _ in range(BISECTIONS):
+                    mid = 0.5 * (low + high)
+                    low, high = (low, mid) if unstable(trial, mid) else (mid, high)
+                u, size = trial, high
+    return float(size), {n: float(size * d) for n, d in zip(names, u)}
 
 
 def performance_gain(loop, omega, output, scaling):

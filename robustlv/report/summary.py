@@ -6,7 +6,8 @@ Shape::
         "pitch": {"np": {"peak", "freq_rad_s"}, "rs": {"upper", "lower", "freq_rad_s"},
                   "rp": {"upper", "lower", "freq_rad_s"},
                   "margins": {"gain_db", "phase_deg", "crossover_rad_s", "loop"},
-                  "worst_case": {"rs": {...}, "rp": {...}}},
+                  "worst_case": {"rs": {...}, "rp": {...}},
+                  "region_check": {"radius", "vertices", "interior", "unstable", "max_pole_real", ...}},
         "lateral": {...}}}}}
 
 Non-finite numbers (an infinite gain margin) are written as null.
@@ -36,10 +37,25 @@ def worst_case_summary(case):
         "verified": bool(case.verified),
         "rebuilt_max_pole_real": number(case.rebuilt_pole_real),
         "destabilising_scale": number(case.destabilising_scale),
+        "vehicle_size": number(case.vehicle_size),
+        "vehicle_lower": number(1.0 / case.vehicle_size) if case.vehicle_size else None,
+        "vehicle_parameters": {p.name: number(p.delta) for p in case.vehicle_parameters},
         "parameters": {p.name: {"field": p.field, "unit": p.unit, "delta": number(p.delta),
                                 "nominal": [number(v) for v in p.nominal], "value": [number(v) for v in p.value]}
                        for p in case.parameters},
     }
+
+
+def region_check_summary(check):
+    """The certified region sampled on the rebuilt vehicle (:mod:`robustlv.analysis.region_check`), or None."""
+    if check is None:
+        return None
+    return {"radius": number(check.radius), "vertices": check.vertices, "interior": check.interior,
+            "all_vertices": check.all_vertices, "unstable": check.unstable_count,
+            "max_pole_real": number(check.max_pole_real),
+            "unstable_samples": [{"deltas": {k: number(v) for k, v in s.deltas.items()},
+                                  "max_pole_real": number(s.max_pole_real)} for s in check.unstable],
+            "capped": {k: number(v) for k, v in check.capped.items()}}
 
 
 def margins_summary(margins, axis):
@@ -68,6 +84,7 @@ def axis_summary(result, margins, checks):
         "worst_case": {"rs": worst_case_summary(result.rs_worst_case),
                        "rp": worst_case_summary(result.rp_worst_case)},
         "parameters": list(result.parameters),
+        "region_check": region_check_summary(result.region_check),
         "robust": bool(result.robust),
         "verdict": axis_verdict(checks),
         "waived": {c.criterion: c.waiver for c in checks if c.status == WAIVED},

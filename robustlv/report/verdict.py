@@ -3,6 +3,9 @@
 A pass needs the certified upper bound below the limit (then the pass is a
 proof); a fail is proven when the attained lower bound reaches the limit; when
 the bounds straddle the limit the check fails, saying it is not proven either way.
+A robust-stability check whose certified region the rebuilt vehicle
+contradicts (:mod:`robustlv.analysis.region_check`: an unstable sample
+inside it) fails, naming the sample's parameters.
 A check that does not pass but that the slice's design waives (its owner accepts
 it, with a reason, e.g. cleared by non-linear simulation) is WAIVED: shown with
 its bounds and reason, let through by the gate, skipped in JUnit.
@@ -26,10 +29,14 @@ class Check:
     freq_rad_s: float
     limit: float
     waiver: str | None = None
+    contradicted: str | None = None
+    """Why the rebuilt vehicle contradicts the certificate (an unstable sample inside the certified region)."""
 
     @property
     def verdict(self):
-        """PASS, FAIL or STRADDLE from the bounds alone."""
+        """PASS, FAIL or STRADDLE from the bounds; FAIL whatever they say when the rebuilt vehicle contradicts them."""
+        if self.contradicted:
+            return FAIL
         if self.upper < self.limit:
             return PASS
         if self.lower >= self.limit:
@@ -50,6 +57,8 @@ class Check:
         """One human line: value, bounds, frequency and the verdict with its reason."""
         if self.verdict == PASS:
             why = f"certified upper bound {self.upper:.4f} < {self.limit:g}"
+        elif self.contradicted:
+            why = f"the rebuilt vehicle contradicts the certificate: {self.contradicted}"
         elif self.verdict == FAIL:
             why = f"attained lower bound {self.lower:.4f} >= {self.limit:g} (a perturbation inside the set breaks it)"
         else:
@@ -87,10 +96,13 @@ def checks_of(name, robustness, limit=1.0, design=None):
     out = []
     for axis, result in robustness.axes.items():
         peaks = {"np": result.np_peak, "rs": result.rs_peak, "rp": result.rp_peak}
+        region = result.region_check
+        contradicted = region.describe() if region is not None and not region.passed else None
         for criterion, peak in peaks.items():
             out.append(Check(slice=name, axis=axis, criterion=criterion, upper=peak.upper, lower=peak.lower,
                              freq_rad_s=peak.frequency_rad_s, limit=limit,
-                             waiver=None if design is None else design.waiver_for(axis, criterion)))
+                             waiver=None if design is None else design.waiver_for(axis, criterion),
+                             contradicted=contradicted if criterion == "rs" else None))
     return out
 
 

@@ -319,6 +319,24 @@ def _check_levels(dataset, probe):
     return levels
 
 
+def parameter_ranges(dataset, uncertainty_set):
+    """Each parameter of ``uncertainty_set`` as its map from delta to physical values, without wires (rank 0).
+
+    Enough for :func:`dataset_at`; :func:`extract_ifl` adds the wires.
+    """
+    out = []
+    for spec_ in uncertainty_set.parameters:
+        values = get_values(dataset, spec_.field)
+        plus, minus = _sizes(spec_, values)
+        rank0 = np.zeros((0, 0))
+        out.append(ParameterUncertainty(
+            name=spec_.name, field=spec_.field, unit=field_unit(dataset, spec_.field),
+            nominal=tuple((path, float(v)) for path, v in values), plus=plus, minus=minus,
+            skew=_skew(spec_.name, plus, minus), order=0, singular_values=(), dropped=(), wire_axes=(),
+            nonlinearity=0.0, change_norm=0.0, columns=rank0, rows=rank0, feedthrough=rank0))
+    return tuple(out)
+
+
 def extract_ifl(dataset, uncertainty_set=None, *, build=None, convention=REPEATED, **build_options):
     """Pull the uncertain parameters of ``dataset`` out of its vehicle model as normalised IFL wires.
 
@@ -357,14 +375,8 @@ def extract_ifl(dataset, uncertainty_set=None, *, build=None, convention=REPEATE
     p0 = stacked(nominal)
     axes_of_entries = entry_axes(*signal_axes(nominal))
     parameters = []
-    for spec_ in uncertainty_set.parameters:
-        values = get_values(dataset, spec_.field)
-        plus, minus = _sizes(spec_, values)
-        skew = _skew(spec_.name, plus, minus)
-        probe = ParameterUncertainty(name=spec_.name, field=spec_.field, unit="", nominal=tuple(
-            (path, float(v)) for path, v in values), plus=plus, minus=minus, skew=skew, order=0,
-            singular_values=(), dropped=(), wire_axes=(), nonlinearity=0.0, change_norm=0.0, columns=None,
-            rows=None, feedthrough=None)
+    for spec_, probe in zip(uncertainty_set.parameters, parameter_ranges(dataset, uncertainty_set)):
+        skew = probe.skew
         for delta in FIT_LEVELS:
             _check_in_range(dataset, probe, delta)
         levels = list(FIT_LEVELS) + _check_levels(dataset, probe)
@@ -387,7 +399,7 @@ def extract_ifl(dataset, uncertainty_set=None, *, build=None, convention=REPEATE
                 break
         residual, order, (columns, rows, feedthrough, kept, wire_axes, dropped) = best
         parameters.append(dataclasses.replace(
-            probe, unit=field_unit(dataset, spec_.field), order=order, singular_values=kept, dropped=dropped,
+            probe, order=order, singular_values=kept, dropped=dropped,
             wire_axes=wire_axes, nonlinearity=float(residual), change_norm=float(change_norm), columns=columns,
             rows=rows, feedthrough=feedthrough))
     return IflModel(nominal=nominal, plant=augmented_plant(nominal, parameters), parameters=tuple(parameters),
