@@ -3,15 +3,16 @@
 Sources: the "Robustness at max-Q (T80)" table of the reference figures
 (nominal performance, robust stability and robust performance below 1 in
 pitch and lateral, with the detailed max-Q parameter set), and the rebuilt
-(non-LFT) vehicle for the worst cases, the sampling check and the
+(non-LFT) vehicle for the worst cases, the sampling and region checks and the
 one-at-a-time check of every slice. The T80 analysis (ray search, sweeps on 60
-points, worst cases, sampling) takes about 30 s and runs once for the module.
+points, worst cases, sampling, region check of 6,000 rebuilt samples) takes
+about 55 s of CPU and runs once for the module.
 """
 
 import numpy as np
 import pytest
 
-from robustlv.analysis import analyse_slice
+from robustlv.analysis import analyse_slice, largest_pole_real, rebuilt_closed_loop
 from robustlv.analysis.loop import control_layer_close
 from robustlv.analysis.robustness import frequency_grid, one_at_a_time_check
 from robustlv.control.plant import analysis_vehicle
@@ -91,11 +92,32 @@ def test_max_q_peak_gap_is_under_five_percent(max_q, axis):
 
 
 @pytest.mark.parametrize("axis", ["pitch", "lateral"])
-def test_max_q_worst_cases_hold_on_the_rebuilt_vehicle(max_q, axis):
-    """Source: the rebuilt vehicle at the lower bounds' worst-case parameters (scaled to 1 / mu)."""
+def test_max_q_worst_cases_on_the_rebuilt_vehicle(max_q, axis):
+    """Source: the rebuilt vehicle along the lower bounds' worst cases (scaled to 1 / mu). The LFT is exact in
+    each parameter alone but not in their products (mass and slosh mass, CG and thrust: 1-3 % of the change
+    each), so at max-Q the rebuilt vehicle loses stability 3 % further out along the RS worst case: not
+    confirmed within 0.5 %, and said so; its own worst case, searched from there, destabilises it. The RP worst
+    case misses the scaled requirement on the rebuilt vehicle."""
     result = max_q.axes[axis]
-    for worst in (result.rs_worst_case, result.rp_worst_case):
-        assert worst is not None and worst.verified, worst
+    rs, rp = result.rs_worst_case, result.rp_worst_case
+    assert rs is not None and rs.destabilising_scale is not None
+    assert abs(rs.destabilising_scale - 1.0) < 0.05
+    assert rs.verified == (abs(rs.destabilising_scale - 1.0) <= 0.005)
+    vehicle = {p.name: p.delta for p in rs.vehicle_parameters}
+    assert rs.vehicle_size == pytest.approx(max(abs(d) for d in vehicle.values()), rel=1e-12)
+    assert rs.vehicle_size <= rs.size * rs.destabilising_scale * (1 + 1e-6)
+    assert largest_pole_real(rebuilt_closed_loop(load_case(CLASSIC_CASE).slice("T80"), vehicle)) >= 0.0
+    assert rp is not None and rp.verified, rp
+
+
+@pytest.mark.parametrize("axis", ["pitch", "lateral"])
+def test_max_q_certified_region_holds_on_the_rebuilt_vehicle(max_q, axis):
+    """Source: the rebuilt vehicle at 2,000 random vertices and 1,000 interior points of |delta| <= 0.999 / mu_u
+    (24 parameters: too many for every vertex)."""
+    region = max_q.axes[axis].region_check
+    assert region.vertices == 2000 and region.interior == 1000 and not region.all_vertices
+    assert region.radius == pytest.approx(0.999 / max_q.axes[axis].rs_peak.upper, rel=1e-12)
+    assert region.passed and region.max_pole_real < 0.0, region.describe()
 
 
 def test_max_q_sampling_inside_certified_region_is_stable(max_q):
@@ -106,12 +128,17 @@ def test_max_q_sampling_inside_certified_region_is_stable(max_q):
 def test_max_q_set_scaled_past_robust_stability_destabilises_rebuilt_vehicle(max_q):
     """Source: the rebuilt vehicle at the worst case of the set scaled to 1.5 / mu_upper of pitch RS."""
     factor = 1.5 / max_q.axes["pitch"].rs_peak.upper
-    scaled = analyse_slice(load_case(CLASSIC_CASE).slice("T80"), omega=OMEGA, samples=0, scale_uncertainty=factor)
+    scaled = analyse_slice(load_case(CLASSIC_CASE).slice("T80"), omega=OMEGA, samples=0, scale_uncertainty=factor,
+                           region=False)
     pitch = scaled.axes["pitch"]
     assert pitch.rs_peak.lower > 1.0
     worst = pitch.rs_worst_case
-    assert worst.verified and worst.rebuilt_pole_real > 0.0
     assert all(abs(p.delta) <= 1.0 for p in worst.parameters)
+    # the rebuilt vehicle's own worst case lies inside the scaled box and destabilises it
+    assert worst.vehicle_size is not None and worst.vehicle_size < 1.0
+    vehicle = {p.name: p.delta for p in worst.vehicle_parameters}
+    assert largest_pole_real(rebuilt_closed_loop(load_case(CLASSIC_CASE).slice("T80"), vehicle,
+                                                 scale_uncertainty=factor)) >= 0.0
 
 
 def test_max_q_nominal_performance_matches_control_gust_sensitivity():
@@ -141,7 +168,7 @@ def test_interior_real_mu_peak_between_grid_points_is_found_in_both_axes(points)
     suite) gives 0.383. Both axes must find it (every lower bound is a verified perturbation), on the
     report's grid and on a coarse one (whose zoom starts cold)."""
     dataset = load_case(CLASSIC_CASE).slice("T180")
-    result = analyse_slice(dataset, samples=0, omega=frequency_grid(dataset, points=points))
+    result = analyse_slice(dataset, samples=0, omega=frequency_grid(dataset, points=points), region=False)
     for axis in ("pitch", "lateral"):
         robustness = result.axes[axis]
         assert robustness.rs_peak.lower >= 0.375, axis

@@ -92,6 +92,10 @@ def _robustness_section(outcome):
         body.append(paragraph(f"Sampling check: {s.samples} random parameter combinations inside the certified "
                               f"region, rebuilt and closed: largest closed-loop pole real part "
                               f"{s.max_pole_real:.4g} 1/s ({'all stable' if s.all_stable else 'NOT all stable'})."))
+    for axis, result in r.axes.items():
+        if result.region_check is not None:
+            body.append(paragraph(f"Certified region of {axis} robust stability on the rebuilt vehicle: "
+                                  f"{result.region_check.describe()}."))
     return "\n".join(body)
 
 
@@ -107,8 +111,11 @@ def _worst_case_section(outcome):
             extra = (f"; rebuilt closed loop unstable from {case.destabilising_scale:.4g} x this perturbation"
                      if case.destabilising_scale is not None else "")
             body.append(heading(f"{axis}, {label}: at {case.frequency_rad_s:.4g} rad/s, size {case.size:.4g}", 3))
+            own = (f" The rebuilt vehicle's own worst case, searched from it: size {case.vehicle_size:.4g} (attained "
+                   f"lower bound {1.0 / case.vehicle_size:.4g} of mu for the vehicle)." if case.vehicle_size else "")
             body.append(paragraph(f"The lower bound's perturbation mapped back to the dataset ({check}{extra}; "
-                                  f"largest pole real part of the rebuilt loop {case.rebuilt_pole_real:.4g} 1/s)."))
+                                  f"largest pole real part of the rebuilt loop {case.rebuilt_pole_real:.4g} 1/s)."
+                                  + own))
             body.append(table(("parameter", "field", "unit", "delta", "nominal", "worst case"), rows))
     return "\n".join(body)
 
