@@ -18,8 +18,9 @@ performance channel scaled (:mod:`robustlv.analysis.performance`). Per axis
 
 Sweeps are :func:`robustlv.mu.mu_sweep` (certified upper bounds, verified
 lower bounds, peak refined between grid points). The worst cases are
-checked on the rebuilt vehicle (:mod:`robustlv.analysis.worst_case`) and the
-slice's certified region is sampled (:func:`sampling_check`).
+checked on the rebuilt vehicle (:mod:`robustlv.analysis.worst_case`) and
+each axis's certified region is sampled on it
+(:mod:`robustlv.analysis.region_check`).
 
 Where the curves peak, for a launch vehicle like the bundled one at max-Q:
 at the slosh frequencies (3-5 rad/s, where the slosh masses and damping

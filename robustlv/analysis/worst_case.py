@@ -109,7 +109,9 @@ def worst_case(kind, sweep, ifl, blocks, loop, rebuild, performance=None):
     rebuild : callable
         ``rebuild(deltas) -> control.StateSpace``: the rebuilt vehicle's closed
         loop at the normalised parameter deltas, inputs ``gust``, outputs
-        ``qalpha``, ``qbeta``.
+        ``qalpha``, ``qbeta``; its ``largest_pole_real(deltas)`` is used for
+        the stability searches when it has one
+        (:class:`robustlv.analysis.rebuilt.Rebuilder`).
     performance : callable, optional
         ``performance(loop, omega) -> float``: scaled performance gain of a
         rebuilt loop (robust performance only).

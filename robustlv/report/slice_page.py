@@ -130,9 +130,11 @@ def _uncertainty_section(outcome):
                      ", ".join(fmt(s, 3) for s in p.singular_values), fmt(p.nonlinearity, 3),
                      ", ".join(sorted(set(p.wire_axes))), notes.get(p.name, "")))
     return "\n".join([heading("Uncertainty set"),
-                      paragraph("One parameter at a time is perturbed both ways; the change of [A B; C D] is "
-                                "SVD-decomposed into normalised wires. Non-linearity is the part of the change "
-                                "the LFT does not represent, relative to the change (0: affine, exact)."),
+                      paragraph("One parameter at a time is perturbed at six levels; the change of [A B; C D] is "
+                                "fitted as a rational function of the parameter and realised by SVD as normalised "
+                                "wires (the parameter repeated as its dependence needs). Non-linearity is the "
+                                "residual the LFT leaves at those levels and at levels not fitted, relative to "
+                                "the change (rounding level: exact)."),
                       table(("parameter", "field", "nominal", "variation", "rank", "singular values",
                              "non-linearity", "axes", "note"), rows)])
 
