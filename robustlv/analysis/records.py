@@ -9,6 +9,8 @@ import dataclasses
 
 import numpy as np
 
+from robustlv.analysis.region_check import RegionCheck
+
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
 class Curve:
@@ -76,9 +78,16 @@ class WorstCase:
         ``1 / mu`` is missed when it reaches ``mu_lower``.
     verified : bool
         The rebuilt vehicle confirms the bound: unstable from a scale within
-        the axis non-linearity of 1 (stability), or a performance gain at least
-        ``mu_lower`` within it or a loss of stability at ``Delta`` scaled by 1 + that
-        tolerance (performance).
+        0.5 % of 1 (stability), or a performance gain at least ``mu_lower``
+        within 0.5 % or a loss of stability at ``Delta`` scaled by 1.005
+        (performance).
+    vehicle_size : float or None
+        Robust stability: the size (largest ``|delta|``) of the rebuilt
+        vehicle's own worst case, searched on the rebuilt model from this one;
+        ``1 / vehicle_size`` is the attained lower bound of mu for the vehicle.
+        None for performance or when the rebuilt loop did not lose stability.
+    vehicle_parameters : tuple of WorstCaseParameter
+        That combination in physical units.
     """
 
     kind: str
@@ -90,6 +99,8 @@ class WorstCase:
     destabilising_scale: float | None
     performance_gain: float | None
     verified: bool
+    vehicle_size: float | None = None
+    vehicle_parameters: tuple = ()
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -137,7 +148,9 @@ class AxisRobustness:
     uncertainty channels with one real scalar block per parameter;
     ``robust_performance`` adds a full complex block on the performance channel;
     ``margins`` the classical and disk margins of the axis's full loops
-    (:class:`robustlv.analysis.margins.AxisMargins`) when they were asked for.
+    (:class:`robustlv.analysis.margins.AxisMargins`) when they were asked for;
+    ``region_check`` is the certified region sampled on the rebuilt vehicle
+    (:mod:`robustlv.analysis.region_check`; None when not run).
     Whether the axis passes is the verdict's (:mod:`robustlv.report.verdict`),
     against the design's limits and waivers.
     """
@@ -154,6 +167,7 @@ class AxisRobustness:
     rs_worst_case: WorstCase | None
     rp_worst_case: WorstCase | None
     margins: object = None
+    region_check: RegionCheck | None = None
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)

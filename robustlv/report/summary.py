@@ -13,6 +13,7 @@ Shape::
                            "multiloop": {...}, "worst_case": null},
                   "rigid_margins": {"gain_db", "gain_reduction_db", "phase_deg", "crossover_rad_s", "loop"},
                   "worst_case": {"rs": {...}, "rp": {...}}, "parameters": [...],
+                  "region_check": {"radius", "vertices", "interior", "unstable", "max_pole_real", ...},
                   "robust", "verdict", "waived", "failed": [check lines]},
         "lateral": {...}}}}}
 
@@ -45,10 +46,25 @@ def worst_case_summary(case):
         "verified": bool(case.verified),
         "rebuilt_max_pole_real": number(case.rebuilt_pole_real),
         "destabilising_scale": number(case.destabilising_scale),
+        "vehicle_size": number(case.vehicle_size),
+        "vehicle_lower": number(1.0 / case.vehicle_size) if case.vehicle_size else None,
+        "vehicle_parameters": {p.name: number(p.delta) for p in case.vehicle_parameters},
         "parameters": {p.name: {"field": p.field, "unit": p.unit, "delta": number(p.delta),
                                 "nominal": [number(v) for v in p.nominal], "value": [number(v) for v in p.value]}
                        for p in case.parameters},
     }
+
+
+def region_check_summary(check):
+    """The certified region sampled on the rebuilt vehicle (:mod:`robustlv.analysis.region_check`), or None."""
+    if check is None:
+        return None
+    return {"radius": number(check.radius), "vertices": check.vertices, "interior": check.interior,
+            "all_vertices": check.all_vertices, "unstable": check.unstable_count,
+            "max_pole_real": number(check.max_pole_real),
+            "unstable_samples": [{"deltas": {k: number(v) for k, v in s.deltas.items()},
+                                  "max_pole_real": number(s.max_pole_real)} for s in check.unstable],
+            "capped": {k: number(v) for k, v in check.capped.items()}}
 
 
 def rigid_margins_summary(margins):
@@ -129,6 +145,7 @@ AXIS_FIELDS = (
     ("worst_case", lambda r, c: {"rs": worst_case_summary(r.rs_worst_case),
                                  "rp": worst_case_summary(r.rp_worst_case)}),
     ("parameters", lambda r, c: list(r.parameters)),
+    ("region_check", lambda r, c: region_check_summary(r.region_check)),
     ("robust", lambda r, c: robust(c)),
     ("verdict", lambda r, c: axis_verdict(c)),
     ("waived", lambda r, c: {x.criterion: x.waiver for x in c if x.status == WAIVED}),

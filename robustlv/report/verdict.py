@@ -14,6 +14,10 @@ gate, skipped in JUnit.
 :func:`checks_of` makes every check of a slice (stored on the slice's
 outcome); :func:`gate` applies ``--axes``, ``--criteria``, ``--max`` and
 ``--strict`` to them, in one place.
+
+A robust-stability check whose certified region the rebuilt vehicle
+contradicts (:mod:`robustlv.analysis.region_check`: an unstable sample
+inside it) fails, naming the sample's parameters.
 """
 
 import dataclasses
@@ -38,10 +42,14 @@ class Check:
     freq_rad_s: float
     limit: float
     waiver: str | None = None
+    contradicted: str | None = None
+    """Why the rebuilt vehicle contradicts the certificate (an unstable sample inside the certified region)."""
 
     @property
     def verdict(self):
-        """PASS, FAIL or STRADDLE from the bounds alone."""
+        """PASS, FAIL or STRADDLE from the bounds; FAIL whatever they say when the rebuilt vehicle contradicts them."""
+        if self.contradicted:
+            return FAIL
         if self.upper < self.limit:
             return PASS
         if self.lower >= self.limit:
@@ -67,6 +75,8 @@ class Check:
         """One human line: value, bounds, frequency and the verdict with its reason."""
         if self.verdict == PASS:
             why = f"certified upper bound {self.upper:.4f} < {self.limit:g}"
+        elif self.contradicted:
+            why = f"the rebuilt vehicle contradicts the certificate: {self.contradicted}"
         elif self.verdict == FAIL:
             why = f"attained lower bound {self.lower:.4f} >= {self.limit:g} (a perturbation inside the set breaks it)"
         else:
@@ -157,9 +167,14 @@ def junit_xml(case_name, checks):
 
 
 def _mu_checks(name, axis, result, waiver):
+    """The np, rs, rp checks of one axis; rs contradicted when the rebuilt vehicle has an unstable sample inside
+    the certified region."""
     peaks = {"np": result.np_peak, "rs": result.rs_peak, "rp": result.rp_peak}
+    region = result.region_check
+    contradicted = region.describe() if region is not None and not region.passed else None
     return [Check(slice=name, axis=axis, criterion=criterion, upper=peak.upper, lower=peak.lower,
-                  freq_rad_s=peak.frequency_rad_s, limit=1.0, waiver=waiver(criterion))
+                  freq_rad_s=peak.frequency_rad_s, limit=1.0, waiver=waiver(criterion),
+                  contradicted=contradicted if criterion == "rs" else None)
             for criterion, peak in peaks.items()]
 
 
