@@ -10,10 +10,11 @@ on bad input.
 import argparse
 import dataclasses
 
-from robustlv.cli.report_cmd import add_common_options, positive_float, slice_list
+from robustlv.cli.report_cmd import add_common_options, cached_note, positive_float, slice_list
+from robustlv.cli.run_options import run_options
 from robustlv.data import load_case, write_atomic
 from robustlv.errors import RobustlvError
-from robustlv.report.run import run_slices
+from robustlv.report.run import slice_runs
 from robustlv.report.verdict import WAIVED, Check, junit_xml
 from robustlv.report.write import select_slices
 
@@ -56,8 +57,9 @@ def run(args):
     case = load_case(args.case)
     names = select_slices(case, args.slices)
     checks, lines = [], []
-    for name, summary, slice_checks, _ in run_slices(case, names, scale_uncertainty=args.scale_uncertainty,
-                                                     with_pages=False, workers=args.jobs, points=args.points):
+    runs = slice_runs(case, names, scale_uncertainty=args.scale_uncertainty, with_pages=False, points=args.points,
+                      **run_options(args))
+    for name, summary, slice_checks, _ in (run.value for run in runs):
         if summary["error"]:
             for axis in args.axes:
                 for criterion in args.criteria:
@@ -82,5 +84,6 @@ def run(args):
     axes = sorted({f"{c.slice} {c.axis}" for c in failed})
     waived = sum(c.status == WAIVED for c in checks)
     print(f"{len(checks) - len(failed) - waived} passed, {waived} waived, {len(failed)} failed"
-          + (f" ({', '.join(axes)})" if axes else ""))
+          + (f" ({', '.join(axes)})" if axes else "")
+          + cached_note([run.label for run in runs if run.from_cache]))
     return 1 if failed else 0

@@ -13,10 +13,12 @@ import sys
 import numpy as np
 
 from robustlv.analysis import analyse_slice
+from robustlv.cli.run_options import add_run_options, run_options
 from robustlv.control.iteration import iterate_weights
 from robustlv.control.lqr import design_file, write_design
 from robustlv.data import load_case
 from robustlv.errors import RobustlvError
+from robustlv.runner import Task, content_key, run_tasks
 
 AXES = ("pitch", "lateral")
 
@@ -34,6 +36,7 @@ def add_parser(sub):
                         help="a Q weight on a design state or an R weight on a demand (repeatable)")
     parser.add_argument("--no-mu", action="store_true", help="skip the robust stability/performance peaks")
     parser.add_argument("--write", action="store_true", help="write the new weights and gains to the design file")
+    add_run_options(parser)
     parser.set_defaults(run=run)
 
 
@@ -76,13 +79,23 @@ def _format_axis(label, iteration):
     return lines
 
 
-def _mu_lines(dataset):
+def mu_lines(dataset):
+    """The robust stability and performance peaks of ``dataset`` per axis, as lines (a task: see
+    :func:`robustness_lines`)."""
     try:
         result = analyse_slice(dataset, samples=0)
     except RobustlvError as exc:
         return [f"  robustness: not analysed ({exc})"]
     return [f"  {axis}: RS mu {a.rs_peak.upper:.4g} at {a.rs_peak.frequency_rad_s:.3g} rad/s, "
             f"RP mu {a.rp_peak.upper:.4g} at {a.rp_peak.frequency_rad_s:.3g} rad/s" for axis, a in result.axes.items()]
+
+
+def robustness_lines(before, after, args):
+    """:func:`mu_lines` of the ``before`` and ``after`` datasets, run as two tasks (in parallel, cached)."""
+    tasks = [Task(label=label, function=mu_lines, args=(dataset,), key=content_key("design.mu_lines", dataset))
+             for label, dataset in (("before", before), ("after", after))]
+    before, after = (o.value for o in run_tasks(tasks, unit="designs", **run_options(args)))
+    return ["robustness before:"] + before + ["robustness after:"] + after
 
 
 def run(args):
@@ -101,7 +114,7 @@ def run(args):
     if not args.no_mu:
         stored = dataclasses.replace(dataset, control_design=dataclasses.replace(
             dataset.control_design, **{axis: before[axis].design for axis in AXES}))
-        lines += ["robustness before:"] + _mu_lines(stored) + ["robustness after:"] + _mu_lines(changed)
+        lines += robustness_lines(stored, changed, args)
     print("\n".join(lines))
     if args.write:
         path = design_file(dataset)

@@ -3,6 +3,7 @@
 import argparse
 import sys
 
+from robustlv.cli.run_options import add_run_options, run_options
 from robustlv.report.evaluate import REPORT_POINTS
 from robustlv.report.verdict import FAIL
 from robustlv.report.write import write_report
@@ -25,8 +26,8 @@ def add_parser(sub):
 
 
 def add_common_options(parser):
-    """Options ``report`` and ``check`` share: parallel processes and the frequency grid."""
-    parser.add_argument("--jobs", type=int, default=None, help="parallel processes (default: the CPU count)")
+    """Options ``report`` and ``check`` share: where the slices run, the result cache and the frequency grid."""
+    add_run_options(parser)
     parser.add_argument("--points", type=points_count, default=REPORT_POINTS,
                         help=f"log-spaced frequencies of the mu sweeps (default {REPORT_POINTS}; the peak is "
                              "refined between them)")
@@ -55,11 +56,17 @@ def positive_float(text):
     return value
 
 
+def cached_note(names):
+    """``; T80, T100 from the cache`` (nothing when no slice came from it)."""
+    return f"; {', '.join(names)} from the cache" if names else ""
+
+
 def run(args):
     summary = write_report(args.case, args.out, slices=args.slices, scale_uncertainty=args.scale_uncertainty,
-                           workers=args.jobs, points=args.points)
+                           points=args.points, **run_options(args))
     failed = [name + (" (waived)" if s["axes"] and all(a["verdict"] != FAIL for a in s["axes"].values()) else "")
               for name, s in summary["slices"].items() if not s["robust"]]
     print(f"wrote {args.out}/index.html ({len(summary['slices'])} slices; "
-          f"{len(failed)} not robust{': ' + ', '.join(failed) if failed else ''})", file=sys.stderr)
+          f"{len(failed)} not robust{': ' + ', '.join(failed) if failed else ''}"
+          f"{cached_note(summary['from_cache'])})", file=sys.stderr)
     return 0

@@ -1,43 +1,20 @@
-"""Running the slices of a case in parallel processes, with a progress bar on a terminal."""
+"""Running the slices of a case as :mod:`robustlv.runner` tasks: cached, in this process or on Dask workers."""
 
-import concurrent.futures
-import os
-import sys
-
-from robustlv.data import load_case
 from robustlv.report.evaluate import REPORT_POINTS, evaluate_slice
 from robustlv.report.slice_page import slice_page
 from robustlv.report.verdict import checks_of
 from robustlv.report.summary import slice_summary
+from robustlv.runner import Task, content_key, run_tasks
 
 
-def slice_job(case_root, name, scale_uncertainty, with_page, points):
-    """Evaluate one slice in a worker: ``(name, summary, checks, page_html_or_None)``."""
-    case = load_case(case_root)
-    outcome = evaluate_slice(case.slice(name), scale_uncertainty=scale_uncertainty, plots=with_page, points=points)
+def slice_job(dataset, case_name, scale_uncertainty, with_page, points):
+    """Evaluate one slice (a task, run by a worker): ``(name, summary, checks, page_html_or_None)``."""
+    outcome = evaluate_slice(dataset, scale_uncertainty=scale_uncertainty, plots=with_page, points=points)
     summary = slice_summary(outcome.dataset, outcome.robustness, outcome.loops, outcome.error)
-    checks = checks_of(name, outcome.robustness, design=outcome.dataset.control_design) \
+    checks = checks_of(dataset.name, outcome.robustness, design=outcome.dataset.control_design) \
         if outcome.robustness is not None else []
-    html = slice_page(outcome, case.name) if with_page else None
-    return name, summary, checks, html
-
-
-class Progress:
-    """``[#####.....] 5/13 slices`` on stderr when it is a terminal; silent otherwise."""
-
-    def __init__(self, total, stream=None):
-        self.total, self.done = total, 0
-        self.stream = sys.stderr if stream is None else stream
-        self.active = self.stream.isatty()
-
-    def step(self, label):
-        self.done += 1
-        if self.active:
-            filled = int(30 * self.done / self.total)
-            self.stream.write(f"\r[{'#' * filled}{'.' * (30 - filled)}] {self.done}/{self.total} slices ({label})   ")
-            if self.done == self.total:
-                self.stream.write("\n")
-            self.stream.flush()
+    html = slice_page(outcome, case_name) if with_page else None
+    return dataset.name, summary, checks, html
 
 
 def longest_first(case, names):
@@ -51,22 +28,33 @@ def longest_first(case, names):
     return sorted(names, key=parameters, reverse=True)
 
 
-def run_slices(case, names, *, scale_uncertainty=1.0, with_pages=True, workers=None, points=REPORT_POINTS):
-    """Evaluate ``names`` of the loaded ``case`` in parallel on ``points`` frequencies (each worker loads it
-    again from ``case.root``); results in the order of ``names``."""
-    case_root = case.root
-    workers = min(len(names), workers or os.cpu_count() or 1)
-    progress = Progress(len(names))
-    results = {}
-    if workers <= 1:
-        for name in names:
-            results[name] = slice_job(case_root, name, scale_uncertainty, with_pages, points)
-            progress.step(name)
-    else:
-        with concurrent.futures.ProcessPoolExecutor(max_workers=workers) as pool:
-            futures = {pool.submit(slice_job, case_root, name, scale_uncertainty, with_pages, points): name
-                       for name in longest_first(case, names)}
-            for future in concurrent.futures.as_completed(futures):
-                results[futures[future]] = future.result()
-                progress.step(futures[future])
-    return [results[name] for name in names]
+def slice_tasks(case, names, *, scale_uncertainty=1.0, with_pages=True, points=REPORT_POINTS):
+    """One :class:`~robustlv.runner.Task` per slice of ``names``, longest first, each carrying the slice's
+    dataset as loaded (includes, flex modes, uncertainty set and design) and keyed by it and the options."""
+    tasks = []
+    for name in longest_first(case, names):
+        args = (case.slice(name), case.name, float(scale_uncertainty), bool(with_pages), int(points))
+        tasks.append(Task(label=name, function=slice_job, args=args, key=content_key("report.slice_job", *args)))
+    return tasks
+
+
+def slice_runs(case, names, *, scale_uncertainty=1.0, with_pages=True, workers=None, points=REPORT_POINTS,
+               scheduler=None, cache=None):
+    """:func:`run_slices` with each result's origin: :class:`~robustlv.runner.Outcome` records in the order of
+    ``names`` (``from_cache`` says which slices came from the cache)."""
+    tasks = slice_tasks(case, names, scale_uncertainty=scale_uncertainty, with_pages=with_pages, points=points)
+    outcomes = {o.label: o for o in run_tasks(tasks, scheduler=scheduler, workers=workers, cache=cache)}
+    return [outcomes[name] for name in names]
+
+
+def run_slices(case, names, *, scale_uncertainty=1.0, with_pages=True, workers=None, points=REPORT_POINTS,
+               scheduler=None, cache=None):
+    """Evaluate ``names`` of the loaded ``case`` on ``points`` frequencies; results
+    ``(name, summary, checks, page_html_or_None)`` in the order of ``names``.
+
+    The slices run on the Dask scheduler at ``scheduler``, else on a local cluster of ``workers`` processes
+    (default the CPU count; 1: in this process); with a :class:`~robustlv.runner.ResultCache` ``cache``, slices
+    whose inputs have not changed are read from it. The results do not depend on where the slices ran.
+    """
+    return [o.value for o in slice_runs(case, names, scale_uncertainty=scale_uncertainty, with_pages=with_pages,
+                                        workers=workers, points=points, scheduler=scheduler, cache=cache)]

@@ -8,7 +8,7 @@ from robustlv.data import load_case, write_atomic
 from robustlv.errors import RobustlvError
 from robustlv.report.evaluate import REPORT_POINTS
 from robustlv.report.index_page import index_page
-from robustlv.report.run import run_slices
+from robustlv.report.run import slice_runs
 
 
 def select_slices(case, names):
@@ -34,18 +34,24 @@ def prepare_folder(out):
     return out
 
 
-def write_report(case_path, out, *, slices=None, scale_uncertainty=1.0, workers=None, points=REPORT_POINTS):
-    """Analyse the case's slices and write the report into folder ``out``; return the summary dict."""
+def write_report(case_path, out, *, slices=None, scale_uncertainty=1.0, workers=None, points=REPORT_POINTS,
+                 scheduler=None, cache=None):
+    """Analyse the case's slices and write the report into folder ``out``; return the summary dict.
+
+    ``workers``, ``scheduler`` and ``cache`` say where the slices run and where unchanged ones are read from
+    (see :func:`robustlv.report.run.run_slices`); ``from_cache`` in the summary names the slices read from it.
+    """
     case = load_case(case_path)
     names = select_slices(case, slices)
     out = prepare_folder(out)
-    results = run_slices(case, names, scale_uncertainty=scale_uncertainty, workers=workers, points=points)
+    runs = slice_runs(case, names, scale_uncertainty=scale_uncertainty, workers=workers, points=points,
+                      scheduler=scheduler, cache=cache)
     summaries = {}
-    for name, summary, _, html in results:
+    for name, summary, _, html in (run.value for run in runs):
         summaries[name] = summary
         write_atomic(out / f"{name}.html", html)
     summary = {"case": case.name, "robustlv_version": __version__, "frequency_points": points,
-               "slices": summaries}
+               "from_cache": [run.label for run in runs if run.from_cache], "slices": summaries}
     write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     write_atomic(out / "index.html", index_page(case.name, summaries, __version__))
     return summary
