@@ -36,7 +36,8 @@ def test_report_is_deterministic_and_escapes_dataset_text(mini_case, tmp_path, c
                                              'title = "<script>alert(1)</script> & co"'))
     first, second = tmp_path / "a", tmp_path / "b"
     for out in (first, second):
-        assert main(["report", str(mini_case), "--slices", "T10", "--out", str(out), "--jobs", "1"]) == 0
+        assert main(["report", str(mini_case), "--slices", "T10", "--out", str(out), "--jobs", "1",
+                     "--no-cache"]) == 0
     page = (first / "T10.html").read_text()
     assert "<script>" not in page and "&lt;script&gt;alert(1)&lt;/script&gt; &amp; co" in page
     for name in ("T10.html", "index.html", "summary.json"):

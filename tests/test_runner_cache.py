@@ -6,7 +6,6 @@ time; the end-to-end runs use its T10 slice (about half a second in this
 process) and its T60 slice (no design: an outcome with an error, cached as well).
 """
 
-import json
 import pathlib
 
 import pytest
@@ -108,11 +107,13 @@ def test_cli_cache_folder_and_options(mini_case, tmp_path, capsys):
     assert main(["report", str(mini_case), "--slices", "T10", "--out", str(out), "--points", "10",
                  "--no-cache"]) == 0
     assert not (mini_case / ".robustlv-cache").exists()
+    pages = []
     for expect_cached in (False, True):
         assert main(["report", str(mini_case), "--slices", "T10", "--out", str(out), "--points", "10",
                      "--jobs", "1"]) == 0
         assert ("T10 from the cache" in capsys.readouterr().err) is expect_cached
-        assert json.loads((out / "summary.json").read_text())["from_cache"] == (["T10"] if expect_cached else [])
+        pages.append({p.name: p.read_bytes() for p in out.iterdir()})
+    assert pages[0] == pages[1]  # a report read from the cache is the computed one, byte for byte
     assert (mini_case / ".robustlv-cache" / ".gitignore").is_file()
     elsewhere = tmp_path / "elsewhere"
     assert main(["check", str(mini_case), "--slices", "T10", "--points", "10", "--cache", str(elsewhere)]) == 1

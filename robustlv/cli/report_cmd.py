@@ -6,7 +6,7 @@ import sys
 from robustlv.cli.run_options import add_run_options, run_options
 from robustlv.report.evaluate import REPORT_POINTS
 from robustlv.report.verdict import FAIL
-from robustlv.report.write import write_report
+from robustlv.report.write import make_report
 
 
 def add_parser(sub):
@@ -62,11 +62,12 @@ def cached_note(names):
 
 
 def run(args):
-    summary = write_report(args.case, args.out, slices=args.slices, scale_uncertainty=args.scale_uncertainty,
-                           points=args.points, **run_options(args))
+    written = make_report(args.case, args.out, slices=args.slices, scale_uncertainty=args.scale_uncertainty,
+                          points=args.points, **run_options(args))
+    summary = written.summary
     failed = [name + (" (waived)" if s["axes"] and all(a["verdict"] != FAIL for a in s["axes"].values()) else "")
               for name, s in summary["slices"].items() if not s["robust"]]
     print(f"wrote {args.out}/index.html ({len(summary['slices'])} slices; "
           f"{len(failed)} not robust{': ' + ', '.join(failed) if failed else ''}"
-          f"{cached_note(summary['from_cache'])})", file=sys.stderr)
+          f"{cached_note(written.from_cache)})", file=sys.stderr)
     return 0

@@ -1,5 +1,6 @@
 """Writing a report folder: ``index.html``, one ``<slice>.html`` per slice and ``summary.json``."""
 
+import dataclasses
 import json
 import pathlib
 
@@ -34,12 +35,22 @@ def prepare_folder(out):
     return out
 
 
-def write_report(case_path, out, *, slices=None, scale_uncertainty=1.0, workers=None, points=REPORT_POINTS,
-                 scheduler=None, cache=None):
-    """Analyse the case's slices and write the report into folder ``out``; return the summary dict.
+@dataclasses.dataclass(frozen=True)
+class WrittenReport:
+    """A report folder just written: its ``summary`` (as in ``summary.json``) and the slices whose results were
+    read from the cache (``from_cache``, in case order). The files do not say which: a report is the same,
+    byte for byte, whether its slices were computed or read."""
+
+    summary: dict
+    from_cache: tuple
+
+
+def make_report(case_path, out, *, slices=None, scale_uncertainty=1.0, workers=None, points=REPORT_POINTS,
+                scheduler=None, cache=None):
+    """Analyse the case's slices and write the report into folder ``out``; return a :class:`WrittenReport`.
 
     ``workers``, ``scheduler`` and ``cache`` say where the slices run and where unchanged ones are read from
-    (see :func:`robustlv.report.run.run_slices`); ``from_cache`` in the summary names the slices read from it.
+    (see :func:`robustlv.report.run.run_slices`).
     """
     case = load_case(case_path)
     names = select_slices(case, slices)
@@ -51,7 +62,12 @@ def write_report(case_path, out, *, slices=None, scale_uncertainty=1.0, workers=
         summaries[name] = summary
         write_atomic(out / f"{name}.html", html)
     summary = {"case": case.name, "robustlv_version": __version__, "frequency_points": points,
-               "from_cache": [run.label for run in runs if run.from_cache], "slices": summaries}
+               "slices": summaries}
     write_atomic(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     write_atomic(out / "index.html", index_page(case.name, summaries, __version__))
-    return summary
+    return WrittenReport(summary=summary, from_cache=tuple(run.label for run in runs if run.from_cache))
+
+
+def write_report(case_path, out, **options):
+    """:func:`make_report`'s summary dict (the options are :func:`make_report`'s)."""
+    return make_report(case_path, out, **options).summary
