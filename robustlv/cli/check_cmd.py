@@ -13,11 +13,12 @@ input.
 
 import argparse
 
-from robustlv.cli.report_cmd import add_common_options, positive_float, slice_list
+from robustlv.cli.report_cmd import add_common_options, cached_note, positive_float, slice_list
+from robustlv.cli.run_options import run_options
 from robustlv.data import load_case, write_atomic
 from robustlv.data.design import AXES, CRITERIA
 from robustlv.errors import RobustlvError
-from robustlv.report.run import run_slices
+from robustlv.report.run import slice_runs
 from robustlv.report.verdict import WAIVED, gate, junit_xml, unanalysed_checks
 from robustlv.report.write import select_slices
 
@@ -59,8 +60,9 @@ def run(args):
     case = load_case(args.case)
     names = select_slices(case, args.slices)
     checks, lines = [], []
-    for result in run_slices(case, names, scale_uncertainty=args.scale_uncertainty, with_pages=False,
-                             workers=args.jobs, points=args.points):
+    runs = slice_runs(case, names, scale_uncertainty=args.scale_uncertainty, with_pages=False, points=args.points,
+                      **run_options(args))
+    for result in (run.value for run in runs):
         if result.error:
             lines.append(f"{result.name:<6} not analysed: {result.error}  FAIL")
         judged = gate(unanalysed_checks(result.name) if result.error else result.checks, axes=args.axes,
@@ -79,5 +81,6 @@ def run(args):
     axes = sorted({f"{c.slice} {c.axis}" for c in failed})
     waived = sum(c.status == WAIVED for c in checks)
     print(f"{len(checks) - len(failed) - waived} passed, {waived} waived, {len(failed)} failed"
-          + (f" ({', '.join(axes)})" if axes else ""))
+          + (f" ({', '.join(axes)})" if axes else "")
+          + cached_note([run.label for run in runs if run.from_cache]))
     return 1 if failed else 0
