@@ -4,8 +4,9 @@ Sources: the closed loop rebuilt by closing the vehicle model directly by
 signal names (python-control interconnection through the control layer),
 against :func:`robustlv.analysis.rebuilt_closed_loop`'s one-time channel; the
 analytic Routh-Hurwitz boundary of the 1 / m toy of test_uncertainty_rational;
-and, for the bundled T30 (9 parameters, lightly damped mode at 18.3 rad/s),
-the first-order (secant) LFT the IFL workflow used to build, whose certified
+and, for the bundled T30 with the nine parameters its uncertainty set held
+when the issue measured it (lightly damped mode at 18.3 rad/s), the
+first-order (secant) LFT the IFL workflow used to build, whose certified
 region holds unstable vertices of the rebuilt vehicle (about 1 % inside it).
 """
 
@@ -32,9 +33,17 @@ from conftest import CLASSIC_CASE
 from test_uncertainty_rational import ROUTH_DELTA, toy_setup
 
 
+MEASURED_SET = ("mass", "cg_x", "iyy", "izz", "cm_alpha", "cz_alpha", "thrust", "lox_mass", "lox_frequency")
+"""T30's uncertain parameters at the measurement of the first-order LFT's false certificate (every vertex of a
+nine-parameter box is sampled)."""
+
+
 @pytest.fixture(scope="module")
 def t30():
-    return load_case(CLASSIC_CASE).slice("T30")
+    t30 = load_case(CLASSIC_CASE).slice("T30")
+    kept = tuple(p for p in t30.uncertainty_set.parameters if p.name in MEASURED_SET)
+    assert len(kept) == len(MEASURED_SET)
+    return dataclasses.replace(t30, uncertainty_set=dataclasses.replace(t30.uncertainty_set, parameters=kept))
 
 
 def test_rebuilt_closed_loop_is_the_loop_closed_directly(t30):

@@ -77,7 +77,7 @@ def test_running_scheduler_gives_the_serial_summary(serial, tmp_path):
         summary = write_report(CLASSIC_CASE, tmp_path / "report", slices=NAMES, points=POINTS, scheduler=address)
     written = json.loads((tmp_path / "report" / "summary.json").read_text())
     assert written == summary and list(written["slices"]) == NAMES
-    assert written["slices"] == json.loads(json.dumps({name: s for name, s, _, _ in serial}))
+    assert written["slices"] == json.loads(json.dumps({r.name: r.summary for r in serial}))
 
 
 def test_a_worker_killed_mid_run_costs_a_retry_not_the_run(case, serial, tmp_path):
