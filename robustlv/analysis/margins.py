@@ -356,11 +356,12 @@ class AxisMargins:
         return min(self.loop_at_a_time, key=lambda d: d.alpha)
 
 
-def axis_margins(dataset, axis, *, loops=None, requirements=None):
+def axis_margins(dataset, axis, *, loops=None, requirements=None, rigid=True):
     """:class:`AxisMargins` of ``axis`` on the slice's control layer ``loops`` (built when not given).
 
     ``requirements`` (default: the design file's) sets the Nichols zones, the disk skew and the stabilisation
-    of a mode that meets one requirement only.
+    of a mode that meets one requirement only. ``rigid=False`` leaves ``rigid`` empty (the rigid loops'
+    python-control margins, about half the cost, which a Monte Carlo sample does not need).
     """
     loops = slice_loops(dataset) if loops is None else loops
     requirements = dataset.control_design.requirements if requirements is None else requirements
@@ -378,5 +379,5 @@ def axis_margins(dataset, axis, *, loops=None, requirements=None):
         multiloop = disk_margin(broken_loop(dataset, axis, loops=loops), np.unique(np.concatenate(grids)),
                                 skew=requirements.disk_skew)
     return AxisMargins(axis=axis, loops=tuple(full),
-                       rigid={d: loop_margins(loops.broken_loop(d, rigid=True)) for d in demands},
+                       rigid={d: loop_margins(loops.broken_loop(d, rigid=True)) for d in demands} if rigid else {},
                        loop_at_a_time=tuple(disks), multiloop=multiloop)

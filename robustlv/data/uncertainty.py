@@ -6,6 +6,9 @@ import re
 from robustlv.data.schema import spec
 
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+UNIFORM, NORMAL = "uniform", "normal"
+DISTRIBUTIONS = (UNIFORM, NORMAL)
+"""How ``robustlv montecarlo`` draws a parameter inside its range (:mod:`robustlv.montecarlo.draws`)."""
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -17,6 +20,12 @@ class UncertainParameter:
     asymmetric (default: the same size downward). The uncertain value is
     ``nominal + delta * plus`` for delta in [0, 1] and ``nominal + delta * minus``
     for delta in [-1, 0].
+
+    ``distribution`` says how a Monte Carlo run draws the value inside that
+    range: ``uniform`` (the default: every value of the range equally likely)
+    or ``normal`` with standard deviation ``sigma`` in units of the stated
+    variation (``sigma = 1/3``: the range is three sigma), truncated to the
+    range.
     """
 
     name: str = spec("-", "parameter name, used in signal names wp_<name>[k], zp_<name>[k]")
@@ -31,6 +40,10 @@ class UncertainParameter:
     absolute_minus: float | None = spec("field unit", "downward variation when asymmetric", default=None,
                                         low=0, low_open=True)
     note: str = spec("-", "where the variation comes from", default="")
+    distribution: str | None = spec("-", "how a Monte Carlo run draws the value inside its range: uniform (the "
+                                    "default) or normal", default=None)
+    sigma: float | None = spec("variation", "standard deviation of a normal distribution, in units of the stated "
+                               "variation (1/3: the range is three sigma)", default=None, low=0, low_open=True)
 
     def _problems(self):
         if not _NAME.match(self.name):
@@ -41,6 +54,13 @@ class UncertainParameter:
             yield ("percent_minus", "percent_minus with an absolute variation", "absolute_minus")
         if self.absolute is None and self.absolute_minus is not None:
             yield ("absolute_minus", "absolute_minus with a percent variation", "percent_minus")
+        if self.distribution is not None and self.distribution not in DISTRIBUTIONS:
+            yield ("distribution", f'"{self.distribution}"', " or ".join(f'"{d}"' for d in DISTRIBUTIONS))
+        if self.distribution == NORMAL and self.sigma is None:
+            yield ("sigma", 'nothing with distribution = "normal"',
+                   "sigma, the standard deviation in units of the stated variation (e.g. 0.333 for a 3-sigma range)")
+        if self.distribution != NORMAL and self.sigma is not None:
+            yield ("sigma", f"sigma = {self.sigma:g} without a normal distribution", 'distribution = "normal" with it')
 
     def plus_minus(self, nominal):
         """Sizes (up, down) of the variation about ``nominal``, both non-negative, in the field's unit."""

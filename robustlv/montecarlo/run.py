@@ -1,0 +1,134 @@
+"""A Monte Carlo run of a case: the slices' mu certificates, the sample batches on the runner, ``montecarlo.json``
+and the figures.
+
+The robust-stability certificates and each axis's parameters come from the slices' analyses, run as the
+``check`` command runs them (:func:`robustlv.report.run.slice_runs` without pages, on the same scheduler and
+cache: a slice ``robustlv check`` has analysed is read from the cache). The samples then run in batches of
+``BATCH_SAMPLES``, one :class:`robustlv.runner.Task` each, keyed by the slice's dataset as loaded, the axis, its
+parameters, the seed, the scale factor and the sample numbers; every sample draws from its own generator
+(:func:`robustlv.montecarlo.draws.sample_generator`), so the results do not depend on the batches nor on the
+workers.
+"""
+
+import dataclasses
+import json
+
+from robustlv import __version__
+from robustlv.data import load_case, write_atomic
+from robustlv.errors import RobustlvError
+from robustlv.montecarlo.plots import histograms, margin_scatter
+from robustlv.montecarlo.sample import sample_batch
+from robustlv.montecarlo.statistics import certificate_check
+from robustlv.montecarlo.summary import axis_entry, run_header
+from robustlv.report.evaluate import REPORT_POINTS
+from robustlv.report.run import slice_runs
+from robustlv.report.verdict import Check
+from robustlv.report.write import prepare_folder, select_slices
+from robustlv.runner import Task, content_key, run_tasks
+from robustlv.uncertainty import parameter_ranges
+
+BATCH_SAMPLES = 20
+"""Samples per task: about 3 to 8 s of work on a max-Q slice, against a task overhead of milliseconds."""
+JSON_FILE = "montecarlo.json"
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class AxisCertificate:
+    """What the mu analysis of one axis hands the Monte Carlo: its parameters and robust-stability upper bound."""
+
+    axis: str
+    parameters: tuple
+    rs_upper: float
+
+
+def certificates(result):
+    """The :class:`AxisCertificate` of each axis with parameters of a slice's
+    :class:`robustlv.report.run.SliceResult` (its ``summary`` names them, its rs checks hold the bounds)."""
+    rs = {c.axis: c.upper for c in result.checks if isinstance(c, Check) and c.criterion == "rs"}
+    return [AxisCertificate(axis=axis, parameters=tuple(entry["parameters"]), rs_upper=rs.get(axis))
+            for axis, entry in result.summary["axes"].items() if entry["parameters"]]
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class MonteCarloRun:
+    """A run just written: ``montecarlo.json``'s content, the samples of each ``(slice, axis)``, the bugs found
+    (one line each) and the tasks read from the cache."""
+
+    summary: dict
+    samples: dict
+    bugs: tuple
+    from_cache: tuple
+
+
+def sample_tasks(dataset, certificate, samples, seed, scale_uncertainty):
+    """The batches of one slice and axis as runner tasks."""
+    tasks = []
+    for start in range(0, samples, BATCH_SAMPLES):
+        stop = min(start + BATCH_SAMPLES, samples)
+        args = (dataset, certificate.axis, certificate.parameters, int(seed), float(scale_uncertainty), start, stop)
+        tasks.append(Task(label=f"{dataset.name} {certificate.axis} {start}-{stop - 1}", function=sample_batch,
+                          args=args, key=content_key("montecarlo.sample_batch", *args)))
+    return tasks
+
+
+def bug_line(slice_name, axis, check):
+    """The one line that reports a contradicted certificate."""
+    worst = check.contradicting[0]
+    named = ", ".join(f"{k} {v:+.4g}" for k, v in worst.deltas.items())
+    return (f"BUG: {slice_name} {axis}: {len(check.contradicting)} of {check.inside} samples inside the region "
+            f"|delta| <= {check.radius:.4g} that robust-stability mu {check.rs_upper:.4g} certifies are unstable "
+            f"(worst: sample {worst.index}, pole real part {worst.max_pole_real:.3g} 1/s at {named})")
+
+
+def run_montecarlo(case_path, out, *, samples, slices=None, seed=0, scale_uncertainty=1.0, scheduler=None,
+                   workers=None, cache=None, points=REPORT_POINTS):
+    """Draw ``samples`` parameter combinations per slice and axis, evaluate them on the rebuilt vehicle and write
+    ``out/montecarlo.json`` with ``<slice>_<axis>_histograms.png`` and ``<slice>_<axis>_scatter.png``.
+
+    ``scheduler``, ``workers`` and ``cache`` are :func:`robustlv.runner.run_tasks`'s; ``points`` the frequencies
+    of the slices' mu sweeps (the certificates).
+
+    Returns
+    -------
+    MonteCarloRun
+    """
+    if samples < 1:
+        raise RobustlvError(f"--samples {samples}: found no samples to draw; expected a whole number of at least 1.")
+    case = load_case(case_path)
+    names = select_slices(case, slices)
+    out = prepare_folder(out)
+    analyses = slice_runs(case, names, scale_uncertainty=scale_uncertainty, with_pages=False, points=points,
+                          scheduler=scheduler, workers=workers, cache=cache)
+    plan, tasks, slices_out = {}, [], {}
+    for run in analyses:
+        result = run.value
+        if result.error is not None:
+            slices_out[result.name] = {"error": result.error, "axes": {}}
+            continue
+        slices_out[result.name] = {"error": None, "axes": {}}
+        for certificate in certificates(result):
+            batch = sample_tasks(case.slice(result.name), certificate, samples, seed, scale_uncertainty)
+            plan[(result.name, certificate.axis)] = (certificate, [t.label for t in batch])
+            tasks += batch
+    outcomes = {o.label: o for o in run_tasks(tasks, scheduler=scheduler, workers=workers, cache=cache,
+                                              unit="sample batches")}
+    drawn, bugs = {}, []
+    for (name, axis), (certificate, labels) in plan.items():
+        dataset = case.slice(name)
+        uncertainty = dataset.uncertainty_set.scaled(scale_uncertainty)
+        outcome = [s for label in labels for s in outcomes[label].value]
+        drawn[(name, axis)] = outcome
+        slices_out[name]["axes"][axis] = axis_entry(outcome, parameter_ranges(dataset, uncertainty),
+                                                    {s.name: s for s in uncertainty.parameters},
+                                                    certificate.rs_upper)
+        check = certificate_check(outcome, certificate.rs_upper)
+        if check is not None and check.bug:
+            bugs.append(bug_line(name, axis, check))
+        title = f"{case.name} {name} {axis}"
+        (out / f"{name}_{axis}_histograms.png").write_bytes(histograms(outcome, title))
+        (out / f"{name}_{axis}_scatter.png").write_bytes(
+            margin_scatter(outcome, title, None if check is None else check.radius))
+    summary = {**run_header(case.name, __version__, samples, seed, scale_uncertainty), "slices": slices_out}
+    write_atomic(out / JSON_FILE, json.dumps(summary, indent=2) + "\n")
+    from_cache = tuple(o.label for o in [*analyses, *outcomes.values()] if o.from_cache)
+    return MonteCarloRun(summary=summary, samples=drawn, bugs=tuple(bugs), from_cache=from_cache)
