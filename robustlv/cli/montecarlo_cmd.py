@@ -5,7 +5,8 @@ or the truncated normal a parameter's ``distribution = "normal"`` and ``sigma`` 
 for each (not the LFT) and flown by the nominal FCS: closed-loop stability, full-loop gain and phase margins and
 disk margins. DIR/montecarlo.json holds, per slice and axis, the samples, the unstable ones, the 1, 5 and 50 %
 margins, the worst sample's parameters and the mu certificate tried on the samples; DIR/<slice>_<axis>_*.png the
-histograms and the margin scatter. A sample inside the region robust-stability mu certifies that is unstable is
+histograms and the margin scatter. The certificates and each axis's parameters come from the slices' mu
+analyses (as robustlv check runs them, cached) or, with --mu FILE, from a report's summary.json. A sample inside the region robust-stability mu certifies that is unstable is
 a bug, reported on stderr (exit 1). Exit 0 otherwise, 2 on bad input.
 """
 
@@ -31,6 +32,10 @@ def add_parser(sub):
     parser.add_argument("--scale-uncertainty", type=positive_float, default=1.0, metavar="K",
                         help="multiply every variation of the uncertainty sets by K")
     parser.add_argument("--out", default="montecarlo", metavar="DIR", help="output folder (default: montecarlo)")
+    parser.add_argument("--mu", metavar="SUMMARY", default=None,
+                        help="read the mu certificates from a report's summary.json made at the same "
+                             "--scale-uncertainty (default: analyse the slices, as robustlv check does, or read "
+                             "them from the cache)")
     add_common_options(parser)
     parser.set_defaults(run=run)
 
@@ -57,7 +62,8 @@ def cache_note(written):
 
 def run(args):
     written = run_montecarlo(args.case, args.out, samples=args.samples, slices=args.slices, seed=args.seed,
-                             scale_uncertainty=args.scale_uncertainty, points=args.points, **run_options(args))
+                             scale_uncertainty=args.scale_uncertainty, points=args.points, mu_summary=args.mu,
+                             **run_options(args))
     for line in written.bugs:
         print(f"robustlv montecarlo: {line}", file=sys.stderr)
     unstable = sum(a["unstable"] for s in written.summary["slices"].values() for a in s["axes"].values())

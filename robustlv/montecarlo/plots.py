@@ -22,7 +22,9 @@ def histograms(samples, title):
         values = np.array([s.figure(name) for s in stable], float)
         finite = values[np.isfinite(values)]
         if finite.size:
-            ax.hist(finite, bins=min(40, max(5, finite.size // 5)), color="#1f4e9c", alpha=0.8)
+            spread = np.ptp(finite) > 1e-9 * max(1.0, float(np.abs(finite).max()))
+            ax.hist(finite, bins=min(40, max(5, finite.size // 5)) if spread else 1,
+                    range=None if spread else (finite[0] - 0.5, finite[0] + 0.5), color="#1f4e9c", alpha=0.8)
             one = np.percentile(finite, 99 if name == "gain_low_db" else 1, method="lower")
             ax.axvline(one, color="#c0392b", ls="--", lw=1, label=f"1 %: {one:.3g}")
             ax.legend(fontsize=7)

@@ -1,9 +1,10 @@
 """A Monte Carlo run of a case: the slices' mu certificates, the sample batches on the runner, ``montecarlo.json``
 and the figures.
 
-The robust-stability certificates and each axis's parameters come from the slices' analyses, run as the
-``check`` command runs them (:func:`robustlv.report.run.slice_runs` without pages, on the same scheduler and
-cache: a slice ``robustlv check`` has analysed is read from the cache). The samples then run in batches of
+The robust-stability certificates and each axis's parameters come from a report's ``summary.json`` when one
+is given (``mu_summary``), else from the slices' analyses, run as the ``check`` command runs them
+(:func:`robustlv.report.run.slice_runs` without pages, on the same scheduler and cache: a slice
+``robustlv check`` has analysed is read from the cache); see :mod:`robustlv.montecarlo.certificates`. The samples then run in batches of
 ``BATCH_SAMPLES``, one :class:`robustlv.runner.Task` each, keyed by the slice's dataset as loaded, the axis, its
 parameters, the seed, the scale factor and the sample numbers; every sample draws from its own generator
 (:func:`robustlv.montecarlo.draws.sample_generator`), so the results do not depend on the batches nor on the
@@ -16,13 +17,13 @@ import json
 from robustlv import __version__
 from robustlv.data import load_case, write_atomic
 from robustlv.errors import RobustlvError
+from robustlv.montecarlo.certificates import SliceCertificates, from_slice_result, from_summary
 from robustlv.montecarlo.plots import histograms, margin_scatter
 from robustlv.montecarlo.sample import sample_batch
 from robustlv.montecarlo.statistics import certificate_check
 from robustlv.montecarlo.summary import axis_entry, run_header
 from robustlv.report.evaluate import REPORT_POINTS
 from robustlv.report.run import slice_runs
-from robustlv.report.verdict import Check
 from robustlv.report.write import prepare_folder, select_slices
 from robustlv.runner import Task, content_key, run_tasks
 from robustlv.uncertainty import parameter_ranges
@@ -30,23 +31,6 @@ from robustlv.uncertainty import parameter_ranges
 BATCH_SAMPLES = 20
 """Samples per task: about 3 to 8 s of work on a max-Q slice, against a task overhead of milliseconds."""
 JSON_FILE = "montecarlo.json"
-
-
-@dataclasses.dataclass(frozen=True, kw_only=True)
-class AxisCertificate:
-    """What the mu analysis of one axis hands the Monte Carlo: its parameters and robust-stability upper bound."""
-
-    axis: str
-    parameters: tuple
-    rs_upper: float
-
-
-def certificates(result):
-    """The :class:`AxisCertificate` of each axis with parameters of a slice's
-    :class:`robustlv.report.run.SliceResult` (its ``summary`` names them, its rs checks hold the bounds)."""
-    rs = {c.axis: c.upper for c in result.checks if isinstance(c, Check) and c.criterion == "rs"}
-    return [AxisCertificate(axis=axis, parameters=tuple(entry["parameters"]), rs_upper=rs.get(axis))
-            for axis, entry in result.summary["axes"].items() if entry["parameters"]]
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -80,13 +64,25 @@ def bug_line(slice_name, axis, check):
             f"(worst: sample {worst.index}, pole real part {worst.max_pole_real:.3g} 1/s at {named})")
 
 
+def slice_certificates(case, names, *, mu_summary, scale_uncertainty, points, run):
+    """The :class:`~robustlv.montecarlo.certificates.SliceCertificates` of ``names`` and the slice analyses'
+    :class:`~robustlv.runner.Outcome` records (none when read from ``mu_summary``); ``run`` holds
+    :func:`robustlv.runner.run_tasks`'s ``scheduler``, ``workers`` and ``cache``."""
+    if mu_summary is not None:
+        return from_summary(mu_summary, names, scale_uncertainty), []
+    analyses = slice_runs(case, names, scale_uncertainty=scale_uncertainty, with_pages=False, points=points, **run)
+    return [SliceCertificates(name=a.value.name, error=a.value.error,
+                              axes=() if a.value.error else tuple(from_slice_result(a.value))) for a in analyses], \
+        analyses
+
+
 def run_montecarlo(case_path, out, *, samples, slices=None, seed=0, scale_uncertainty=1.0, scheduler=None,
-                   workers=None, cache=None, points=REPORT_POINTS):
+                   workers=None, cache=None, points=REPORT_POINTS, mu_summary=None):
     """Draw ``samples`` parameter combinations per slice and axis, evaluate them on the rebuilt vehicle and write
     ``out/montecarlo.json`` with ``<slice>_<axis>_histograms.png`` and ``<slice>_<axis>_scatter.png``.
 
     ``scheduler``, ``workers`` and ``cache`` are :func:`robustlv.runner.run_tasks`'s; ``points`` the frequencies
-    of the slices' mu sweeps (the certificates).
+    of the slices' mu sweeps (the certificates), or ``mu_summary`` a report's ``summary.json`` to read them from.
 
     Returns
     -------
@@ -97,21 +93,17 @@ def run_montecarlo(case_path, out, *, samples, slices=None, seed=0, scale_uncert
     case = load_case(case_path)
     names = select_slices(case, slices)
     out = prepare_folder(out)
-    analyses = slice_runs(case, names, scale_uncertainty=scale_uncertainty, with_pages=False, points=points,
-                          scheduler=scheduler, workers=workers, cache=cache)
+    run = {"scheduler": scheduler, "workers": workers, "cache": cache}
+    certified, analyses = slice_certificates(case, names, mu_summary=mu_summary,
+                                             scale_uncertainty=scale_uncertainty, points=points, run=run)
     plan, tasks, slices_out = {}, [], {}
-    for run in analyses:
-        result = run.value
-        if result.error is not None:
-            slices_out[result.name] = {"error": result.error, "axes": {}}
-            continue
-        slices_out[result.name] = {"error": None, "axes": {}}
-        for certificate in certificates(result):
-            batch = sample_tasks(case.slice(result.name), certificate, samples, seed, scale_uncertainty)
-            plan[(result.name, certificate.axis)] = (certificate, [t.label for t in batch])
+    for entry in certified:
+        slices_out[entry.name] = {"error": entry.error, "axes": {}}
+        for certificate in entry.axes:
+            batch = sample_tasks(case.slice(entry.name), certificate, samples, seed, scale_uncertainty)
+            plan[(entry.name, certificate.axis)] = (certificate, [t.label for t in batch])
             tasks += batch
-    outcomes = {o.label: o for o in run_tasks(tasks, scheduler=scheduler, workers=workers, cache=cache,
-                                              unit="sample batches")}
+    outcomes = {o.label: o for o in run_tasks(tasks, unit="sample batches", **run)}
     drawn, bugs = {}, []
     for (name, axis), (certificate, labels) in plan.items():
         dataset = case.slice(name)
