@@ -20,6 +20,7 @@ from robustlv.montecarlo import FIGURES, SampleOutcome, run_montecarlo, sample_b
 from robustlv.montecarlo.certificates import from_slice_result
 from robustlv.montecarlo.draws import delta_of_offset, draw_delta
 from robustlv.montecarlo.statistics import certificate_check, margin_percentiles, worst_sample
+from robustlv.report.montecarlo_section import load_montecarlo, montecarlo_section
 from robustlv.report.run import SliceResult
 from robustlv.report.verdict import Check
 from robustlv.runner import Task, run_tasks
@@ -179,6 +180,19 @@ def test_a_deliberately_wrong_certificate_is_reported_as_a_bug(tmp_path, capsys)
         "certificate"]
     assert code == 1 and certificate["bug"] and certificate["inside"] == 6 and certificate["inside_unstable"] >= 1
     assert re.search(r"BUG: T350 pitch: \d+ of 6 samples inside the region \|delta\| <= 2 ", err)
+    page = montecarlo_section(load_montecarlo(tmp_path / "mc" / "montecarlo.json", 1.0)[SLICE], {"pitch": 18.9})
+    assert "Monte Carlo dispersions beside mu" in page and "18.9" in page
+    assert re.search(r'<td class="fail">BUG: \d+ of 6 inside unstable</td>', page)
+
+
+def test_the_report_refuses_a_montecarlo_file_of_another_scale(tmp_path):
+    path = tmp_path / "montecarlo.json"
+    path.write_text(json.dumps({"samples": 5, "scale_uncertainty": 2.0, "slices": {}}))
+    with pytest.raises(DatasetError, match="scale_uncertainty: found 2.0; expected 1"):
+        load_montecarlo(path, 1.0)
+    path.write_text("{")
+    with pytest.raises(DatasetError, match="not JSON"):
+        load_montecarlo(path, 1.0)
 
 
 def one_paragraph(err):

@@ -22,6 +22,9 @@ def add_parser(sub):
     parser.add_argument("--out", default="report", help="output folder (default: report)")
     parser.add_argument("--scale-uncertainty", type=positive_float, default=1.0, metavar="K",
                         help="multiply every variation of the uncertainty sets by K")
+    parser.add_argument("--montecarlo", metavar="FILE", default=None,
+                        help="show the Monte Carlo of a montecarlo.json (robustlv montecarlo ... --out DIR writes "
+                             "DIR/montecarlo.json) beside mu on the slice pages; the report runs none itself")
     add_common_options(parser)
     parser.set_defaults(run=run)
 
@@ -64,7 +67,7 @@ def cached_note(names):
 
 def run(args):
     written = make_report(args.case, args.out, slices=args.slices, scale_uncertainty=args.scale_uncertainty,
-                          points=args.points, **run_options(args))
+                          points=args.points, montecarlo=args.montecarlo, **run_options(args))
     results = written.results
     failed = [r.name + ("" if any(r.verdict(axis) == FAIL for axis in AXES) else " (waived)")
               for r in results if not r.robust]

@@ -31,11 +31,12 @@ class SliceResult:
         return self.error is None and robust(self.checks)
 
 
-def slice_job(dataset, case_name, scale_uncertainty, with_page, points):
-    """Evaluate one slice (a task, run by a worker): its :class:`SliceResult`."""
+def slice_job(dataset, case_name, scale_uncertainty, with_page, points, montecarlo=None):
+    """Evaluate one slice (a task, run by a worker): its :class:`SliceResult`; ``montecarlo`` is the slice's
+    entry of a ``montecarlo.json`` to show on its page."""
     outcome = evaluate_slice(dataset, scale_uncertainty=scale_uncertainty, plots=with_page, points=points)
     return SliceResult(name=dataset.name, checks=outcome.checks, summary=slice_summary(outcome),
-                       error=outcome.error, html=slice_page(outcome, case_name) if with_page else None)
+                       error=outcome.error, html=slice_page(outcome, case_name, montecarlo) if with_page else None)
 
 
 def longest_first(case, names):
@@ -49,21 +50,25 @@ def longest_first(case, names):
     return sorted(names, key=parameters, reverse=True)
 
 
-def slice_tasks(case, names, *, scale_uncertainty=1.0, with_pages=True, points=REPORT_POINTS):
+def slice_tasks(case, names, *, scale_uncertainty=1.0, with_pages=True, points=REPORT_POINTS, montecarlo=None):
     """One :class:`~robustlv.runner.Task` per slice of ``names``, longest first, each carrying the slice's
-    dataset as loaded (includes, flex modes, uncertainty set and design) and keyed by it and the options."""
+    dataset as loaded (includes, flex modes, uncertainty set and design) and keyed by it and the options
+    (``montecarlo``: slice name to its ``montecarlo.json`` entry, shown on its page)."""
     tasks = []
     for name in longest_first(case, names):
         args = (case.slice(name), case.name, float(scale_uncertainty), bool(with_pages), int(points))
+        if montecarlo is not None and with_pages:
+            args += (montecarlo.get(name),)
         tasks.append(Task(label=name, function=slice_job, args=args, key=content_key("report.slice_job", *args)))
     return tasks
 
 
 def slice_runs(case, names, *, scale_uncertainty=1.0, with_pages=True, workers=None, points=REPORT_POINTS,
-               scheduler=None, cache=None):
+               scheduler=None, cache=None, montecarlo=None):
     """:func:`run_slices` with each result's origin: :class:`~robustlv.runner.Outcome` records in the order of
-    ``names`` (``from_cache`` says which slices came from the cache)."""
-    tasks = slice_tasks(case, names, scale_uncertainty=scale_uncertainty, with_pages=with_pages, points=points)
+    ``names`` (``from_cache`` says which slices came from the cache); ``montecarlo`` as :func:`slice_tasks`."""
+    tasks = slice_tasks(case, names, scale_uncertainty=scale_uncertainty, with_pages=with_pages, points=points,
+                        montecarlo=montecarlo)
     outcomes = {o.label: o for o in run_tasks(tasks, scheduler=scheduler, workers=workers, cache=cache)}
     return [outcomes[name] for name in names]
 

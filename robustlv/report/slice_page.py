@@ -5,6 +5,7 @@ import numpy as np
 from robustlv.control.modes import mode_frequencies
 from robustlv.report.figures import mu_plot, sigma_plot
 from robustlv.report.html import esc, figure, fmt, heading, page, paragraph, table
+from robustlv.report.montecarlo_section import montecarlo_section
 from robustlv.report.verdict import PASS, WAIVED, Check
 
 LOOP_PLOTS = (("roll", "roll loop"), ("pitch", "pitch loop"), ("yaw", "yaw loop"))
@@ -235,8 +236,9 @@ def _loop_plots_section(outcome):
     return "\n".join(body)
 
 
-def slice_page(outcome, case_name):
-    """HTML text of one slice's page."""
+def slice_page(outcome, case_name, montecarlo=None):
+    """HTML text of one slice's page; ``montecarlo``, the slice's entry of a ``montecarlo.json``, is shown beside
+    mu (:mod:`robustlv.report.montecarlo_section`)."""
     d = outcome.dataset
     title = f"{case_name} {d.name}: robustness at t = {d.flight.time_s:g} s"
     parts = [paragraph(d.title) if d.title else "", heading("Flight condition and model"), _flight_table(outcome)]
@@ -244,6 +246,8 @@ def slice_page(outcome, case_name):
         parts.append(heading("Not analysed"))
         parts.append(f'<p class="note"><b>{esc(outcome.error)}</b></p>')
     else:
-        parts += [_robustness_section(outcome), _worst_case_section(outcome), _uncertainty_section(outcome)]
+        parts += [_robustness_section(outcome),
+                  montecarlo_section(montecarlo, {a: r.rs_peak.upper for a, r in outcome.robustness.axes.items()}),
+                  _worst_case_section(outcome), _uncertainty_section(outcome)]
     parts += [_full_margins_section(outcome), _margins_section(outcome), _loop_plots_section(outcome)]
     return page(title, "\n".join(p for p in parts if p), nav=(("summary", "index.html"),))

@@ -9,6 +9,7 @@ from robustlv.data import load_case, write_atomic
 from robustlv.errors import RobustlvError
 from robustlv.report.evaluate import REPORT_POINTS
 from robustlv.report.index_page import index_page
+from robustlv.report.montecarlo_section import load_montecarlo
 from robustlv.report.run import slice_runs
 
 
@@ -48,17 +49,19 @@ class WrittenReport:
 
 
 def make_report(case_path, out, *, slices=None, scale_uncertainty=1.0, workers=None, points=REPORT_POINTS,
-                scheduler=None, cache=None):
+                scheduler=None, cache=None, montecarlo=None):
     """Analyse the case's slices and write the report into folder ``out``; return a :class:`WrittenReport`.
 
     ``workers``, ``scheduler`` and ``cache`` say where the slices run and where unchanged ones are read from
-    (see :func:`robustlv.report.run.run_slices`).
+    (see :func:`robustlv.report.run.run_slices`); ``montecarlo``, the path of a ``montecarlo.json``, puts its
+    Monte Carlo beside mu on the slice pages.
     """
     case = load_case(case_path)
     names = select_slices(case, slices)
+    entries = None if montecarlo is None else load_montecarlo(montecarlo, scale_uncertainty)
     out = prepare_folder(out)
     runs = slice_runs(case, names, scale_uncertainty=scale_uncertainty, workers=workers, points=points,
-                      scheduler=scheduler, cache=cache)
+                      scheduler=scheduler, cache=cache, montecarlo=entries)
     summaries = {}
     for result in (run.value for run in runs):
         summaries[result.name] = result.summary
