@@ -1,4 +1,4 @@
-"""Scaling of the report on Dask workers, the driver's serial share, and the cached re-run.
+"""Scaling of the report and of the Monte Carlo on Dask workers, the driver's serial share, and the cached re-run.
 
 Measures, in one run on this machine, on the bundled case (all slices and the
 report grid by default; ``--slices`` and ``--points`` for a shorter run):
@@ -20,10 +20,26 @@ report grid by default; ``--slices`` and ``--points`` for a shorter run):
   return as many bytes as its real result, but analyse nothing, on the 1-worker
   cluster, against the mean analysis time of a slice (target under 2 %).
 
-Run: ``python tests/benchmarks/bench_scale.py [--slices T280,T350] [--points 100]`` (prints; asserts nothing).
+The Monte Carlo (``robustlv montecarlo``, ``--mc-samples`` per axis, 1,000 by default, on ``--mc-slice``,
+the max-Q slice T80 by default) is measured the same way: serial (in-process), on a running cluster of 1 and
+2 workers, and the driver's serial fraction from a re-run that reads every sample batch from the cache (loading,
+keying, reading, the statistics, the figures and the JSON), with Amdahl at 64 workers. Its mu certificates are
+read from a summary of the slice's analysis made once beforehand (``--mc-points`` frequencies, 10 by default:
+the certificate's accuracy does not change the samples' cost), so the runs time the samples alone.
+
+Then the cost of one sample on that slice, per axis, split into the rebuild with the closed loop's stability
+(:meth:`robustlv.analysis.Rebuilder.largest_pole_real`) and the margins (the full-loop margins and disk margins
+of :func:`robustlv.analysis.axis_margins`), against python-control on the same perturbed loop: ``feedback`` and
+``poles`` for the stability, ``stability_margins`` (of the loop's ``frd`` on the margins' frequencies: the
+polynomial form of a loop of this size overflows) and ``disk_margins`` (on the same frequencies) for the margins.
+Target: under 20 ms a sample.
+
+Run: ``python tests/benchmarks/bench_scale.py [--slices T280,T350] [--points 100] [--part report|montecarlo]
+[--mc-samples 1000] [--mc-slice T80]`` (prints; asserts nothing).
 """
 
 import argparse
+import json
 import logging
 import os
 import pathlib
@@ -36,14 +52,26 @@ import time
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2]))
 
+import control  # noqa: E402
+import numpy as np  # noqa: E402
+
+from robustlv.analysis import Rebuilder, axis_margins  # noqa: E402
+from robustlv.analysis.loop import control_layer_close  # noqa: E402
+from robustlv.analysis.margins import MARGIN_GRID  # noqa: E402
+from robustlv.control.slice_analysis import slice_loops  # noqa: E402
 from robustlv.data import load_case  # noqa: E402
+from robustlv.montecarlo import run_montecarlo  # noqa: E402
+from robustlv.montecarlo.draws import draw_sample  # noqa: E402
+from robustlv.montecarlo.sample import flown_by_nominal_fcs  # noqa: E402
 from robustlv.report.evaluate import REPORT_POINTS  # noqa: E402
-from robustlv.report.run import run_slices  # noqa: E402
+from robustlv.report.run import run_slices, slice_runs  # noqa: E402
 from robustlv.report.write import make_report  # noqa: E402
 from robustlv.runner import ResultCache, Task, content_key, run_tasks  # noqa: E402
+from robustlv.uncertainty import dataset_at, parameter_ranges  # noqa: E402
 
 CASE = pathlib.Path(__file__).resolve().parents[2] / "cases" / "classic_lv"
-TARGET_EDIT_FRACTION, TARGET_OVERHEAD = 1 / 8, 0.02
+TARGET_EDIT_FRACTION, TARGET_OVERHEAD, TARGET_SAMPLE_S = 1 / 8, 0.02, 0.020
+PER_SAMPLE_REPEATS = 10
 
 
 def payload(dataset, size):
@@ -65,7 +93,106 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--slices", default=None, help="comma-separated slice names (default all)")
     parser.add_argument("--points", type=int, default=REPORT_POINTS)
+    parser.add_argument("--part", choices=("report", "montecarlo"), default=None, help="one part only (default both)")
+    parser.add_argument("--mc-samples", type=int, default=1000, help="Monte Carlo samples per axis (default 1000)")
+    parser.add_argument("--mc-slice", default="T80", help="slice of the Monte Carlo (default T80, max-Q)")
+    parser.add_argument("--mc-points", type=int, default=10, help="frequencies of the certificate's mu sweeps")
     args = parser.parse_args()
+    if args.part in (None, "report"):
+        report_scaling(args)
+    if args.part in (None, "montecarlo"):
+        montecarlo_scaling(args)
+        sample_cost(args.mc_slice)
+
+
+def montecarlo_scaling(args):
+    """Serial, 1 and 2 running workers, the cached re-run (the driver) and Amdahl, for the Monte Carlo."""
+    from distributed import LocalCluster
+
+    case, name, samples = load_case(CASE), args.mc_slice, args.mc_samples
+    with tempfile.TemporaryDirectory() as folder:
+        folder = pathlib.Path(folder)
+        analysis, (result,) = timed(lambda: [r.value for r in slice_runs(case, [name], with_pages=False,
+                                                                          points=args.mc_points, workers=1)])
+        mu = folder / "summary.json"
+        mu.write_text(json.dumps({"slices": {name: result.summary}}))
+        print(f"Monte Carlo of {name}, {samples} samples per axis; its mu analysis beforehand ({args.mc_points} "
+              f"points, not timed below): {analysis:.1f} s")
+
+        def montecarlo(out, **options):
+            return run_montecarlo(CASE, folder / out, samples=samples, slices=[name], seed=1, mu_summary=mu,
+                                  **options)
+
+        serial, reference = timed(lambda: montecarlo("serial", workers=1))
+        print(f"serial run (in-process): {serial:.1f} s = {1e3 * serial / (2 * samples):.0f} ms a sample and axis")
+        runs = [reference]
+        for size in (1, 2):
+            with LocalCluster(n_workers=size, threads_per_worker=1, dashboard_address=None,
+                              silence_logs=logging.CRITICAL) as cluster:
+                cache = ResultCache(folder / "cache") if size == 2 else None
+                wall, run = timed(lambda: montecarlo(f"dask{size}", scheduler=cluster.scheduler_address, cache=cache))
+                runs.append(run)
+            print(f"running Dask cluster of {size} worker(s): {wall:.1f} s, speed-up {serial / wall:.2f}")
+        same = all(json.dumps(r.summary) == json.dumps(reference.summary) for r in runs)
+        print(f"montecarlo.json identical across serial, 1 and 2 workers: {'yes' if same else 'NO'}")
+        driver, cached = timed(lambda: montecarlo("cached", cache=ResultCache(folder / "cache")))
+        fraction = driver / serial
+        batches = len(cached.from_cache)
+        print(f"re-run with all {batches} sample batches from the cache (the driver's work): {driver:.2f} s; serial "
+              f"fraction s = {fraction:.4f}; Amdahl: {amdahl(fraction, 64):.1f}x at 64 workers, "
+              f"{amdahl(fraction, batches):.1f}x at {batches} workers (one per batch)")
+
+
+def sample_cost(name):
+    """One sample's cost per axis on slice ``name``, robustlv against python-control on the same loop."""
+    dataset = load_case(CASE).slice(name)
+    parameters = parameter_ranges(dataset, dataset.uncertainty_set)
+    specs = {s.name: s for s in dataset.uncertainty_set.parameters}
+    loops_nominal = slice_loops(dataset)
+    rebuild = Rebuilder(dataset, parameters, close=control_layer_close(dataset, loops=loops_nominal))
+    requirements = dataset.control_design.requirements
+    total = 0.0
+    for axis, demands in (("pitch", ["pitch"]), ("lateral", ["roll", "yaw"])):
+        drawn = parameters
+        draws = [draw_sample([specs[p.name] for p in drawn], drawn, 1, name, axis, i)
+                 for i in range(PER_SAMPLE_REPEATS)]
+        stability, _ = timed(lambda: [rebuild.largest_pole_real(d) for d in draws])
+        perturbed = [dataset_at(dataset, parameters, d) for d in draws]
+
+        def margins():
+            return [axis_margins(p, axis, loops=flown_by_nominal_fcs(loops_nominal, p), requirements=requirements,
+                                 rigid=False) for p in perturbed]
+
+        margin_time, _ = timed(margins)
+        ours = (stability + margin_time) / PER_SAMPLE_REPEATS
+        total += ours
+        loops = [flown_by_nominal_fcs(loops_nominal, p) for p in perturbed]
+        broken = [[lp.broken_loop(d) for d in demands] for lp in loops]
+        closed = [lp.closed_loop() for lp in loops]
+        peer_stability, _ = timed(lambda: [np.max(control.feedback(b[0], 1).poles().real) for b in broken])
+        peer_closed, _ = timed(lambda: [np.max(c.poles().real) for c in closed])
+
+        def peer_margins():
+            for b in broken:
+                for loop in b:
+                    control.stability_margins(control.frd(loop, MARGIN_GRID))  # polynomials overflow at this size
+                    control.disk_margins(loop, MARGIN_GRID)
+
+        peer_margin_time, _ = timed(peer_margins)
+        peer = (peer_stability + peer_margin_time) / PER_SAMPLE_REPEATS
+        print(f"{name} {axis} sample ({len(parameters)} parameters drawn): robustlv {1e3 * ours:.1f} ms (rebuild and "
+              f"stability {1e3 * stability / PER_SAMPLE_REPEATS:.1f} ms, margins "
+              f"{1e3 * margin_time / PER_SAMPLE_REPEATS:.1f} ms); python-control on the same loops "
+              f"{1e3 * peer:.1f} ms (feedback + poles {1e3 * peer_stability / PER_SAMPLE_REPEATS:.1f} ms, "
+              f"frd + stability_margins + disk_margins {1e3 * peer_margin_time / PER_SAMPLE_REPEATS:.1f} ms; poles of the "
+              f"whole closed loop {1e3 * peer_closed / PER_SAMPLE_REPEATS:.1f} ms): ratio {peer / ours:.2f}")
+    verdict = "met" if total / 2 <= TARGET_SAMPLE_S else "missed"
+    print(f"mean cost of a sample on {name}: {1e3 * total / 2:.1f} ms an axis (target < {1e3 * TARGET_SAMPLE_S:.0f} "
+          f"ms: {verdict})")
+
+
+def report_scaling(args):
+    """The report's scaling, cached re-run and task overhead (see the module text)."""
     from distributed import LocalCluster
 
     with tempfile.TemporaryDirectory() as folder:
