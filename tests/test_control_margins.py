@@ -86,3 +86,19 @@ def test_nichols_diamond():
     response = np.array([-1.0, np.exp(1j * np.radians(200.0)) * 10 ** (3 / 20),
                          np.exp(1j * np.radians(221.0)), -(10 ** (9 / 20))])
     np.testing.assert_array_equal(exclusion_zone_violations(response, omega), [0.0, 1.0])
+
+
+def test_the_modal_form_is_computed_once_per_system_and_again_for_another():
+    """The same A, B, C are served from the cache (the very arrays, read-only); a changed A is decomposed
+    again; the response equals python-control's ``frequency_response`` either way."""
+    from robustlv.control.margins import frequency_response, modal_form
+
+    sys1 = control.ss(control.tf([1.0, 3.0], [1.0, 0.4, 4.0]) * control.tf([2.0], [1.0, 5.0]))
+    first, again = modal_form(sys1.A, sys1.B, sys1.C), modal_form(sys1.A.copy(), sys1.B.copy(), sys1.C.copy())
+    assert all(x is y for x, y in zip(first, again)) and not first[0].flags.writeable
+    sys2 = control.ss(sys1.A * 1.01, sys1.B, sys1.C, sys1.D)
+    assert modal_form(sys2.A, sys2.B, sys2.C)[0] is not first[0]
+    omega = np.logspace(-1, 1, 7)
+    for system in (sys1, sys2, sys1):
+        np.testing.assert_allclose(frequency_response(system, omega)[:, 0, 0],
+                                   control.frequency_response(system, omega).complex.ravel(), rtol=1e-10)

@@ -1,6 +1,7 @@
 """Stability margins of a broken loop: gain and phase margins, crossover, and the Nichols exclusion zones."""
 
 import dataclasses
+import functools
 
 import control
 import numpy as np
@@ -56,6 +57,28 @@ class LoopMargins:
 
 MODAL_CONDITION_MAX = 1e8
 """Largest condition number of the eigenvector matrix for which :func:`frequency_response` uses the modal form."""
+MODAL_CACHE_SIZE = 32
+"""Modal forms kept by :func:`modal_form` (a loop's margins evaluate its response a dozen times)."""
+
+
+@functools.lru_cache(maxsize=MODAL_CACHE_SIZE)
+def _modal_form(shapes, a, b, c):
+    a, b, c = (np.frombuffer(m, float).reshape(s) for m, s in zip((a, b, c), shapes))
+    values, vectors = np.linalg.eig(a)
+    if not np.linalg.cond(vectors) < MODAL_CONDITION_MAX:
+        return None
+    out = values, c @ vectors, np.linalg.solve(vectors, b)
+    for array in out:
+        array.flags.writeable = False
+    return out
+
+
+def modal_form(a, b, c):
+    """``(lambda, C V, V^-1 B)`` of ``A = V diag(lambda) V^-1``, None when ``V``'s condition number is not below
+    ``MODAL_CONDITION_MAX``. Kept for the last ``MODAL_CACHE_SIZE`` systems, keyed by the bytes of ``A, B, C``:
+    the same matrices give the same arrays (read-only), computed once."""
+    a, b, c = (np.ascontiguousarray(m, float) for m in (a, b, c))
+    return _modal_form((a.shape, b.shape, c.shape), a.tobytes(), b.tobytes(), c.tobytes())
 
 
 def frequency_response(system, omega):
@@ -64,15 +87,15 @@ def frequency_response(system, omega):
     In modal form when ``A`` is diagonalisable with well-conditioned
     eigenvectors (``A = V diag(lambda) V^-1``, condition of ``V`` below
     ``MODAL_CONDITION_MAX``): ``H(j w) = (C V) diag(1 / (j w - lambda)) (V^-1 B) + D``,
-    one decomposition for the whole grid; otherwise python-control's
-    ``frequency_response`` (a Hessenberg solve per frequency).
+    one decomposition for the whole grid (and for every grid of the same system: :func:`modal_form`);
+    otherwise python-control's ``frequency_response`` (a Hessenberg solve per frequency).
     """
     omega = np.asarray(omega, float).reshape(-1)
     a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
     if a.shape[0]:
-        values, vectors = np.linalg.eig(a)
-        if np.linalg.cond(vectors) < MODAL_CONDITION_MAX:
-            left, right = c @ vectors, np.linalg.solve(vectors, b)
+        modal = modal_form(a, b, c)
+        if modal is not None:
+            values, left, right = modal
             resolvent = 1.0 / (1j * omega[:, None] - values[None, :])
             return np.einsum("on,kn,ni->koi", left, resolvent, right) + d[None]
         response = np.asarray(control.frequency_response(system, omega).complex)
