@@ -225,3 +225,29 @@ def test_a_certificate_at_another_scale_is_refused(tmp_path, capsys):
                  "--mu", str(mu_summary(tmp_path / "summary.json", 18.9))])
     err = capsys.readouterr().err
     assert code == 2 and one_paragraph(err) and "scale_uncertainty: found 1.0; expected 2" in err
+
+
+def test_a_montecarlo_entry_travels_with_its_slice_page_task():
+    """``report --montecarlo``: each slice's entry is an argument of its page task (so its key changes with
+    it); a task without pages, or a report without the option, carries nothing more."""
+    from robustlv.report.run import slice_tasks
+
+    case = load_case(CLASSIC_CASE)
+    entry = {"error": None, "axes": {}, "seed": 1}
+    plain, = slice_tasks(case, [SLICE])
+    shown, = slice_tasks(case, [SLICE], montecarlo={SLICE: entry})
+    assert shown.args[:-1] == plain.args and shown.args[-1] == entry and shown.key != plain.key
+    no_page, = slice_tasks(case, [SLICE], with_pages=False, montecarlo={SLICE: entry})
+    assert len(no_page.args) == len(plain.args)
+
+
+@pytest.mark.slow
+def test_the_report_shows_the_montecarlo_beside_mu(tmp_path):
+    """The whole path on T420 (10 frequencies): montecarlo with its own mu analysis, then the report's page."""
+    assert main(["montecarlo", str(CLASSIC_CASE), "--slices", "T420", "--samples", "4", "--workers", "1",
+                 "--points", "10", "--cache", str(tmp_path / "cache"), "--out", str(tmp_path / "mc")]) == 0
+    assert main(["report", str(CLASSIC_CASE), "--slices", "T420", "--workers", "1", "--points", "10",
+                 "--cache", str(tmp_path / "cache"), "--montecarlo", str(tmp_path / "mc" / "montecarlo.json"),
+                 "--out", str(tmp_path / "report")]) == 0
+    page = (tmp_path / "report" / "T420.html").read_text()
+    assert "Monte Carlo dispersions beside mu" in page and "held on" in page
