@@ -6,8 +6,9 @@ for each (not the LFT) and flown by the nominal FCS: closed-loop stability, full
 disk margins. DIR/montecarlo.json holds, per slice and axis, the samples, the unstable ones, the 1, 5 and 50 %
 margins, the worst sample's parameters and the mu certificate tried on the samples; DIR/<slice>_<axis>_*.png the
 histograms and the margin scatter. The certificates and each axis's parameters come from the slices' mu
-analyses (as robustlv check runs them, cached) or, with --mu FILE, from a report's summary.json. A sample inside the region robust-stability mu certifies that is unstable is
-a bug, reported on stderr (exit 1). Exit 0 otherwise, 2 on bad input.
+analyses (as robustlv check runs them, cached) or, with --mu FILE, from a report's summary.json. A sample
+inside the region robust-stability mu certifies that is unstable is a bug, reported on stderr (exit 1). Exit 0
+otherwise, 2 on bad input.
 """
 
 import argparse
