@@ -26,3 +26,15 @@ def test_ci_runs_both_commands_verbatim_in_a_fresh_venv():
     lines = [line.strip() for line in ci.splitlines()]
     for command in quick_start_commands():
         assert command in lines, f"README command not run verbatim by .ci/run: {command}"
+
+
+def test_ci_builds_the_api_reference_as_the_readme_says_after_the_tests():
+    """The README's reference build command, warnings as errors and nitpicky, runs in .ci/run after the tests."""
+    text = (ROOT / "README.md").read_text()
+    section = re.search(r"^## API reference$(.*?)(?=^## |\Z)", text, re.S | re.M).group(1)
+    build = re.search(r"^sphinx-build .*$", section, re.M).group(0)
+    assert {"-W", "-n"} <= set(build.split())
+    lines = [line.strip() for line in (ROOT / ".ci" / "run").read_text().splitlines()]
+    step = next(i for i, line in enumerate(lines) if "sphinx-build" in line)
+    assert lines[step] == 'python -m pip install ".[docs]" && ' + build.replace(" -n ", " -n -q ")
+    assert step > lines.index(quick_start_commands()[1])

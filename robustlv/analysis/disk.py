@@ -3,7 +3,7 @@
 The disk margin alpha of a loop transfer L (negative feedback) with skew
 sigma is ``1 / sup_w mu(S + (sigma - 1) / 2 I)``, ``S = (I + L)^-1`` (mu over
 one complex scalar per loop; for one loop the magnitude itself). Every
-multiplicative gain and phase change ``f`` of each loop inside the disk
+multiplicative gain and phase change ``f`` of each loop inside the disk::
 
     D(alpha, sigma) = { (1 + (1 - sigma) delta / 2) / (1 - (1 + sigma) delta / 2) : |delta| < alpha }
 

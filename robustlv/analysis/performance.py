@@ -3,7 +3,7 @@
 Reference document section 4.4: at max-Q the gust input is multiplied by the
 largest gust speed (25 ft/s) and the angle of attack and sideslip outputs are
 divided by the largest allowed incidence (0.068 rad, about 4 deg), so the
-requirement "|alpha| and |beta| below 4 deg for gusts up to 25 ft/s" reads
+requirement "``|alpha|`` and ``|beta|`` below 4 deg for gusts up to 25 ft/s" reads
 ``sigma_max < 1`` at every frequency. The incidences are those of the air
 flow, wind included, which make the loads: the vehicle outputs
 ``qalpha = Q (alpha - alpha_w)`` and ``qbeta = Q (beta - beta_w)`` divided by the

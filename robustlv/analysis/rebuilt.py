@@ -84,7 +84,7 @@ class Rebuilder:
 
     def largest_pole_real(self, deltas):
         """Largest real part of the rebuilt loop's poles: ``A + B1 dP (I - D11 dP)^-1 C1`` without building the
-        named system (the same matrix :meth:`__call__` returns)."""
+        named system (the same matrix ``__call__`` returns)."""
         change = self.change(deltas)
         e = change @ np.linalg.inv(np.eye(self._d11.shape[0]) - self._d11 @ change)
         return float(np.linalg.eigvals(self._a + self._b1 @ e @ self._c1).real.max())

@@ -2,7 +2,7 @@
 
 Every frequency is in rad/s, every mu value dimensionless. The records hold
 figures, not verdicts: pass and fail are decided once, by
-:mod:`robustlv.report.verdict`.
+``robustlv.report.verdict``.
 """
 
 import dataclasses
@@ -151,7 +151,7 @@ class AxisRobustness:
     (:class:`robustlv.analysis.margins.AxisMargins`) when they were asked for;
     ``region_check`` is the certified region sampled on the rebuilt vehicle
     (:mod:`robustlv.analysis.region_check`; None when not run).
-    Whether the axis passes is the verdict's (:mod:`robustlv.report.verdict`),
+    Whether the axis passes is the verdict's (``robustlv.report.verdict``),
     against the design's limits and waivers.
     """
 

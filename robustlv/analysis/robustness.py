@@ -69,7 +69,7 @@ vertex): on the bundled T180 it gave robust stability 0.226 where the sweep's se
 between grid points, and the grid's upper bounds (0.37) were below it."""
 
 SAMPLE_RADIUS_MAX = 2.0
-"""Largest |delta| the sampling check draws (twice the stated variation) when mu is far below 1."""
+"""Largest ``|delta|`` the sampling check draws (twice the stated variation) when mu is far below 1."""
 
 
 def frequency_grid(dataset, points=GRID_POINTS):

@@ -99,7 +99,7 @@ def design_axis(dataset, axis, *, axis_design=None, rigid=None):
 
 
 def design_control(dataset, *, rigid=None):
-    """The slice's :class:`ControlDesign` with the LQR gains of both axis groups computed from its weights."""
+    """The slice's :class:`~robustlv.data.ControlDesign` with the LQR gains of both axis groups computed from its weights."""
     rigid = demand_model(dataset) if rigid is None else rigid
     return dataclasses.replace(dataset.control_design, pitch=design_axis(dataset, "pitch", rigid=rigid),
                                lateral=design_axis(dataset, "lateral", rigid=rigid))

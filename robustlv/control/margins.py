@@ -29,7 +29,7 @@ class LoopMargins:
     Attributes
     ----------
     gain_margin_db : float
-        Smallest gain increase that makes |L| = 1 where the phase crosses -180 deg (+inf if none).
+        Smallest gain increase that makes ``|L| = 1`` where the phase crosses -180 deg (+inf if none).
     gain_reduction_margin_db : float
         Smallest gain decrease (negative dB) at a -180 deg crossing below 0 dB gain, the
         low-frequency margin of an aerodynamically unstable vehicle (-inf if none).
@@ -178,10 +178,10 @@ class Crossing:
     Attributes
     ----------
     kind : str
-        ``"gain"`` (|L| = 1: a phase margin is read here) or ``"phase"`` (a critical phase: a gain margin).
+        ``"gain"`` (``|L| = 1``: a phase margin is read here) or ``"phase"`` (a critical phase: a gain margin).
     frequency_rad_s : float
     gain_db : float
-        20 log10 |L| there (0 for a gain crossing).
+        ``20 log10 |L|`` there (0 for a gain crossing).
     phase_deg : float
         Phase of L there, in (-360, 0].
     """

@@ -57,7 +57,7 @@ def mode_frequencies(dataset):
 def mode_peaks(loop, dataset, *, band=0.2, points=400):
     """Peaks of the slice's slosh and flex modes on the broken loop ``loop``.
 
-    The peak of a mode is the largest |L(j w)| within ``band`` (relative) of
+    The peak of a mode is the largest ``|L(j w)|`` within ``band`` (relative) of
     its open-loop frequency; feedback and coupling move modes a little.
     """
     peaks = []

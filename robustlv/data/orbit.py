@@ -1,7 +1,7 @@
 """The launch site and the target orbit of a case (``[launch_site]`` and ``[orbit]`` in ``case.toml``).
 
 Both tables are optional: a case that stops at a frozen-slice analysis needs neither. The ascent
-generator (:mod:`robustlv.casegen.trajectory`), the case summary and the 6-DOF simulation read them
+generator (``robustlv.casegen.trajectory``), the case summary and the 6-DOF simulation read them
 from here, so the trajectory flown and the orbit reported are the same one.
 
 The target is a Keplerian orbit given by its perigee and apogee altitudes above the equatorial radius

@@ -21,7 +21,7 @@ mass 1 lbf-s^2/in whatever the run's ``NORM`` (MASS, MAX or POINT).
 
 Rigid-body modes (frequency below :data:`RIGID_BODY_HZ`, often a tiny negative
 eigenvalue) are not flex modes: they are left out and counted in
-:attr:`NastranModes.rigid_body_modes`.
+``NastranModes.rigid_body_modes``.
 """
 
 import dataclasses

@@ -7,7 +7,7 @@
 node numbers 1, 2, ... in order, the node ID being the node's number in the
 finite-element model, the description optionally in double quotes, and x, y, z
 its location (for reference only). This is what
-:mod:`robustlv.casegen.modal_files` writes.
+``robustlv.casegen.modal_files`` writes.
 
 ``.mod``, the modal data: title lines, then one frame per mode::
 

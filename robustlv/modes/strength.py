@@ -85,7 +85,7 @@ def modal_gains(modal, mode, excitations, sensors):
 
 
 def resonance_peak(frequency_rad_s, damping, measure="displacement"):
-    """Peak over frequency of |s^k / (s^2 + 2 zeta w s + w^2)|, k = 0, 1, 2 for displacement, rate, acceleration.
+    """Peak over frequency of ``|s^k / (s^2 + 2 zeta w s + w^2)|``, k = 0, 1, 2 for displacement, rate, acceleration.
 
     Closed forms (zeta < 1/sqrt(2) for k = 0, 2)::
 
@@ -123,7 +123,7 @@ def mode_strength(modal, excitations, sensors, measure="displacement"):
         strength = ||b|| ||c|| P_k(w, zeta) / m
 
     with P_k the peak of :func:`resonance_peak`; for displacement sensing and
-    light damping that is |phi_in| |phi_out| / (2 zeta w^2 m).
+    light damping that is ``|phi_in| |phi_out| / (2 zeta w^2 m)``.
 
     Parameters
     ----------

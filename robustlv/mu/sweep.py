@@ -54,7 +54,7 @@ _SEED_RTOL = 1e-2
 _DEEP = 10
 BETWEEN_SPAN = 1.05
 """Largest ratio of the two neighbours' frequencies for which a grid point takes their scalings as they are
-(:func:`_between`; the analysis grid's is 1.04)."""
+(``_between``; the analysis grid's is 1.04)."""
 BETWEEN_RTOL = 1e-2
 """Largest excess of such a point's bound over its larger neighbour's that is kept without optimisation."""
 SPIKE_STARTS = 4
@@ -199,7 +199,7 @@ def _grid_bounds(points, structure, omega, m, options, progress):
     evaluated, warm started from their nearest neighbour, so a warm start is
     never more than the current stride away; the last pass (every other
     frequency) takes the better of its two neighbours' scalings as they are
-    (:func:`_between`). Returns the index in ``points`` of each grid
+    (``_between``). Returns the index in ``points`` of each grid
     frequency. The real-parameter search is left to :func:`_searched_grid`
     (``floor`` inf).
     """

@@ -170,7 +170,7 @@ def partition_certified(structure, mps, beta, certificate, *, iterations, lmi_rt
     """Which matrices of the stack ``mps`` (padded) ``certificate``'s partition certifies at ``beta`` as it is.
 
     Every sub-box of every matrix in one vectorised fast bound, warm started
-    from the certificate's scalings (:func:`_warm_bounds`; neighbouring
+    from the certificate's scalings (``_warm_bounds``; neighbouring
     frequencies of a certified one mostly pass with no new split).
     """
     k, leaves = mps.shape[0], certificate.centre.shape[0]

@@ -7,7 +7,7 @@ Right-hand side, per phase (stage 1; the coast; stage 2), with the state
 per tank and the actuators' ``(x, delta, delta')`` per gimbal plane:
 
 1. Air data (:mod:`~robustlv.sim6dof.air_data`) from the velocity relative to the shear wind
-   and the held gust, the 1976 atmosphere of :func:`robustlv.casegen.atmosphere.standard_atmosphere`
+   and the held gust, the 1976 atmosphere of ``robustlv.casegen.atmosphere.standard_atmosphere``
    at the geodetic height.
 2. Engines (:mod:`~robustlv.sim6dof.propulsion`) at the actuators' gimbal angles, aerodynamics
    (:mod:`~robustlv.sim6dof.aerodynamics`), RCS jets.

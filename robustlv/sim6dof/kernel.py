@@ -6,7 +6,7 @@ them: about 1 ms per evaluation, 200 s for a 500 s flight at four evaluations pe
 Compiled, one evaluation costs a few microseconds. The kernel repeats, operation for operation, the
 blocks the Python right-hand side calls (rigid body, J2 gravity, air data, engine and jet loads,
 aero tables, :func:`robustlv.sim.pendulum.pendulum_dynamics`,
-:meth:`robustlv.sim.gimbal.GimbalActuators.derivative`); ``tests/test_sim6dof_kernel.py`` checks it
+``robustlv.sim.gimbal.GimbalActuators.derivative``); ``tests/test_sim6dof_kernel.py`` checks it
 against them side by side at states along a flight. The atmosphere is casegen's 1976 standard
 atmosphere tabulated every ``ATMOSPHERE_STEP_FT`` (log-linear in pressure and density, linear in
 the speed of sound), not a second model.
@@ -27,7 +27,7 @@ AUX = ("acc_y", "acc_z", "wdot_x", "wdot_y", "wdot_z", "f_x", "f_y", "f_z", "lat
 
 
 def atmosphere_table():
-    """``(h0, dh, log p, log rho, a)`` of :func:`robustlv.casegen.atmosphere.standard_atmosphere` on the grid."""
+    """``(h0, dh, log p, log rho, a)`` of ``robustlv.casegen.atmosphere.standard_atmosphere`` on the grid."""
     h = np.arange(ATMOSPHERE_RANGE_FT[0], ATMOSPHERE_RANGE_FT[1] + ATMOSPHERE_STEP_FT, ATMOSPHERE_STEP_FT)
     air = [standard_atmosphere(v) for v in h]
     return (float(h[0]), ATMOSPHERE_STEP_FT, np.log([a.pressure_psf for a in air]),
@@ -70,7 +70,7 @@ def _geodetic(a, f, r):
 @njit(cache=True)
 def derivative(t, x, earth, atmosphere, wind, gust, mass, engines, aero, jets, act, damping, accelerometer,
                slosh_min):
-    """State derivative and the :data:`AUX` signals (see the module docstring; tuples as packed by
+    """State derivative and the ``AUX`` signals (see the module docstring; tuples as packed by
     :func:`robustlv.sim6dof.flight.kernel_inputs`)."""
     a_eq, flat, gm, omega_z, j2 = earth
     h0, dh, logp, logrho, sound = atmosphere

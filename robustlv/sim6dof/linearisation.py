@@ -59,7 +59,7 @@ def _reduced_rate(vehicle, phase, held, t, x0, z):
 
 
 def jacobian(vehicle, snapshot):
-    """``dz'/dz`` at a :attr:`Flight.snapshots` entry (module docstring)."""
+    """``dz'/dz`` at a ``Flight.snapshots`` entry (module docstring)."""
     x0, phase, held, t = snapshot
     n = 12 + 4 * phase.n_tanks
     steps = np.concatenate([np.full(3, STEPS[0]), np.full(3, STEPS[1]), np.full(3, STEPS[2]), np.full(3, STEPS[3]),

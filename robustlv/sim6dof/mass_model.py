@@ -1,8 +1,8 @@
 """Mass, CG, inertia and slosh parameters of the flying vehicle, scheduled with its mass.
 
 The tables are those of the case generator's mass model
-(:func:`robustlv.casegen.mass_properties.mass_state` of the lumped items at a fill
-level, and :func:`robustlv.casegen.slosh.stage_slosh_modes`), sampled at fill levels
+(``robustlv.casegen.mass_properties.mass_state`` of the lumped items at a fill
+level, and ``robustlv.casegen.slosh.stage_slosh_modes``), sampled at fill levels
 from empty to full and interpolated linearly in vehicle mass: the reference's
 Figures 6.3 and 6.4 ("moments of inertia are scheduled as a function of vehicle mass").
 """

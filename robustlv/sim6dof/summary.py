@@ -16,7 +16,7 @@ INSERTION_KEYS = ("altitude_ft", "inertial_velocity_ft_s", "flight_path_deg", "p
 
 
 def target_figures(earth, orbit):
-    """The target orbit's figures under :data:`INSERTION_KEYS` (module docstring), or None without one."""
+    """The target orbit's figures under ``INSERTION_KEYS`` (module docstring), or None without one."""
     if orbit is None:
         return None
     re = earth.equatorial_radius_ft

@@ -108,7 +108,7 @@ def description_of(case):
 
 
 def nominal_parameters(case):
-    """The :class:`FlightParameters` of the case's description."""
+    """The :class:`~robustlv.sim6dof.parameters.FlightParameters` of the case's description."""
     description = description_of(case)
 
     def performance(stage):

@@ -82,7 +82,7 @@ def stage_data(case, stage, throttle_room=DEFAULT_THROTTLE_ROOM):
 
 
 def aerodynamics_at(table: AeroTable, mach, alpha_rad, beta_rad=0.0):
-    """Slice aerodynamics (:class:`Aerodynamics`) at (``mach``, ``alpha_rad``, ``beta_rad``).
+    """Slice aerodynamics (:class:`~robustlv.data.Aerodynamics`) at (``mach``, ``alpha_rad``, ``beta_rad``).
 
     Pitch coefficients at alpha, lateral ones at beta through the body symmetry
     ``Cy(beta) = Cz(beta)``, ``Cn(beta) = -Cm(beta)``; yaw damping equals pitch damping.
@@ -118,7 +118,7 @@ def _throttle_range(engine, room):
 
 
 def slice_at(data: StageData, time_s, *, alpha_deg=None, beta_deg=0.0):
-    """The vehicle of ``data`` at trajectory time ``time_s`` as a :class:`SliceDataset`.
+    """The vehicle of ``data`` at trajectory time ``time_s`` as a :class:`~robustlv.data.SliceDataset`.
 
     Parameters
     ----------

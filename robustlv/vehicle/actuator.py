@@ -12,7 +12,7 @@ Per engine and gimbal plane ``a`` (``y`` pitch, ``z`` yaw) of TVC engine ``i``:
 * nozzle: ``I_e delta'' = T_c + c (x'/R - delta') + T_load`` with ``I_e`` the engine inertia
   about the gimbal, ``T_load`` the vehicle's ``torque_<a>_<i>`` output (tail-wags-dog model)
   and ``c = 2 zeta sqrt(K_T I_e)`` the damping across the series springs for the rocking-mode
-  damping ratio ``zeta`` (:attr:`robustlv.data.Actuator.rocking_damping`); the rocking mode is
+  damping ratio ``zeta`` (``robustlv.data.Actuator.rocking_damping``); the rocking mode is
   ``s^2 + 2 zeta w s + w^2`` with ``w = sqrt(K_T / I_e)``.
 
 Signals: input ``d<a>_<i>_cmd`` (rad) and ``torque_<a>_<i>`` (ft lbf); states
