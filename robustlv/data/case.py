@@ -28,9 +28,13 @@ Layout (``case.toml`` at the top)::
     inclination_deg = 28.5
 """
 
+from __future__ import annotations
+
 import dataclasses
 import difflib
+import os
 import pathlib
+from typing import Any
 
 from robustlv.data.design import ControlDesign, check_waivers
 from robustlv.data.orbit import LaunchSite, OrbitTarget
@@ -100,11 +104,11 @@ class Case:
     orbit: OrbitTarget | None = None
 
     @property
-    def slice_names(self):
+    def slice_names(self) -> list[str]:
         """Slice names in flight order."""
         return list(self.slices)
 
-    def slice(self, name):
+    def slice(self, name: str) -> SliceDataset:
         """The dataset of slice ``name``; an unknown name is a :class:`DatasetError` with a did-you-mean."""
         if name not in self.slices:
             close = difflib.get_close_matches(name, self.slice_names, n=1)
@@ -113,7 +117,7 @@ class Case:
                                f"one of {', '.join(self.slice_names)}{hint}")
         return self.slices[name]
 
-    def stage(self, number):
+    def stage(self, number: int) -> StageTables:
         """Stage-level tables of stage ``number``."""
         if number not in self.stages:
             raise DatasetError(self.root / CASE_FILE, "stages", f"no stage {number}",
@@ -121,12 +125,12 @@ class Case:
         return self.stages[number]
 
 
-def load_record(cls, path, root):
+def load_record(cls: type[Any], path: str | os.PathLike[str], root: str | os.PathLike[str]) -> Any:
     """Read ``path`` (includes resolved) as record ``cls``."""
     return from_toml(cls, read_with_includes(path, root), file=path)
 
 
-def load_slice(path, root):
+def load_slice(path: str | os.PathLike[str], root: str | os.PathLike[str]) -> SliceDataset:
     """Load one slice dataset and the flex set, uncertainty set and design it names."""
     path = pathlib.Path(path).resolve()
     dataset = load_record(SliceDataset, path, root)
@@ -157,7 +161,7 @@ def load_slice(path, root):
     return dataset
 
 
-def load_case(path):
+def load_case(path: str | os.PathLike[str]) -> Case:
     """Load the case in folder ``path`` (or its ``case.toml``), validating every file it names."""
     path = pathlib.Path(path)
     root = path.parent if path.name == CASE_FILE else path

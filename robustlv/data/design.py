@@ -1,5 +1,7 @@
 """Control-design datasets: LQR weights, the gains they made, and FCS settings per slice."""
 
+from __future__ import annotations
+
 import dataclasses
 
 from robustlv.data.schema import spec
@@ -65,7 +67,7 @@ class FcsSettings:
                                      "may cause; replaces gust_dispersion_rad by this divided by the slice's "
                                      "Q-bar (0: none)", default=0.0, low=0)
 
-    def incidence_max_rad(self, qbar_psf):
+    def incidence_max_rad(self, qbar_psf: float) -> float:
         """The allowed incidence: ``qalpha_max_psf_rad / qbar_psf`` under a load requirement, else
         ``gust_dispersion_rad``."""
         if self.qalpha_max_psf_rad > 0 and qbar_psf > 0:
@@ -134,7 +136,7 @@ class ControlDesign:
     requirements: MarginRequirements = spec("-", "margins each loop must meet", default=MarginRequirements())
     waivers: tuple[Waiver, ...] = spec("-", "robustness checks accepted failing, with the reason", default=())
 
-    def waiver_for(self, axis, criterion):
+    def waiver_for(self, axis: str, criterion: str) -> str | None:
         """The reason of the waiver covering ``axis`` and ``criterion``, or None."""
         for waiver in self.waivers:
             if axis in waiver.axes and criterion in waiver.criteria:

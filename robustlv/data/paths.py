@@ -7,9 +7,13 @@ number for ``flex_modes[2]``), ``flex_modes[1].points[imu].slope[1]`` (a table
 by key), and ``engines[*].thrust_lbf`` (every element at once).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import difflib
 import re
+from collections.abc import Callable
+from typing import Any
 
 from robustlv.data.schema import key_field
 from robustlv.errors import DatasetError
@@ -107,7 +111,7 @@ def _collect(record, path, pick):
     return found
 
 
-def get_values(record, path):
+def get_values(record: Any, path: str) -> list[tuple[str, Any]]:
     """``[(concrete_path, value), ...]`` of every value ``path`` reaches (several with ``[*]``)."""
     return _collect(record, path, lambda value, meta: value)
 
@@ -118,7 +122,7 @@ def value_ranges(record, path):
     return _collect(record, path, lambda value, meta: dict(meta or {}))
 
 
-def replace_values(record, path, fn):
+def replace_values(record: Any, path: str, fn: Callable[[Any], Any]) -> Any:
     """A new record with every value at ``path`` replaced by ``fn(old_value)``."""
     return _apply(record, parse(path), lambda value, where, meta: fn(value), "")
 

@@ -4,8 +4,12 @@ Both paths validate before they write and write atomically, so a file on
 disk is always either the old one or a complete, valid new one.
 """
 
+from __future__ import annotations
+
 import difflib
+import os
 import pathlib
+from collections.abc import Callable
 
 import tomlkit
 
@@ -13,7 +17,7 @@ from robustlv.data.schema import from_toml, to_toml
 from robustlv.data.toml_io import edit_toml, write_atomic
 
 
-def dumps_record(record, header=""):
+def dumps_record(record: object, header: str = "") -> str:
     """TOML text of ``record``; ``header`` lines become leading comments."""
     document = tomlkit.document()
     for line in header.splitlines():
@@ -23,14 +27,15 @@ def dumps_record(record, header=""):
     return tomlkit.dumps(document)
 
 
-def save_record(record, path, header=""):
+def save_record(record: object, path: str | os.PathLike[str], header: str = "") -> None:
     """Write ``record`` to ``path`` (atomically); loading it again gives an equal record."""
     text = dumps_record(record, header)
     from_toml(type(record), tomlkit.parse(text).unwrap(), file=path)
     write_atomic(path, text)
 
 
-def edit_file(path, change, check, *, dry_run=False):
+def edit_file(path: str | os.PathLike[str], change: Callable[[tomlkit.TOMLDocument], None],
+              check: Callable[[pathlib.Path, str], None], *, dry_run: bool = False) -> str:
     """Edit a TOML file in place, keeping its comments and layout.
 
     Parameters

@@ -13,11 +13,16 @@ array of tables), ``dict[str, T]`` of scalars or records, a nested record, and
 ``T | None`` for optional fields.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import difflib
 import math
+import os
 import types
 import typing
+from collections.abc import Mapping
+from typing import Any
 
 from robustlv.errors import DatasetError
 
@@ -191,7 +196,7 @@ def convert(value, tp, meta, file, key):
     return _scalar(value, tp, meta, file, key)
 
 
-def from_toml(cls, data, *, file, prefix=""):
+def from_toml(cls: type[Any], data: Mapping[str, Any], *, file: str | os.PathLike[str], prefix: str = "") -> Any:
     """Build record ``cls`` from a TOML table, checking keys, types, ranges and the class's own rules.
 
     Unknown keys are errors with a did-you-mean; missing required keys name
@@ -227,7 +232,7 @@ def from_toml(cls, data, *, file, prefix=""):
     return record
 
 
-def to_toml(record):
+def to_toml(record: object) -> dict[str, Any]:
     """Plain TOML-ready dict of a record (the inverse of :func:`from_toml`); ``None`` fields are left out."""
     out = {}
     for f in dataclasses.fields(record):

@@ -1,5 +1,7 @@
 """The time-slice vehicle dataset: everything a linear model of one flight instant needs."""
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
@@ -42,16 +44,16 @@ class SliceDataset:
     source: str = spec("-", "file the slice was read from", default="", toml=False)
 
     @property
-    def tvc_engines(self):
+    def tvc_engines(self) -> tuple[Engine, ...]:
         """Engines that gimbal, in dataset order."""
         return tuple(e for e in self.engines if e.gimbal_pitch or e.gimbal_yaw)
 
     @property
-    def used_flex_modes(self):
+    def used_flex_modes(self) -> tuple[FlexMode, ...]:
         """The first ``flex.n_modes`` modes of the set."""
         return self.flex_modes[: self.flex.n_modes]
 
-    def flex_points(self):
+    def flex_points(self) -> list[str]:
         """Names of the locations every used flex mode must give a shape for."""
         names = [e.name for e in self.engines] + [j.name for j in self.rcs_jets] + [s.name for s in self.slosh]
         return names + ["imu", "accelerometer", "gust"]

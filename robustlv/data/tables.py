@@ -5,6 +5,8 @@ Each table is a set of equal-length columns over one independent variable
 incidence.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import typing
 
@@ -53,7 +55,7 @@ class Trajectory:
     def _problems(self):
         yield from _column_problems(self, "time_s")
 
-    def at(self, column, time_s):
+    def at(self, column: str, time_s: float) -> float:
         """Column value at ``time_s`` by linear interpolation."""
         return float(np.interp(time_s, self.time_s, getattr(self, column)))
 
@@ -71,7 +73,7 @@ class MassTable:
     def _problems(self):
         yield from _column_problems(self, "mass_slug", increasing=False)
 
-    def at(self, column, mass_slug):
+    def at(self, column: str, mass_slug: float) -> float:
         """Column value at vehicle mass ``mass_slug`` by linear interpolation."""
         return float(np.interp(mass_slug, self.mass_slug[::-1], getattr(self, column)[::-1]))
 

@@ -7,11 +7,14 @@ merge element by element, so a slice can override the thrust of engine ``E1``
 without repeating the engine. Included files must lie inside the case folder.
 """
 
+from __future__ import annotations
+
 import difflib
 import os
 import pathlib
 import tempfile
 import tomllib
+from collections.abc import Callable
 
 import tomlkit
 
@@ -110,7 +113,7 @@ def referenced_file(owner, key, name, root):
     return target
 
 
-def write_atomic(path, text):
+def write_atomic(path: str | os.PathLike[str], text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file and a rename, so a crash never leaves half a file."""
     path = pathlib.Path(path)
     if path.exists():
@@ -133,7 +136,8 @@ def write_atomic(path, text):
         raise
 
 
-def edit_toml(path, change, validate):
+def edit_toml(path: str | os.PathLike[str], change: Callable[[tomlkit.TOMLDocument], None],
+              validate: Callable[[str], object]) -> str:
     """Apply ``change(document)`` to a TOML file's comment-preserving document and return the new text.
 
     ``validate(new_text)`` must raise if the edited file would be invalid; the

@@ -1,7 +1,10 @@
 """Uncertainty sets: named one-at-a-time variations of slice-dataset fields."""
 
+from __future__ import annotations
+
 import dataclasses
 import re
+from typing import Self
 
 from robustlv.data.schema import spec
 
@@ -42,7 +45,7 @@ class UncertainParameter:
         if self.absolute is None and self.absolute_minus is not None:
             yield ("absolute_minus", "absolute_minus with a percent variation", "percent_minus")
 
-    def plus_minus(self, nominal):
+    def plus_minus(self, nominal: float) -> tuple[float, float]:
         """Sizes (up, down) of the variation about ``nominal``, both non-negative, in the field's unit."""
         if self.percent is not None:
             down = self.percent if self.percent_minus is None else self.percent_minus
@@ -50,12 +53,12 @@ class UncertainParameter:
         down = self.absolute if self.absolute_minus is None else self.absolute_minus
         return self.absolute, down
 
-    def value_at(self, nominal, delta):
+    def value_at(self, nominal: float, delta: float) -> float:
         """Physical value for a normalised delta in [-1, 1]."""
         up, down = self.plus_minus(nominal)
         return nominal + delta * (up if delta >= 0 else down)
 
-    def scaled(self, factor):
+    def scaled(self, factor: float) -> Self:
         """The same parameter with every variation multiplied by ``factor``."""
         def mul(v):
             return None if v is None else v * factor
@@ -73,6 +76,6 @@ class UncertaintySet:
                                 default=1e-6, low=0, high=1)
     parameters: tuple[UncertainParameter, ...] = spec("-", "the uncertain parameters", default=())
 
-    def scaled(self, factor):
+    def scaled(self, factor: float) -> Self:
         """The set with every variation multiplied by ``factor``."""
         return dataclasses.replace(self, parameters=tuple(p.scaled(factor) for p in self.parameters))

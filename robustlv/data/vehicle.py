@@ -7,6 +7,8 @@ gimbal 100 ft aft of the nose is at x = -100). Angles are radians inside
 robustlv; fields that hold degrees end in ``_deg``.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
@@ -60,7 +62,7 @@ class MassProperties:
     ixz_slug_ft2: float = spec("slug ft^2", "product of inertia", default=0.0)
     iyz_slug_ft2: float = spec("slug ft^2", "product of inertia", default=0.0)
 
-    def inertia_matrix(self):
+    def inertia_matrix(self) -> np.ndarray:
         """The inertia tensor J = [[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]] (slug ft^2)."""
         return np.array([[self.ixx_slug_ft2, -self.ixy_slug_ft2, -self.ixz_slug_ft2],
                          [-self.ixy_slug_ft2, self.iyy_slug_ft2, -self.iyz_slug_ft2],
@@ -178,7 +180,7 @@ class Gust:
                               default=0.0, low=-360, high=360)
     elevation_deg: float = spec("deg", "gust elevation toward +x", default=0.0, low=-90, high=90)
 
-    def direction(self):
+    def direction(self) -> np.ndarray:
         """Unit vector of the gust velocity in body axes."""
         az, el = np.radians(self.azimuth_deg), np.radians(self.elevation_deg)
         return np.array([np.sin(el), np.cos(el) * np.sin(az), np.cos(el) * np.cos(az)])
@@ -201,7 +203,7 @@ class Actuator:
     static_friction_ft_lbf: float = spec("ft lbf", "Coulomb breakaway friction at the gimbal", default=0.0, low=0)
     dynamic_friction_ft_lbf: float = spec("ft lbf", "Coulomb sliding friction at the gimbal", default=0.0, low=0)
 
-    def combined_stiffness(self):
+    def combined_stiffness(self) -> float:
         """Series stiffness K = 1 / (1/K_piston + 1/K_mount + 1/K_nozzle) (ft lbf/rad)."""
         return 1.0 / (1.0 / self.piston_stiffness_ft_lbf_rad + 1.0 / self.mount_stiffness_ft_lbf_rad
                       + 1.0 / self.nozzle_stiffness_ft_lbf_rad)

@@ -18,10 +18,14 @@ so the scalings ``D``, ``G`` of the padded problem are square block-diagonal
 matrices.
 """
 
+from __future__ import annotations
+
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robustlv.mu.errors import MuError
 
@@ -33,7 +37,7 @@ class RealScalar:
     size: int = 1
 
     @property
-    def shape(self):
+    def shape(self) -> tuple[int, int]:
         return (self.size, self.size)
 
 
@@ -44,7 +48,7 @@ class ComplexScalar:
     size: int = 1
 
     @property
-    def shape(self):
+    def shape(self) -> tuple[int, int]:
         return (self.size, self.size)
 
 
@@ -60,7 +64,7 @@ class ComplexFull:
             object.__setattr__(self, "cols", self.rows)
 
     @property
-    def shape(self):
+    def shape(self) -> tuple[int, int]:
         return (self.rows, self.cols)
 
 
@@ -98,13 +102,13 @@ class BlockStructure:
                 _positive_int(size, f"block structure, block {k} size")
 
     @classmethod
-    def from_blocks(cls, blocks):
+    def from_blocks(cls, blocks: Iterable[RealScalar | ComplexScalar | ComplexFull]) -> BlockStructure:
         """Structure from a sequence of blocks, e.g.
         ``BlockStructure.from_blocks([RealScalar(3), ComplexScalar(2), ComplexFull(2, 1)])``."""
         return cls(tuple(blocks))
 
     @classmethod
-    def from_mussv(cls, blk):
+    def from_mussv(cls, blk: ArrayLike) -> BlockStructure:
         """Structure from MATLAB ``mussv``'s ``BlockStructure`` matrix.
 
         Each row ``[-n, 0]`` is a repeated real scalar of size n, ``[n, 0]`` a
@@ -132,7 +136,7 @@ class BlockStructure:
                 )
         return cls(tuple(blocks))
 
-    def to_mussv(self):
+    def to_mussv(self) -> np.ndarray:
         """The MATLAB ``mussv`` ``BlockStructure`` matrix of this structure."""
         rows = []
         for block in self.blocks:
@@ -145,37 +149,37 @@ class BlockStructure:
         return np.array(rows, dtype=int)
 
     @property
-    def delta_shape(self):
+    def delta_shape(self) -> tuple[int, int]:
         """Shape of Delta: ``(sum rows, sum cols)``."""
         return (sum(b.shape[0] for b in self.blocks), sum(b.shape[1] for b in self.blocks))
 
     @property
-    def matrix_shape(self):
+    def matrix_shape(self) -> tuple[int, int]:
         """Shape ``M`` must have: ``(sum cols, sum rows)`` of Delta."""
         rows, cols = self.delta_shape
         return (cols, rows)
 
     @property
-    def is_real(self):
+    def is_real(self) -> bool:
         """True when every block is a real scalar."""
         return all(isinstance(b, RealScalar) for b in self.blocks)
 
     @property
-    def is_complex(self):
+    def is_complex(self) -> bool:
         """True when no block is real."""
         return not any(isinstance(b, RealScalar) for b in self.blocks)
 
     @cached_property
-    def padded_sizes(self):
+    def padded_sizes(self) -> np.ndarray:
         """Size of each block once full blocks are padded square."""
         return np.array([max(b.shape) for b in self.blocks], dtype=int)
 
     @cached_property
-    def padded_offsets(self):
+    def padded_offsets(self) -> np.ndarray:
         return np.concatenate([[0], np.cumsum(self.padded_sizes)[:-1]]).astype(int)
 
     @property
-    def padded_size(self):
+    def padded_size(self) -> int:
         return int(self.padded_sizes.sum())
 
     @cached_property
@@ -188,16 +192,16 @@ class BlockStructure:
         return np.array(row_index, dtype=int), np.array(col_index, dtype=int)
 
     @property
-    def matrix_row_index(self):
+    def matrix_row_index(self) -> np.ndarray:
         """Padded index of each row of ``M`` (each column of Delta)."""
         return self._index_maps[0]
 
     @property
-    def matrix_col_index(self):
+    def matrix_col_index(self) -> np.ndarray:
         """Padded index of each column of ``M`` (each row of Delta)."""
         return self._index_maps[1]
 
-    def kind_mask(self, kind):
+    def kind_mask(self, kind: type) -> np.ndarray:
         """Boolean (N, N) mask of the diagonal blocks of the padded problem of a kind."""
         n = self.padded_size
         mask = np.zeros((n, n), dtype=bool)
@@ -207,17 +211,17 @@ class BlockStructure:
         return mask
 
     @cached_property
-    def scalar_mask(self):
+    def scalar_mask(self) -> np.ndarray:
         """Mask of the repeated-scalar blocks, where ``D`` is a full Hermitian block."""
         return self.kind_mask(RealScalar) | self.kind_mask(ComplexScalar)
 
     @cached_property
-    def real_mask(self):
+    def real_mask(self) -> np.ndarray:
         """Mask of the real blocks, where ``G`` may be non-zero."""
         return self.kind_mask(RealScalar)
 
     @cached_property
-    def full_membership(self):
+    def full_membership(self) -> np.ndarray:
         """(N, n_full) 0/1 matrix: padded index -> full block, where ``D = d I``."""
         full = [k for k, b in enumerate(self.blocks) if isinstance(b, ComplexFull)]
         member = np.zeros((self.padded_size, len(full)))
@@ -227,11 +231,11 @@ class BlockStructure:
         return member
 
     @property
-    def diagonal_scalings(self):
+    def diagonal_scalings(self) -> bool:
         """True when ``D`` and ``G`` of the padded problem are diagonal (no repeated scalars)."""
         return all(isinstance(b, ComplexFull) or b.size == 1 for b in self.blocks)
 
-    def check_matrix(self, matrix, what="M"):
+    def check_matrix(self, matrix: ArrayLike, what: str = "M") -> np.ndarray:
         """Return ``matrix`` as a complex array (n, m) or (k, n, m) of the right shape.
 
         Raises
@@ -251,18 +255,18 @@ class BlockStructure:
             raise MuError(f"{what}: found non-finite entries (inf or nan); expected finite numbers.")
         return array.astype(complex)
 
-    def pad(self, matrix):
+    def pad(self, matrix: np.ndarray) -> np.ndarray:
         """Zero-pad ``M`` (..., sum cols, sum rows) to the square padded problem (..., N, N)."""
         n = self.padded_size
         padded = np.zeros(matrix.shape[:-2] + (n, n), dtype=complex)
         padded[..., self.matrix_row_index[:, None], self.matrix_col_index[None, :]] = matrix
         return padded
 
-    def unpad_delta(self, padded_delta):
+    def unpad_delta(self, padded_delta: np.ndarray) -> np.ndarray:
         """Delta (..., sum rows, sum cols) from a padded (..., N, N) perturbation."""
         return padded_delta[..., self.matrix_col_index[:, None], self.matrix_row_index[None, :]]
 
-    def unpad_scalings(self, padded_d, padded_g):
+    def unpad_scalings(self, padded_d: np.ndarray, padded_g: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Original-size scalings ``(D_left, D_right, G)`` from padded ``D``, ``G``.
 
         ``D_left`` acts on the rows of ``M`` (sum cols of Delta), ``D_right`` on
@@ -274,7 +278,7 @@ class BlockStructure:
         g = padded_g[..., cols[:, None], rows[None, :]]
         return d_left, d_right, g
 
-    def block_norm(self, delta):
+    def block_norm(self, delta: np.ndarray) -> np.ndarray:
         """``max_i sigma_max(Delta_i)`` over the blocks of an original-size Delta."""
         norms, r0, c0 = [], 0, 0
         for block in self.blocks:

@@ -1,8 +1,12 @@
 """Upper and lower bounds of mu for one matrix or a stack, each certified."""
 
+from __future__ import annotations
+
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealScalar
 from robustlv.mu.certificate import certify
@@ -156,7 +160,8 @@ def stack_bounds(structure, m, options, warm=None, floor=0.0, iterations=None, l
     return upper, lower, d, g, delta, reached, state
 
 
-def mu(matrix, blocks, *, options=MuOptions()):
+def mu(matrix: ArrayLike, blocks: BlockStructure | Sequence[RealScalar | ComplexScalar | ComplexFull] | ArrayLike, *,
+       options: MuOptions = MuOptions()) -> MuBounds:
     """Bounds of the structured singular value of ``M`` for a block structure.
 
     ``mu(M) = 1 / min { ||Delta|| : Delta in the structure, det(I - M Delta) = 0 }``

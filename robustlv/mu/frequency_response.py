@@ -12,8 +12,11 @@ the response is python-control's (a Hessenberg solve per frequency, slycot's
 ``tb05ad``).
 """
 
+from __future__ import annotations
+
 import control
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robustlv.mu.errors import MuError
 
@@ -57,7 +60,7 @@ def response_function(system):
     return evaluate
 
 
-def frequency_response(system, omega):
+def frequency_response(system: control.StateSpace, omega: ArrayLike) -> np.ndarray:
     """Frequency response ``G(j w)`` of a continuous ``control.StateSpace``.
 
     Parameters

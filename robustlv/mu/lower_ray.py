@@ -37,12 +37,16 @@ improved by the signs of ``d g / d delta_i``. Every value returned is
 verified by :func:`robustlv.mu.lower.verified_lower`.
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import control
 import numpy as np
 import scipy.linalg
 import scipy.optimize
+from numpy.typing import ArrayLike
 
 from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealScalar
 from robustlv.mu.bounds import as_structure, search_starts
@@ -450,7 +454,10 @@ def _default_grid(system):
     return np.concatenate([[0.0], np.geomspace(poles.min() / 10.0, poles.max() * 10.0, 200)])
 
 
-def ray_lower_bound(system, blocks, *, omega=None, starts=(), corners=8, seed=0, stability=None):
+def ray_lower_bound(system: control.StateSpace,
+                    blocks: BlockStructure | Sequence[RealScalar | ComplexScalar | ComplexFull] | ArrayLike, *,
+                    omega: ArrayLike | None = None, starts: Sequence[np.ndarray] = (), corners: int = 8,
+                    seed: int = 0, stability: RayBound | None = None) -> RayBound:
     """Verified mu lower bound of a real (RS) or real + one full complex block (RP) structure.
 
     Robust stability: the smallest ``s*`` over directions ``V = diag(v_i I)``

@@ -27,12 +27,16 @@ real-parameter box (:mod:`robustlv.mu.upper_box`), which goes below the D,G
 bound where that is conservative.
 """
 
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
 import control
 import numpy as np
+from numpy.typing import ArrayLike
 
-from robustlv.mu.blocks import BlockStructure, ComplexScalar
+from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealScalar
 from robustlv.mu.bounds import as_structure, exact_upper, fast_upper, search_starts, stack_bounds
 from robustlv.mu.certificate import certify
 from robustlv.mu.lower import lower_bound, verified_lower
@@ -281,7 +285,11 @@ def _candidates(values, count):
     return [int(i) for i in order if values[i] > 0]
 
 
-def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None, known_lower=None):
+def mu_sweep(system: control.StateSpace | ArrayLike,
+             blocks: BlockStructure | Sequence[RealScalar | ComplexScalar | ComplexFull] | ArrayLike,
+             omega: ArrayLike, *, options: MuOptions = MuOptions(),
+             progress: Callable[[int, int], object] | None = None,
+             known_lower: tuple[float, float, np.ndarray] | None = None) -> MuSweep:
     """Bounds of mu at every frequency of a grid, and the peak between grid points.
 
     Parameters

@@ -20,12 +20,15 @@ half most, among the ``BOX_CANDIDATES`` blocks with the largest self-coupling
 starts from the same partition (:class:`BoxCertificate`).
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 
 import numpy as np
 
 from robustlv.mu.blocks import RealScalar
 from robustlv.mu.bounds import fast_upper
+from robustlv.mu.blocks import BlockStructure
 
 BOX_CANDIDATES = 5
 """Real blocks tried for each split (ranked by self-coupling)."""
@@ -102,7 +105,8 @@ def _take(warm, index):
     return tuple(part[index] for part in warm)
 
 
-def box_certificate(structure, mp, beta, *, iterations, max_boxes, start=None, lmi_rtol=1e-9):
+def box_certificate(structure: BlockStructure, mp: np.ndarray, beta: float, *, iterations: int, max_boxes: int,
+                    start: BoxCertificate | None = None, lmi_rtol: float = 1e-9) -> BoxCertificate:
     """Try to certify ``mu(M) <= beta`` by branch and bound over the real-parameter box.
 
     Parameters

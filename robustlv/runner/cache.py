@@ -13,6 +13,8 @@ Entries are Python pickles: point a cache only at a folder you trust as you
 trust your own code.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import hashlib
 import os
@@ -26,7 +28,7 @@ CACHE_FOLDER = ".robustlv-cache"
 HEADER = b"robustlv-cache 1"
 
 
-def default_cache_folder(case_root):
+def default_cache_folder(case_root: str | os.PathLike) -> pathlib.Path:
     """``CASE/.robustlv-cache``."""
     return pathlib.Path(case_root) / CACHE_FOLDER
 
@@ -50,11 +52,11 @@ class ResultCache:
     def __post_init__(self):
         object.__setattr__(self, "root", pathlib.Path(self.root))
 
-    def path(self, key):
+    def path(self, key: str) -> pathlib.Path:
         """The entry file of ``key``."""
         return self.root / key[:2] / f"{key}.entry"
 
-    def prepare(self):
+    def prepare(self) -> None:
         """Create the folder and its ``.gitignore``; a folder that cannot be written is a :class:`RobustlvError`."""
         try:
             self.root.mkdir(parents=True, exist_ok=True)
@@ -66,7 +68,7 @@ class ResultCache:
                                 f"({exc.strerror or exc}); expected a writable folder (--cache DIR), or "
                                 "--no-cache to run without one.") from None
 
-    def load(self, key):
+    def load(self, key: str) -> Lookup:
         """The :class:`Lookup` of ``key``."""
         try:
             data = self.path(key).read_bytes()
@@ -84,7 +86,7 @@ class ResultCache:
         except Exception:  # a whole entry this code cannot read back (e.g. written by another robustlv)
             return Lookup(found=False, damaged=True)
 
-    def store(self, key, value):
+    def store(self, key: str, value: object) -> None:
         """Write ``value`` under ``key`` atomically (replacing any entry there)."""
         payload = pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)
         header = HEADER + f" {len(payload)} {hashlib.sha256(payload).hexdigest()}\n".encode()

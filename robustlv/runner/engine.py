@@ -8,6 +8,8 @@ that task a new start on another worker (the Dask scheduler reassigns it, up
 to ``distributed.scheduler.allowed-failures`` times), not the run.
 """
 
+from __future__ import annotations
+
 import asyncio
 import contextlib
 import dataclasses
@@ -15,10 +17,11 @@ import logging
 import os
 import socket
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 from robustlv.errors import RobustlvError
 from robustlv.runner.progress import Progress
+from robustlv.runner.cache import ResultCache
 
 CONNECT_TIMEOUT_S = 5
 """How long to wait for a scheduler given with ``--scheduler`` before saying it is unreachable."""
@@ -136,7 +139,8 @@ def client_for(scheduler, workers, count):
         yield client
 
 
-def run_tasks(tasks, *, scheduler=None, workers=None, cache=None, unit="slices"):
+def run_tasks(tasks: Sequence[Task], *, scheduler: str | None = None, workers: int | None = None,
+              cache: ResultCache | None = None, unit: str = "slices") -> list[Outcome]:
     """Run ``tasks`` (:class:`Task`) and return their :class:`Outcome` in the same order; tasks of equal keys
     are computed once.
 

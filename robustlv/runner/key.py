@@ -7,6 +7,8 @@ task's options and :func:`code_version`. An edit that changes none of these
 them makes a new key.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import functools
 import hashlib
@@ -37,7 +39,7 @@ def _library_version(name):
         return "absent"
 
 
-def code_version():
+def code_version() -> str:
     """The code a result comes from: robustlv's version, a digest of its source files and the versions of the
     numerical libraries, e.g. ``robustlv 0.1.0+3f2a...; numpy 2.1.0; ...``.
 
@@ -83,7 +85,7 @@ def _feed(digest, value):
                         "numbers, strings or arrays")
 
 
-def content_key(*parts):
+def content_key(*parts: object) -> str:
     """The hex SHA-256 of ``parts`` (records, dicts, sequences, numbers, strings, arrays) and
     :func:`code_version`: equal keys mean equal inputs to the same code."""
     digest = hashlib.sha256()

@@ -1,7 +1,11 @@
 """A progress bar on a terminal (``[#####.....] 5/13 slices, running T100, T120``); nothing otherwise."""
 
+from __future__ import annotations
+
 import os
 import sys
+from collections.abc import Collection
+from typing import TextIO
 
 WIDTH = 30
 
@@ -10,12 +14,12 @@ class Progress:
     """Counts finished tasks and names those in work, on ``stream`` (default stderr) when it is a terminal and
     the ``CI`` environment variable is not set; silent otherwise."""
 
-    def __init__(self, total, unit="slices", stream=None):
+    def __init__(self, total: int, unit: str = "slices", stream: TextIO | None = None) -> None:
         self.total, self.unit, self.done = total, unit, 0
         self.stream = sys.stderr if stream is None else stream
         self.active = total > 0 and self.stream.isatty() and not os.environ.get("CI")
 
-    def show(self, working):
+    def show(self, working: Collection[str]) -> None:
         """Redraw the bar, naming the tasks in ``working`` (labels)."""
         if not self.active:
             return
@@ -28,7 +32,7 @@ class Progress:
             self.stream.write("\n")
         self.stream.flush()
 
-    def finished(self, working=()):
+    def finished(self, working: Collection[str] = ()) -> None:
         """One more task done; ``working`` are the tasks still in work."""
         self.done += 1
         self.show(working)

@@ -19,7 +19,11 @@ axes both ends share, a signal of no axis sharing any: a single axis makes it a 
 lateral) or both make it a coupled entry, which both analyses include.
 """
 
+from __future__ import annotations
+
+import control
 import numpy as np
+from collections.abc import Sequence
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import shortest_path
 
@@ -41,7 +45,8 @@ def _union(labels, mask):
     return frozenset().union(*[labels[k] for k in np.flatnonzero(mask)])
 
 
-def signal_axes(model, *, tolerance=1e-12):
+def signal_axes(model: control.StateSpace, *,
+                tolerance: float = 1e-12) -> tuple[tuple[frozenset[str], ...], tuple[frozenset[str], ...]]:
     """Axes of every row and column signal of ``[A B; C D]`` of ``model``.
 
     Parameters
@@ -82,7 +87,7 @@ def signal_axes(model, *, tolerance=1e-12):
     return tuple(state_axes + output_axes), tuple(state_axes + input_axes)
 
 
-def entry_axes(rows, cols):
+def entry_axes(rows: Sequence[frozenset[str]], cols: Sequence[frozenset[str]]) -> np.ndarray:
     """Axis of every entry of a perturbation of ``[A B; C D]``: an array of PITCH, LATERAL or COUPLED.
 
     ``rows`` and ``cols`` are the outputs of :func:`signal_axes`.

@@ -42,9 +42,15 @@ every level built (the check levels included): rounding level for the
 rational dependence of mass, inertias, CG, slosh mass and frequency.
 """
 
-import dataclasses
+from __future__ import annotations
 
+import dataclasses
+from collections.abc import Callable, Mapping, Sequence
+from typing import Literal
+
+import control
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robustlv.data.paths import get_values, parse, replace_values, value_ranges
 from robustlv.data.schema import out_of_range
@@ -53,6 +59,8 @@ from robustlv.uncertainty.axes import COUPLED, LATERAL, PITCH, entry_axes, signa
 from robustlv.uncertainty.lft import upper_lft
 from robustlv.uncertainty.named import named_ss, same_signals, stacked
 from robustlv.uncertainty.rational import fit_rational, realise
+from robustlv.data.slice import SliceDataset
+from robustlv.data.uncertainty import UncertaintySet
 
 REPEATED = "repeated"
 INDEPENDENT = "independent"
@@ -121,21 +129,21 @@ class ParameterUncertainty:
     feedthrough: np.ndarray
 
     @property
-    def rank(self):
+    def rank(self) -> int:
         """Number of wires."""
         return len(self.singular_values)
 
     @property
-    def wire_inputs(self):
+    def wire_inputs(self) -> tuple[str, ...]:
         """Input names ``wp_<name>[k]``, k = 1..rank."""
         return tuple(f"wp_{self.name}[{k}]" for k in range(1, self.rank + 1))
 
     @property
-    def wire_outputs(self):
+    def wire_outputs(self) -> tuple[str, ...]:
         """Output names ``zp_<name>[k]``, k = 1..rank."""
         return tuple(f"zp_{self.name}[{k}]" for k in range(1, self.rank + 1))
 
-    def values_at(self, delta):
+    def values_at(self, delta: float) -> tuple[float, ...]:
         """Physical values ``nominal + a delta / (1 - b delta)`` of every field the path reaches.
 
         Deltas beyond +-1 extrapolate the same map; it exists for ``b delta < 1``.
@@ -160,7 +168,7 @@ class DeltaBlock:
     wire_outputs: tuple
 
     @property
-    def size(self):
+    def size(self) -> int:
         return len(self.wire_inputs)
 
 
@@ -183,7 +191,7 @@ class IflModel:
     convention: str
     svd_tolerance: float
 
-    def parameter(self, name):
+    def parameter(self, name: str) -> ParameterUncertainty:
         """The :class:`ParameterUncertainty` called ``name``."""
         for parameter in self.parameters:
             if parameter.name == name:
@@ -191,7 +199,7 @@ class IflModel:
         raise RobustlvError(f"IFL model: found no uncertain parameter '{name}'; expected one of "
                             f"{', '.join(p.name for p in self.parameters)}.")
 
-    def delta_blocks(self, axis=None):
+    def delta_blocks(self, axis: str | None = None) -> tuple[DeltaBlock, ...]:
         """Blocks of Delta for ``axis`` ("pitch" or "lateral": its own and the coupled wires; None: all)."""
         blocks = []
         for parameter in self.parameters:
@@ -210,7 +218,7 @@ class IflModel:
         return tuple(blocks)
 
 
-def field_unit(dataset, path):
+def field_unit(dataset: SliceDataset, path: str) -> str:
     """Unit of the dataset field at ``path``, from the record schema."""
     tokens = parse(path)
     last = max(k for k, (kind, _) in enumerate(tokens) if kind == "attr")
@@ -253,7 +261,8 @@ def _check_in_range(dataset, parameter, delta):
                 "range (reduce the variation or the uncertainty scale factor).")
 
 
-def dataset_at(dataset, parameters, deltas):
+def dataset_at(dataset: SliceDataset, parameters: Sequence[ParameterUncertainty],
+               deltas: Mapping[str, float]) -> SliceDataset:
     """The dataset with each parameter moved to its value at the given normalised delta.
 
     Parameters
@@ -319,7 +328,7 @@ def _check_levels(dataset, probe):
     return levels
 
 
-def parameter_ranges(dataset, uncertainty_set):
+def parameter_ranges(dataset: SliceDataset, uncertainty_set: UncertaintySet) -> tuple[ParameterUncertainty, ...]:
     """Each parameter of ``uncertainty_set`` as its map from delta to physical values, without wires (rank 0).
 
     Enough for :func:`dataset_at`; :func:`extract_ifl` adds the wires.
@@ -337,7 +346,9 @@ def parameter_ranges(dataset, uncertainty_set):
     return tuple(out)
 
 
-def extract_ifl(dataset, uncertainty_set=None, *, build=None, convention=REPEATED, **build_options):
+def extract_ifl(dataset: SliceDataset, uncertainty_set: UncertaintySet | None = None, *,
+                build: Callable[..., control.StateSpace] | None = None,
+                convention: Literal["repeated", "independent"] = REPEATED, **build_options: object) -> IflModel:
     """Pull the uncertain parameters of ``dataset`` out of its vehicle model as normalised IFL wires.
 
     Builds the nominal model and, for each parameter, the models at the
@@ -406,7 +417,7 @@ def extract_ifl(dataset, uncertainty_set=None, *, build=None, convention=REPEATE
                     convention=convention, svd_tolerance=uncertainty_set.svd_tolerance)
 
 
-def augmented_plant(nominal, parameters):
+def augmented_plant(nominal: control.StateSpace, parameters: Sequence[ParameterUncertainty]) -> control.StateSpace:
     """The nominal model with the wires of ``parameters`` as extra inputs and outputs.
 
     ``x' = A x + B u + Mx wp``, ``y = C x + D u + My wp``,
@@ -430,7 +441,8 @@ def augmented_plant(nominal, parameters):
                     inputs=list(nominal.input_labels) + wp, outputs=list(nominal.output_labels) + zp)
 
 
-def perturbed_model(ifl, deltas, plant=None):
+def perturbed_model(ifl: IflModel, deltas: Mapping[str, ArrayLike],
+                    plant: control.StateSpace | None = None) -> control.StateSpace:
     """The LFT closed with the given deltas: ``F_u(plant, Delta)`` (names kept).
 
     ``deltas`` maps parameter names to a normalised delta (every wire of the

@@ -6,13 +6,19 @@ by matching signal names. python-control's ``lft`` computes the same
 matrices but regenerates every name.
 """
 
-import numpy as np
+from __future__ import annotations
 
+import control
+import numpy as np
+from numpy.typing import ArrayLike
+
+from collections.abc import Sequence
 from robustlv.errors import RobustlvError
 from robustlv.uncertainty.named import indices, named_ss
 
 
-def upper_lft(system, delta, wire_inputs, wire_outputs):
+def upper_lft(system: control.StateSpace, delta: ArrayLike, wire_inputs: Sequence[str],
+              wire_outputs: Sequence[str]) -> control.StateSpace:
     """Close ``wire_inputs = delta @ wire_outputs`` around ``system``.
 
     With the plant partitioned as ``[z; y] = [[P11, P12], [P21, P22]] [w; u]``
@@ -62,7 +68,8 @@ def upper_lft(system, delta, wire_inputs, wire_outputs):
                     inputs=[system.input_labels[k] for k in u], outputs=[system.output_labels[k] for k in y])
 
 
-def lower_lft(plant, controller, *, keep_outputs=None):
+def lower_lft(plant: control.StateSpace, controller: control.StateSpace, *,
+              keep_outputs: Sequence[str] | None = None) -> control.StateSpace:
     """Close ``plant`` with ``controller`` by signal names (the lower LFT ``F_l(P, K)``).
 
     Every controller input is a plant output of the same name; every

@@ -5,13 +5,18 @@ regenerated; the uncertainty and analysis layers pass names across layer
 boundaries, so every system they return is built here with explicit names.
 """
 
+from __future__ import annotations
+
 import control
 import numpy as np
+from numpy.typing import ArrayLike
 
+from collections.abc import Mapping, Sequence
 from robustlv.errors import RobustlvError
 
 
-def named_ss(a, b, c, d, *, states, inputs, outputs, name=None):
+def named_ss(a: ArrayLike, b: ArrayLike, c: ArrayLike, d: ArrayLike, *, states: Sequence[str],
+             inputs: Sequence[str], outputs: Sequence[str], name: str | None = None) -> control.StateSpace:
     """A ``control.StateSpace`` with the given matrices and signal names."""
     a, b, c, d = (np.atleast_2d(np.asarray(m, float)) for m in (a, b, c, d))
     n, m, p = len(states), len(inputs), len(outputs)
@@ -23,7 +28,7 @@ def named_ss(a, b, c, d, *, states, inputs, outputs, name=None):
     return control.ss(a, b, c, d, states=list(states), inputs=list(inputs), outputs=list(outputs), **kwargs)
 
 
-def stacked(system):
+def stacked(system: control.StateSpace) -> np.ndarray:
     """The matrix ``[[A, B], [C, D]]`` of ``system``, shape ``(n + p, n + m)``."""
     return np.block([[system.A, system.B], [system.C, system.D]])
 
@@ -38,7 +43,7 @@ def indices(labels, names, what):
     return [position[name] for name in names]
 
 
-def subsystem(system, inputs, outputs):
+def subsystem(system: control.StateSpace, inputs: Sequence[str], outputs: Sequence[str]) -> control.StateSpace:
     """The channels ``inputs`` -> ``outputs`` of ``system`` with every state and name kept."""
     i = indices(system.input_labels, inputs, "subsystem inputs")
     o = indices(system.output_labels, outputs, "subsystem outputs")
@@ -46,7 +51,8 @@ def subsystem(system, inputs, outputs):
                     states=system.state_labels, inputs=inputs, outputs=outputs)
 
 
-def scaled_channels(system, input_scale=None, output_scale=None):
+def scaled_channels(system: control.StateSpace, input_scale: Mapping[str, float] | None = None,
+                    output_scale: Mapping[str, float] | None = None) -> control.StateSpace:
     """``system`` with inputs multiplied and outputs multiplied by per-name factors (names kept).
 
     The result is ``diag(output_scale) G(s) diag(input_scale)``; names absent

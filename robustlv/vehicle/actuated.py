@@ -7,15 +7,18 @@ an algebraic loop, which ``control.interconnect`` refuses. :func:`join_by_name`
 solves it exactly.
 """
 
+from __future__ import annotations
+
 import control
 import numpy as np
 
 from robustlv.errors import RobustlvError
 from robustlv.vehicle.actuator import actuator_bank
 from robustlv.vehicle.model import build_model
+from robustlv.data.slice import SliceDataset
 
 
-def join_by_name(first, second, *, name="joined"):
+def join_by_name(first: control.StateSpace, second: control.StateSpace, *, name: str = "joined") -> control.StateSpace:
     """Two systems with every output of one fed to the input of the other that has the same name.
 
     With ``u = E w + S y`` (``w`` the inputs left open, ``S`` the name matching) and
@@ -69,7 +72,8 @@ def join_by_name(first, second, *, name="joined"):
                       inputs=[u for u, f in zip(inputs, fed) if not f], outputs=outputs, name=name)
 
 
-def actuated_vehicle(dataset, *, slosh=True, flex=True, n_modes=None, external_slosh=False):
+def actuated_vehicle(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True, n_modes: int | None = None,
+                     external_slosh: bool = False) -> control.StateSpace:
     """The tail-wags-dog vehicle (``build_model(..., twd=True)``) joined with :func:`actuator_bank`.
 
     Returns

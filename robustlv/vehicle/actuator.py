@@ -21,11 +21,16 @@ Signals: input ``d<a>_<i>_cmd`` (rad) and ``torque_<a>_<i>`` (ft lbf); states
 ``x<a>_<i>`` (ft).
 """
 
+from __future__ import annotations
+
 import control
 import numpy as np
 
 from robustlv.errors import DatasetError
 from robustlv.vehicle.effectors import gimbal_planes
+from robustlv.data.slice import SliceDataset
+from robustlv.data.vehicle import Actuator, Engine
+from typing import Literal
 
 
 def actuator_matrices(actuator, engine, rocking_damping=None):
@@ -51,7 +56,8 @@ def _require_inertia(engine, source):
                            "the positive inertia of the gimballing engine about its gimbal (the actuator moves it)")
 
 
-def actuator_model(actuator, engine, index, plane, *, rocking_damping=None, source=""):
+def actuator_model(actuator: Actuator, engine: Engine, index: int, plane: Literal["y", "z"], *,
+                   rocking_damping: float | None = None, source: str = "") -> control.StateSpace:
     """The linear actuator of one gimbal plane of TVC engine ``index`` (1-based, ``dataset.tvc_engines`` order).
 
     Parameters
@@ -82,7 +88,7 @@ def actuator_model(actuator, engine, index, plane, *, rocking_damping=None, sour
                       name=f"actuator_{g}")
 
 
-def actuator_bank(dataset, *, rocking_damping=None):
+def actuator_bank(dataset: SliceDataset, *, rocking_damping: float | None = None) -> control.StateSpace:
     """All gimbal actuators of the slice's TVC engines in parallel (both planes where the engine gimbals).
 
     Block-diagonal assembly of :func:`actuator_model` for every plane of every engine in

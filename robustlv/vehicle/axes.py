@@ -1,6 +1,9 @@
 """Pitch and lateral subsystems of a vehicle model, selected by signal name."""
 
+from __future__ import annotations
+
 import re
+from collections.abc import Sequence
 
 import control
 import numpy as np
@@ -14,7 +17,8 @@ _PITCH_OUTPUTS = re.compile(r"^(theta|q|alpha|theta_imu|q_imu|acc_z|qalpha|aslos
 _SHARED = re.compile(r"^(eta_\d+(_dot)?|gust)$")
 
 
-def subsystem(model, *, states, inputs, outputs, name=None):
+def subsystem(model: control.StateSpace, *, states: Sequence[str], inputs: Sequence[str], outputs: Sequence[str],
+              name: str | None = None) -> control.StateSpace:
     """The model restricted to the named states, inputs and outputs (rows and columns kept, others dropped).
 
     ``x_s' = A_ss x_s + B_si u_i``, ``y_o = C_os x_s + D_oi u_i``: the dropped states are held at
@@ -38,7 +42,7 @@ def subsystem(model, *, states, inputs, outputs, name=None):
                       name=name or f"{model.name}_sub")
 
 
-def split_axes(model):
+def split_axes(model: control.StateSpace) -> tuple[control.StateSpace, control.StateSpace]:
     """Pitch and lateral subsystems of a vehicle model from :func:`robustlv.vehicle.build_model`.
 
     Pitch: ``theta``, ``q``, ``alpha``, the z-slosh states and all flex states; inputs ``dy_<i>``,

@@ -15,9 +15,13 @@ moment per positive ``dy``, ``+y`` force and a negative (nose-left) yaw
 moment per positive ``dz``.
 """
 
+from __future__ import annotations
+
 import dataclasses
+from typing import Literal
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robustlv.data.slice import SliceDataset
 
@@ -54,7 +58,7 @@ class EffectorLoad:
     force: np.ndarray
     couple: np.ndarray
 
-    def moment_about(self, cg_ft):
+    def moment_about(self, cg_ft: ArrayLike) -> np.ndarray:
         """Moment about ``cg_ft``: M = (p - cg) x F + C (ft lbf per unit command)."""
         return cross3(self.position_ft - np.asarray(cg_ft, float), self.force) + self.couple
 
@@ -125,7 +129,8 @@ def rcs_loads(dataset: SliceDataset):
                          np.asarray(j.force_direction, float), np.zeros(3)) for j in dataset.rcs_jets]
 
 
-def effector_partials(dataset: SliceDataset, *, gimbals=True, throttles=False, rcs=True, axial=False):
+def effector_partials(dataset: SliceDataset, *, gimbals: bool = True, throttles: bool | Literal["all"] = False,
+                      rcs: bool = True, axial: bool = False) -> tuple[np.ndarray, tuple[str, ...], tuple[str, ...]]:
     """Accelerations of the rigid vehicle about its CG per unit effector command.
 
     Solves ``J w_dot = sum_j (r_j x F_j + C_j) u_j`` for the angular accelerations

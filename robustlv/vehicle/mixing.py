@@ -11,13 +11,18 @@ with ``W = diag(u_max^2)`` by default: each command is scaled by its own limit
 so the effectors share the demand in proportion to their authority.
 """
 
+from __future__ import annotations
+
 import dataclasses
+from collections.abc import Mapping
+from typing import Literal
 
 import control
 import numpy as np
 
 from robustlv.errors import DatasetError
 from robustlv.vehicle.effectors import effector_partials
+from robustlv.data.slice import SliceDataset
 
 
 @dataclasses.dataclass(frozen=True)
@@ -38,12 +43,12 @@ class MixingLogic:
     demands: tuple
     commands: tuple
 
-    def as_system(self, name="mixing"):
+    def as_system(self, name: str = "mixing") -> control.StateSpace:
         """The matrix as a named static-gain ``control.StateSpace`` (inputs the demands, outputs the commands)."""
         return control.ss([], [], [], self.matrix, inputs=list(self.demands), outputs=list(self.commands),
                           name=name)
 
-    def with_loop_gains(self, gains):
+    def with_loop_gains(self, gains: Mapping[str, float]) -> MixingLogic:
         """``K diag(g)``: the fixed matrix times one loop gain per demand axis (``gains`` maps demand to gain)."""
         return MixingLogic(self.matrix * np.array([gains[d] for d in self.demands]), self.demands, self.commands)
 
@@ -59,7 +64,9 @@ def _limits(dataset, commands):
     return np.array([limits[c] for c in commands])
 
 
-def mixing_matrix(dataset, *, gimbals=True, rcs=True, throttles=False, axial=False, weights=None):
+def mixing_matrix(dataset: SliceDataset, *, gimbals: bool = True, rcs: bool = True,
+                  throttles: bool | Literal["all"] = False, axial: bool = False,
+                  weights: Mapping[str, float] | None = None) -> MixingLogic:
     """Weighted pseudo-inverse mixing matrix ``K = W P^T (P W P^T)^-1`` of a slice's effectors.
 
     Parameters
@@ -101,7 +108,7 @@ def mixing_matrix(dataset, *, gimbals=True, rcs=True, throttles=False, axial=Fal
     return MixingLogic(matrix, demands, commands)
 
 
-def mixing_loop_gains(fixed, dataset):
+def mixing_loop_gains(fixed: MixingLogic, dataset: SliceDataset) -> dict[str, float]:
     """Per-axis loop gains that make a fixed mixing matrix exact at another slice.
 
     The simulation form replaces per-slice matrices by one fixed matrix ``K0`` times three

@@ -64,6 +64,8 @@ Equations (all in body axes, linear):
   specific force of the tank at the slosh point).
 """
 
+from __future__ import annotations
+
 import numpy as np
 import control
 
@@ -72,6 +74,7 @@ from robustlv.errors import DatasetError
 from robustlv.vehicle.effectors import (E_X, E_Y, E_Z, cross3, gimbal_loads, gimbal_planes, nozzle_axis,
                                         rcs_loads, tail_wags_dog_loads, throttle_loads)
 from robustlv.vehicle.errors import check_model_inputs
+from robustlv.data.vehicle import FlexMode, FlightCondition, SloshMass
 
 RIGID_STATES = ("phi", "p", "theta", "q", "alpha", "psi", "r", "beta")
 
@@ -80,12 +83,12 @@ def _skew(v):
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
-def slosh_frequency_at(tank, flight):
+def slosh_frequency_at(tank: SloshMass, flight: FlightCondition) -> float:
     """Slosh frequency at the slice's axial acceleration: w_s = w_1g sqrt(A_x / g) (rad/s)."""
     return tank.frequency_1g_rad_s * np.sqrt(flight.axial_accel_ft_s2 / flight.gravity_ft_s2)
 
 
-def model_modes(dataset, flex=True, n_modes=None):
+def model_modes(dataset: SliceDataset, flex: bool = True, n_modes: int | None = None) -> tuple[FlexMode, ...]:
     """The flex modes a model uses: the dataset's used modes, optionally only the first ``n_modes``."""
     if not flex:
         return ()
@@ -98,7 +101,8 @@ def model_modes(dataset, flex=True, n_modes=None):
     return modes[:n_modes]
 
 
-def signal_names(dataset, *, slosh=True, flex=True, twd=False, n_modes=None, external_slosh=False):
+def signal_names(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True, twd: bool = False,
+                 n_modes: int | None = None, external_slosh: bool = False) -> tuple[list[str], list[str], list[str]]:
     """States, inputs and outputs of :func:`build_model` with the same switches, in its order."""
     modes = model_modes(dataset, flex, n_modes)
     internal = dataset.slosh if slosh and not external_slosh else ()
@@ -122,7 +126,8 @@ def signal_names(dataset, *, slosh=True, flex=True, twd=False, n_modes=None, ext
     return states, inputs, outputs
 
 
-def build_model(dataset: SliceDataset, *, slosh=True, flex=True, twd=False, n_modes=None, external_slosh=False):
+def build_model(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True, twd: bool = False,
+                n_modes: int | None = None, external_slosh: bool = False) -> control.StateSpace:
     """Linear vehicle model of one time slice as a named continuous ``control.StateSpace``.
 
     Solves the perturbation equations of the module docstring,
