@@ -6,6 +6,9 @@ the TVC mixing in stage 1, through the RCS mixing (linearised, continuous
 jet thrust) in stage 2.
 """
 
+from __future__ import annotations
+
+import control
 import numpy as np
 
 from robustlv.control.design_model import axis_design_of, integrand
@@ -15,6 +18,8 @@ from robustlv.control.fcs import AxisLaw, FlightControlLaw
 from robustlv.control.lqr import design_axis
 from robustlv.control.plant import demand_model, rigid_vehicle
 from robustlv.control.signals import indices
+from robustlv.data.design import ControlDesign
+from robustlv.data.slice import SliceDataset
 
 PITCH_TO_YAW = {"theta": "psi", "q": "r", "alpha": "beta"}
 
@@ -66,7 +71,8 @@ def incidence_estimators(rigid, fcs):
     return tuple(estimators)
 
 
-def analysis_law(dataset, *, rigid=None, design=None):
+def analysis_law(dataset: SliceDataset, *, rigid: control.StateSpace | None = None,
+                 design: ControlDesign | None = None) -> FlightControlLaw:
     """The :class:`FlightControlLaw` of a slice.
 
     Parameters

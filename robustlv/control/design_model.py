@@ -1,11 +1,15 @@
 """LQR design models: the rigid vehicle driven by acceleration demands, one axis group, plus integrators."""
 
+from __future__ import annotations
+
 import control
 import numpy as np
 
+from collections.abc import Sequence
 from robustlv.control.errors import ControlError
 from robustlv.control.plant import demand_model
 from robustlv.control.signals import indices
+from robustlv.data.slice import SliceDataset
 
 INTEGRAL_SUFFIX = "_int"
 
@@ -15,7 +19,8 @@ def integrand(state):
     return state[: -len(INTEGRAL_SUFFIX)] if state.endswith(INTEGRAL_SUFFIX) else None
 
 
-def augment_with_integrals(model, states, inputs, what="design model"):
+def augment_with_integrals(model: control.StateSpace, states: Sequence[str], inputs: Sequence[str],
+                           what: str = "design model") -> control.StateSpace:
     """Design model over the named ``states``, driven by the named ``inputs``.
 
     States of ``model`` that are named in ``states`` are kept and the others
@@ -64,7 +69,7 @@ def augment_with_integrals(model, states, inputs, what="design model"):
                       inputs=list(inputs), name=what.replace(" ", "_"))
 
 
-def design_model(dataset, axis, *, rigid=None):
+def design_model(dataset: SliceDataset, axis: str, *, rigid: control.StateSpace | None = None) -> control.StateSpace:
     """The augmented LQR design model of ``axis`` (``"pitch"`` or ``"lateral"``) of a slice.
 
     Parameters

@@ -1,5 +1,7 @@
 """Error type of the control layer."""
 
+from __future__ import annotations
+
 from robustlv.errors import RobustlvError
 
 
@@ -16,7 +18,7 @@ class ControlError(RobustlvError):
         What robustlv expected instead.
     """
 
-    def __init__(self, what, found, expected):
+    def __init__(self, what: str, found: str, expected: str) -> None:
         self.what = what
         self.found = found
         self.expected = expected

@@ -15,6 +15,9 @@ the IMU signals, and for the estimators the accelerometers ``acc_y``, ``acc_z``
 and the gimbal angles. Outputs: ``roll``, ``pitch``, ``yaw`` (rad/s^2).
 """
 
+from __future__ import annotations
+
+import control
 import dataclasses
 
 from robustlv.control.design_model import integrand
@@ -57,7 +60,7 @@ class FlightControlLaw:
     lowpass_bandwidth_rad_s: float = 30.0
     lowpass_damping: float = 0.7
 
-    def loop(self, demand):
+    def loop(self, demand: str) -> AxisLaw:
         """The :class:`AxisLaw` of ``demand``."""
         for law in self.loops:
             if law.demand == demand:
@@ -79,7 +82,7 @@ def _signal(name):
                        f"an attitude {ATTITUDES}, a rate {tuple(RATES)}, an incidence {INCIDENCES} or <x>_int")
 
 
-def flight_control_system(law):
+def flight_control_system(law: FlightControlLaw) -> control.StateSpace:
     """The FCS of ``law`` as a named StateSpace (inputs and outputs: module docstring).
 
     Returns

@@ -1,14 +1,19 @@
 """Sensitivity to wind gusts: singular values from the scaled gust to the normalised incidences (reference 2.2.2)."""
 
+from __future__ import annotations
+
 import control
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robustlv.control.errors import ControlError
 from robustlv.control.margins import frequency_grid
 from robustlv.control.signals import subsystem
+from robustlv.data.slice import SliceDataset
 
 
-def gust_sensitivity(closed_loop, dataset, omega=None):
+def gust_sensitivity(closed_loop: control.StateSpace, dataset: SliceDataset,
+                     omega: ArrayLike | None = None) -> tuple[np.ndarray, np.ndarray]:
     """sigma_max(w) of the gust-to-incidence transfer, scaled so that 1 is the allowed dispersion.
 
     ``sigma_max( W_out G(j w) W_in )`` with G the closed loop from ``gust``

@@ -1,5 +1,7 @@
 """Weight iteration: new LQR weights in, gains, closed-loop poles and rigid margins of the design loop out."""
 
+from __future__ import annotations
+
 import dataclasses
 
 import control
@@ -12,6 +14,7 @@ from robustlv.control.lqr import lqr_gains, with_weights
 from robustlv.control.margins import loop_margins
 from robustlv.control.plant import demand_model
 from robustlv.control.signals import connect
+from robustlv.data.slice import SliceDataset
 
 
 @dataclasses.dataclass(frozen=True)
@@ -44,7 +47,8 @@ def design_loop_parts(model, gains, fcs):
     return plant, connect(blocks, [f"{s}_fb" for s in states], demands, name="controller")
 
 
-def iterate_weights(dataset, axis, *, rigid=None, **weights):
+def iterate_weights(dataset: SliceDataset, axis: str, *, rigid: control.StateSpace | None = None,
+                    **weights: float) -> WeightIteration:
     """LQR gains for changed weights and how the rigid design loop behaves with them.
 
     The weights are given by state or input name (``alpha=3.0, pitch=1.0``);

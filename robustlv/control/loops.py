@@ -7,12 +7,17 @@ that closing it with unit negative feedback, ``1 / (1 + L)``, gives the
 closed loop back; margins are those of L.
 """
 
+from __future__ import annotations
+
+import control
+from collections.abc import Mapping, Sequence
 from robustlv.control.analysis_law import analysis_law
 from robustlv.control.errors import ControlError
-from robustlv.control.fcs import DEMANDS, flight_control_system
+from robustlv.control.fcs import DEMANDS, FlightControlLaw, flight_control_system
 from robustlv.control.filters import gain_block
 from robustlv.control.plant import actuator_system, assemble_plant, mixing_system, rigid_vehicle
 from robustlv.control.signals import connect, renamed
+from robustlv.data.slice import SliceDataset
 
 COMMANDS = ("phi_cmd", "theta_cmd", "psi_cmd")
 CLOSED_LOOP_OUTPUTS = ("phi", "theta", "psi", "p", "q", "r", "alpha", "beta", "qalpha", "qbeta")
@@ -43,7 +48,8 @@ def _check_signals(names, available, what):
         raise ControlError(what, f"no signals {missing}", f"signals among {sorted(available)}")
 
 
-def join(plant, fcs, *, inputs, outputs, loop_gains=None, name="closed_loop"):
+def join(plant: control.StateSpace, fcs: control.StateSpace, *, inputs: Sequence[str], outputs: Sequence[str],
+         loop_gains: Mapping[str, float] | None = None, name: str = "closed_loop") -> control.StateSpace:
     """Plant and FCS connected by names: every FCS input is the plant output of that name, and back.
 
     Parameters
@@ -69,7 +75,10 @@ def join(plant, fcs, *, inputs, outputs, loop_gains=None, name="closed_loop"):
     return connect([plant, fcs], list(inputs), list(outputs), name=name)
 
 
-def close_loop(vehicle, dataset, *, extra_inputs=(), extra_outputs=(), outputs=None, law=None, loop_gains=None):
+def close_loop(vehicle: control.StateSpace, dataset: SliceDataset, *, extra_inputs: Sequence[str] = (),
+               extra_outputs: Sequence[str] = (), outputs: Sequence[str] | None = None,
+               law: FlightControlLaw | None = None,
+               loop_gains: Mapping[str, float] | None = None) -> control.StateSpace:
     """The closed loop of a vehicle model with the slice's actuators, mixing logic and FCS.
 
     Parameters
@@ -103,7 +112,8 @@ def close_loop(vehicle, dataset, *, extra_inputs=(), extra_outputs=(), outputs=N
                 loop_gains=loop_gains)
 
 
-def break_loop(plant, fcs, demand, *, name=None):
+def break_loop(plant: control.StateSpace, fcs: control.StateSpace, demand: str, *,
+               name: str | None = None) -> control.StateSpace:
     """The loop transfer L at ``demand`` (the other loops closed) from plant and FCS systems."""
     return break_loops(plant, fcs, [demand], name=name or f"{demand}_loop")
 
@@ -124,7 +134,8 @@ def break_loops(plant, fcs, demands, *, name="broken_loops"):
     return connect([plant, opened, negate], list(demands), [f"{d}_loop" for d in demands], name=name)
 
 
-def open_loop(vehicle, dataset, demand, *, law=None):
+def open_loop(vehicle: control.StateSpace, dataset: SliceDataset, demand: str, *,
+              law: FlightControlLaw | None = None) -> control.StateSpace:
     """The loop transfer of a vehicle model with the slice's FCS, broken at ``demand``.
 
     Returns

@@ -1,6 +1,9 @@
 """LQR state-feedback gains from the weights of a slice's design file, and writing them back."""
 
+from __future__ import annotations
+
 import dataclasses
+import os
 import pathlib
 import tomllib
 
@@ -11,9 +14,10 @@ import tomlkit
 from robustlv.control.design_model import axis_design_of, design_model
 from robustlv.control.errors import ControlError
 from robustlv.control.plant import demand_model
-from robustlv.data.design import ControlDesign
+from robustlv.data.design import AxisDesign, ControlDesign
 from robustlv.data.save import edit_file
 from robustlv.data.schema import from_toml
+from robustlv.data.slice import SliceDataset
 
 
 def weight_matrices(model, axis_design):
@@ -23,7 +27,7 @@ def weight_matrices(model, axis_design):
     return q, r
 
 
-def lqr_gains(model, axis_design):
+def lqr_gains(model: control.StateSpace, axis_design: AxisDesign) -> np.ndarray:
     """State-feedback gain K of the LQR problem of one axis group.
 
     Minimises ``J = integral(x' Q x + u' R u) dt`` subject to ``x' = A x + B u``
@@ -72,7 +76,8 @@ def with_weights(axis_design, **weights):
     return dataclasses.replace(axis_design, q_weights=q, r_weights=r, gains=())
 
 
-def design_axis(dataset, axis, *, axis_design=None, rigid=None):
+def design_axis(dataset: SliceDataset, axis: str, *, axis_design: AxisDesign | None = None,
+                rigid: control.StateSpace | None = None) -> AxisDesign:
     """The axis design of a slice with the LQR gains its weights make.
 
     Parameters
@@ -98,14 +103,15 @@ def design_axis(dataset, axis, *, axis_design=None, rigid=None):
     return dataclasses.replace(axis_design, gains=tuple(tuple(float(g) for g in row) for row in gains))
 
 
-def design_control(dataset, *, rigid=None):
-    """The slice's :class:`~robustlv.data.ControlDesign` with the LQR gains of both axis groups computed from its weights."""
+def design_control(dataset: SliceDataset, *, rigid: control.StateSpace | None = None) -> ControlDesign:
+    """The slice's :class:`~robustlv.data.ControlDesign` with the LQR gains of both axis groups computed from its
+    weights."""
     rigid = demand_model(dataset) if rigid is None else rigid
     return dataclasses.replace(dataset.control_design, pitch=design_axis(dataset, "pitch", rigid=rigid),
                                lateral=design_axis(dataset, "lateral", rigid=rigid))
 
 
-def design_file(dataset):
+def design_file(dataset: SliceDataset) -> pathlib.Path:
     """Path of the design file that the slice dataset names."""
     if not dataset.design or not dataset.source:
         raise ControlError(f"slice {dataset.name}", "no design file", 'a dataset loaded from a file with design = "<file>"')
@@ -120,7 +126,7 @@ def _set_changed(table, key, value):
         table[key] = value
 
 
-def write_design(path, design, *, dry_run=False):
+def write_design(path: str | os.PathLike[str], design: ControlDesign, *, dry_run: bool = False) -> str:
     """Write the title, weights, gains and FCS settings of ``design`` into the design file at ``path``.
 
     Only the values change: comments, key order and layout of the file

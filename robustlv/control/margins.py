@@ -1,9 +1,12 @@
 """Stability margins of a broken loop: gain and phase margins, crossover, and the Nichols exclusion zones."""
 
+from __future__ import annotations
+
 import dataclasses
 
 import control
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robustlv.control.errors import ControlError
 
@@ -48,7 +51,7 @@ class LoopMargins:
     gain_margin_rad_s: float
     gain_reduction_margin_rad_s: float
 
-    def meets(self, gain_db, phase_deg):
+    def meets(self, gain_db: float, phase_deg: float) -> bool:
         """Whether both gain margins exceed ``gain_db`` and the phase margin ``phase_deg``."""
         return (self.gain_margin_db >= gain_db and self.gain_reduction_margin_db <= -gain_db
                 and abs(self.phase_margin_deg) >= phase_deg and self.phase_margin_deg > 0)
@@ -98,7 +101,7 @@ def _margins(data):
     return tuple(np.atleast_1d(np.asarray(v, float)) for v in (gm, pm, wpc, wgc))
 
 
-def loop_margins(loop, omega=None):
+def loop_margins(loop: control.StateSpace, omega: ArrayLike | None = None) -> LoopMargins:
     """Gain and phase margins of the broken loop ``loop`` by :func:`control.stability_margins`.
 
     A loop of at most ``POLYNOMIAL_STATES`` states goes to python-control as
@@ -154,7 +157,8 @@ def nichols_coordinates(response):
     return phase, 20.0 * np.log10(np.abs(response))
 
 
-def exclusion_zone_violations(response, omega, *, phase_deg=NICHOLS_ZONE_DEG, gain_db=NICHOLS_ZONE_DB):
+def exclusion_zone_violations(response: ArrayLike, omega: ArrayLike, *, phase_deg: float = NICHOLS_ZONE_DEG,
+                              gain_db: float = NICHOLS_ZONE_DB) -> np.ndarray:
     """Frequencies where the Nichols locus enters a critical-point diamond.
 
     The diamond around each critical point (-180 + k 360 deg, 0 dB) is

@@ -9,12 +9,16 @@ document 2.2.2: the LOX mass between the centre of rotation and the CG),
 so only the tank's own damping (baffles) keeps it stable.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
+import control
 import numpy as np
 
 from robustlv.control.margins import loop_response
 from robustlv.vehicle import slosh_frequency_at
+from robustlv.data.slice import SliceDataset
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,7 +44,7 @@ class ModePeak:
     critical_offset_deg: float
 
     @property
-    def stabilisation(self):
+    def stabilisation(self) -> str:
         """``"gain"`` below 0 dB, ``"phase"`` above it and more than 40 deg from a critical point, else ``"none"``."""
         if self.gain_db < 0:
             return "gain"
@@ -54,7 +58,8 @@ def mode_frequencies(dataset):
     return modes
 
 
-def mode_peaks(loop, dataset, *, band=0.2, points=400):
+def mode_peaks(loop: control.StateSpace, dataset: SliceDataset, *, band: float = 0.2,
+               points: int = 400) -> tuple[ModePeak, ...]:
     """Peaks of the slice's slosh and flex modes on the broken loop ``loop``.
 
     The peak of a mode is the largest ``|L(j w)|`` within ``band`` (relative) of
@@ -82,12 +87,12 @@ class SloshDamping:
     closed_loop_frequency_rad_s: float
 
     @property
-    def phase_stable(self):
+    def phase_stable(self) -> bool:
         """Whether the feedback adds damping to the mode."""
         return self.closed_loop_damping > self.open_loop_damping
 
 
-def slosh_damping(closed_loop, dataset):
+def slosh_damping(closed_loop: control.StateSpace, dataset: SliceDataset) -> tuple[SloshDamping, ...]:
     """Closed-loop damping of each slosh mode, from the eigenvalues of ``closed_loop``.
 
     The mode of tank ``t`` is the eigenvalue within 30 % of the tank's slosh

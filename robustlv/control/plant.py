@@ -6,16 +6,20 @@ The mixing logic turns the acceleration demands ``roll``, ``pitch``, ``yaw``
 RCS and throttle commands go to the vehicle directly.
 """
 
+from __future__ import annotations
+
+import control
 from robustlv import vehicle as vehicle_models
 from robustlv.control.errors import ControlError
 from robustlv.control.signals import connect, renamed
 from robustlv.vehicle.actuator import actuator_bank
 from robustlv.vehicle.mixing import mixing_matrix
+from robustlv.data.slice import SliceDataset
 
 DEMANDS = ("roll", "pitch", "yaw")
 
 
-def analysis_vehicle(dataset, *, slosh=True, flex=True):
+def analysis_vehicle(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True) -> control.StateSpace:
     """The vehicle of the stability analysis: slosh, flex and the tail-wags-dog load torques on the actuators.
 
     With ``slosh=False, flex=False`` it is the rigid vehicle of the rigid-body margins.
@@ -23,7 +27,7 @@ def analysis_vehicle(dataset, *, slosh=True, flex=True):
     return vehicle_models.build_model(dataset, slosh=slosh, flex=flex, twd=True)
 
 
-def rigid_vehicle(dataset):
+def rigid_vehicle(dataset: SliceDataset) -> control.StateSpace:
     """The rigid vehicle of the slice (no slosh, no flex), as :func:`robustlv.vehicle.build_model` builds it."""
     return vehicle_models.build_model(dataset, slosh=False, flex=False)
 
@@ -53,7 +57,8 @@ def _commanding(mixing, targets, *, suffix):
     return renamed(mixing, outputs=mapping, name="mixing")
 
 
-def demand_model(dataset, *, rigid=None, mixing=None):
+def demand_model(dataset: SliceDataset, *, rigid: control.StateSpace | None = None,
+                 mixing: control.StateSpace | None = None) -> control.StateSpace:
     """The rigid vehicle with the mixing logic at its input: inputs the demands, outputs the vehicle's.
 
     This is the plant of the LQR design (reference document section 2.1: the
@@ -66,7 +71,8 @@ def demand_model(dataset, *, rigid=None, mixing=None):
     return connect([rigid, mixing], demands, list(rigid.output_labels), name=f"{dataset.name}_design")
 
 
-def assemble_plant(vehicle, mixing, actuators):
+def assemble_plant(vehicle: control.StateSpace, mixing: control.StateSpace,
+                   actuators: control.StateSpace) -> control.StateSpace:
     """Vehicle, actuators and mixing logic joined by names.
 
     Parameters

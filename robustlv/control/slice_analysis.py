@@ -1,12 +1,17 @@
 """Loop analysis of one slice: rigid margins, closed-loop stability with slosh and flex, mode peaks, gust sensitivity."""
 
-import dataclasses
-import pathlib
+from __future__ import annotations
 
+import dataclasses
+import os
+import pathlib
+from collections.abc import Sequence
+
+import control
 import numpy as np
 
 from robustlv.control.analysis_law import analysis_law
-from robustlv.control.fcs import flight_control_system
+from robustlv.control.fcs import FlightControlLaw, flight_control_system
 from robustlv.control.gust import gust_sensitivity
 from robustlv.control.loops import break_loop, break_loops, join
 from robustlv.control.margins import loop_margins
@@ -14,6 +19,7 @@ from robustlv.control.modes import mode_peaks, slosh_damping
 from robustlv.control.plant import actuator_system, analysis_vehicle, assemble_plant, mixing_system, rigid_vehicle
 from robustlv.control.plots import plot_bode, plot_gust_sensitivity, plot_nichols, plot_nyquist, plot_time_response
 from robustlv.control.responses import attitude_step_response, gust_response
+from robustlv.data.slice import SliceDataset
 
 COMMANDS = ("phi_cmd", "theta_cmd", "psi_cmd")
 
@@ -43,11 +49,12 @@ class SliceLoops:
     rigid_plant: object
 
     @property
-    def demands(self):
+    def demands(self) -> tuple[str, ...]:
         """The acceleration demands of the FCS, in roll, pitch, yaw order."""
         return tuple(d for d in ("roll", "pitch", "yaw") if d in self.fcs.output_labels)
 
-    def close(self, vehicle, *, extra_inputs=(), extra_outputs=(), outputs=()):
+    def close(self, vehicle: control.StateSpace, *, extra_inputs: Sequence[str] = (), extra_outputs: Sequence[str] = (),
+          outputs: Sequence[str] = ()) -> control.StateSpace:
         """The FCS, mixing and actuators of the slice closed around another vehicle model (e.g. one with
         uncertainty wires), as :func:`robustlv.control.loops.close_loop` with the slice's own law: inputs the
         commands, ``gust`` and ``extra_inputs``, outputs ``outputs`` + ``extra_outputs``."""
@@ -55,11 +62,11 @@ class SliceLoops:
         commands = [c for c in COMMANDS if c in self.fcs.input_labels]
         return join(plant, self.fcs, inputs=[*commands, "gust", *extra_inputs], outputs=[*outputs, *extra_outputs])
 
-    def broken_loops(self, demands, *, rigid=False):
+    def broken_loops(self, demands: Sequence[str], *, rigid: bool = False) -> control.StateSpace:
         """Loop transfer matrix broken at all of ``demands`` at once (:func:`robustlv.control.loops.break_loops`)."""
         return break_loops(self.rigid_plant if rigid else self.plant, self.fcs, list(demands))
 
-    def closed_loop(self, *, rigid=False, outputs=None):
+    def closed_loop(self, *, rigid: bool = False, outputs: Sequence[str] | None = None) -> control.StateSpace:
         """Closed loop from the commands and ``gust`` to ``outputs`` (default rigid states, gimbals, demands)."""
         plant = self.rigid_plant if rigid else self.plant
         if outputs is None:
@@ -69,12 +76,12 @@ class SliceLoops:
         inputs = [c for c in COMMANDS if c in self.fcs.input_labels] + ["gust"]
         return join(plant, self.fcs, inputs=inputs, outputs=outputs)
 
-    def broken_loop(self, demand, *, rigid=False):
+    def broken_loop(self, demand: str, *, rigid: bool = False) -> control.StateSpace:
         """Loop transfer broken at ``demand`` (:func:`robustlv.control.loops.break_loop`)."""
         return break_loop(self.rigid_plant if rigid else self.plant, self.fcs, demand)
 
 
-def slice_loops(dataset, *, law=None):
+def slice_loops(dataset: SliceDataset, *, law: FlightControlLaw | None = None) -> SliceLoops:
     """Build :class:`SliceLoops` for a slice from its datasets (vehicle with tail-wags-dog, actuators, mixing)."""
     law = analysis_law(dataset, rigid=rigid_vehicle(dataset)) if law is None else law
     mixing, actuators = mixing_system(dataset), actuator_system(dataset)
@@ -110,7 +117,7 @@ class SliceAnalysis:
     gust_peak: float
 
 
-def analyse_loops(dataset, *, loops=None):
+def analyse_loops(dataset: SliceDataset, *, loops: SliceLoops | None = None) -> SliceAnalysis:
     """Rigid margins, stability, mode peaks, slosh damping and gust sensitivity of a slice's design."""
     loops = slice_loops(dataset) if loops is None else loops
     demands = loops.demands
@@ -125,7 +132,8 @@ def analyse_loops(dataset, *, loops=None):
         gust_peak=float(np.max(sigma)))
 
 
-def write_slice_plots(dataset, folder, *, loops=None):
+def write_slice_plots(dataset: SliceDataset, folder: str | os.PathLike[str], *,
+                      loops: SliceLoops | None = None) -> list[pathlib.Path]:
     """Bode, Nichols and Nyquist plots of each broken loop, gust sensitivity and time responses, as PNG files.
 
     Returns
