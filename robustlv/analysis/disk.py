@@ -21,9 +21,13 @@ multi-loop mu bounded by slycot's ab13md as python-control does; the tests
 check it against ``control.disk_margins`` itself.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
+import control
 import numpy as np
+from numpy.typing import ArrayLike
 from slycot import ab13md
 
 from robustlv.control.margins import frequency_response
@@ -108,7 +112,8 @@ def _largest_mu(matrices):
     return np.minimum(mu, max(best, np.finfo(float).tiny))
 
 
-def disk_margin(loop, omega, *, skew=0.0, name=None):
+def disk_margin(loop: control.StateSpace, omega: ArrayLike, *, skew: float = 0.0,
+                name: str | None = None) -> DiskMargin:
     """The :class:`DiskMargin` of a square loop transfer matrix on ``omega``, refined around its minimum.
 
     Parameters

@@ -5,13 +5,19 @@ mixing logic and actuators of the dataset as given): a perturbed vehicle is
 flown by the nominal flight software.
 """
 
+from __future__ import annotations
+
+import control
 import numpy as np
 
+from collections.abc import Callable
 from robustlv.analysis.performance import LOAD_OUTPUT
-from robustlv.control.slice_analysis import slice_loops
+from robustlv.control.slice_analysis import SliceLoops, slice_loops
+from robustlv.data.slice import SliceDataset
 
 
-def control_layer_close(dataset, *, loops=None):
+def control_layer_close(dataset: SliceDataset, *,
+                        loops: SliceLoops | None = None) -> Callable[..., control.StateSpace]:
     """A ``close(plant, extra_inputs, extra_outputs)`` callable with the nominal FCS of ``dataset``.
 
     The returned loop has the inputs ``gust`` + ``extra_inputs`` (after the
@@ -31,7 +37,7 @@ def control_layer_close(dataset, *, loops=None):
     return close
 
 
-def largest_pole_real(system):
+def largest_pole_real(system: control.StateSpace) -> float:
     """Largest real part of the poles of ``system`` (-inf for a static system)."""
     if system.nstates == 0:
         return -np.inf

@@ -35,8 +35,11 @@ The delay margin is the smallest delay that brings any 0 dB crossing, rigid
 or not, onto a critical point.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
+import control
 import numpy as np
 
 from robustlv.analysis.disk import DiskMargin, disk_margin
@@ -48,8 +51,10 @@ from robustlv.control.margins import (
     nichols_coordinates,
 )
 from robustlv.control.modes import mode_frequencies
-from robustlv.control.slice_analysis import slice_loops
+from robustlv.control.slice_analysis import SliceLoops, slice_loops
 from robustlv.errors import RobustlvError
+from robustlv.data.design import MarginRequirements
+from robustlv.data.slice import SliceDataset
 
 AXIS_DEMANDS = {"pitch": ("pitch",), "lateral": ("roll", "yaw")}
 """The acceleration demands at which each analysis axis's loop is broken."""
@@ -64,7 +69,7 @@ MARGIN_GRID = frequency_grid(1e-3, 1e3, 1500)
 MODE_POINTS = 301
 
 
-def broken_loop(slice_dataset, axis, *, loops=None):
+def broken_loop(slice_dataset: SliceDataset, axis: str, *, loops: SliceLoops | None = None) -> control.StateSpace:
     """The full loop of ``axis`` broken at its actuator input, the other loops closed.
 
     Parameters
@@ -295,7 +300,8 @@ def delay_margin(crossings):
     return float(min(delays, default=np.inf))
 
 
-def full_loop_margins(loop, rigid_loop, dataset, demand, requirements):
+def full_loop_margins(loop: control.StateSpace, rigid_loop: control.StateSpace, dataset: SliceDataset, demand: str,
+                      requirements: MarginRequirements) -> FullLoopMargins:
     """:class:`FullLoopMargins` of a SISO loop ``loop`` with slosh and flex, given its rigid counterpart.
 
     ``requirements`` (:class:`robustlv.data.design.MarginRequirements`) sets the Nichols zones and decides
@@ -351,12 +357,13 @@ class AxisMargins:
     multiloop: DiskMargin
 
     @property
-    def weakest_disk(self):
+    def weakest_disk(self) -> DiskMargin:
         """The loop-at-a-time disk margin of the loop with the smallest alpha."""
         return min(self.loop_at_a_time, key=lambda d: d.alpha)
 
 
-def axis_margins(dataset, axis, *, loops=None, requirements=None):
+def axis_margins(dataset: SliceDataset, axis: str, *, loops: SliceLoops | None = None,
+                 requirements: MarginRequirements | None = None) -> AxisMargins:
     """:class:`AxisMargins` of ``axis`` on the slice's control layer ``loops`` (built when not given).
 
     ``requirements`` (default: the design file's) sets the Nichols zones, the disk skew and the stabilisation

@@ -11,10 +11,13 @@ dynamic pressure Q, as the control layer's gust sensitivity
 (:func:`robustlv.control.gust.gust_sensitivity`) reads them.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 from robustlv.errors import RobustlvError
 from robustlv.uncertainty import LATERAL, PITCH
+from robustlv.data.slice import SliceDataset
 
 LOAD_OUTPUT = {PITCH: "qalpha", LATERAL: "qbeta"}
 """Performance output of each axis (psf rad)."""
@@ -49,12 +52,12 @@ class PerformanceScaling:
                                     "(the reference document's max-Q values are 25 ft/s and 0.068 rad).")
 
     @property
-    def output_factor(self):
+    def output_factor(self) -> float:
         """Factor on ``qalpha`` and ``qbeta``: ``1 / (Q incidence_max)``."""
         return 1.0 / ((self.qbar_psf if self.qbar_psf > 0 else 1.0) * self.incidence_max_rad)
 
 
-def performance_scaling(dataset):
+def performance_scaling(dataset: SliceDataset) -> PerformanceScaling:
     """The slice's scaling: gust speed and allowed incidence from its FCS settings, its dynamic pressure.
 
     The allowed incidence is the FCS settings' ``gust_dispersion_rad``, or

@@ -16,12 +16,17 @@ with the states, inputs (``gust``) and outputs (``qalpha``, ``qbeta``) named
 as the analysis names them.
 """
 
+from __future__ import annotations
+
+import control
 import numpy as np
 
+from collections.abc import Callable, Mapping, Sequence
 from robustlv.analysis.loop import control_layer_close
 from robustlv.control.plant import analysis_vehicle
 from robustlv.errors import RobustlvError
-from robustlv.uncertainty import dataset_at, named_ss, parameter_ranges, stacked, upper_lft
+from robustlv.uncertainty import ParameterUncertainty, dataset_at, named_ss, parameter_ranges, stacked, upper_lft
+from robustlv.data.slice import SliceDataset
 
 
 def _with_channel(nominal):
@@ -55,7 +60,9 @@ class Rebuilder:
         Passed to ``build``.
     """
 
-    def __init__(self, dataset, parameters, *, build=None, close=None, **build_options):
+    def __init__(self, dataset: SliceDataset, parameters: Sequence[ParameterUncertainty], *,
+             build: Callable[..., control.StateSpace] | None = None,
+             close: Callable[..., control.StateSpace] | None = None, **build_options: object) -> None:
         self._dataset, self._parameters = dataset, tuple(parameters)
         self._build = analysis_vehicle if build is None else build
         self._options = build_options
@@ -70,7 +77,7 @@ class Rebuilder:
         self._d11 = self._loop.D[np.ix_(z, w)]
         self._known = {p.name for p in self._parameters}
 
-    def change(self, deltas):
+    def change(self, deltas: Mapping[str, float]) -> np.ndarray:
         """``[A B; C D](delta) - [A B; C D](0)`` of the rebuilt vehicle."""
         unknown = sorted(set(deltas) - self._known)
         if unknown:
@@ -82,7 +89,7 @@ class Rebuilder:
     def __call__(self, deltas):
         return upper_lft(self._loop, self.change(deltas), self._w, self._z)
 
-    def largest_pole_real(self, deltas):
+    def largest_pole_real(self, deltas: Mapping[str, float]) -> float:
         """Largest real part of the rebuilt loop's poles: ``A + B1 dP (I - D11 dP)^-1 C1`` without building the
         named system (the same matrix ``__call__`` returns)."""
         change = self.change(deltas)
@@ -90,7 +97,8 @@ class Rebuilder:
         return float(np.linalg.eigvals(self._a + self._b1 @ e @ self._c1).real.max())
 
 
-def rebuilt_closed_loop(slice_dataset, deltas, *, scale_uncertainty=1.0):
+def rebuilt_closed_loop(slice_dataset: SliceDataset, deltas: Mapping[str, float], *,
+                        scale_uncertainty: float = 1.0) -> control.StateSpace:
     """The closed loop of the rebuilt (non-LFT) vehicle of ``slice_dataset`` at normalised parameter deltas.
 
     Parameters

@@ -5,6 +5,8 @@ figures, not verdicts: pass and fail are decided once, by
 ``robustlv.report.verdict``.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
@@ -30,7 +32,7 @@ class Peak:
     frequency_rad_s: float
 
     @property
-    def margin(self):
+    def margin(self) -> float:
         """``1 / upper``: how many times the stated uncertainty the loop is certified for."""
         return 1.0 / self.upper if self.upper > 0 else np.inf
 
@@ -117,7 +119,7 @@ class SamplingCheck:
     max_pole_real: float
 
     @property
-    def all_stable(self):
+    def all_stable(self) -> bool:
         return self.max_pole_real < 0.0
 
 
@@ -133,7 +135,7 @@ class OneAtATimeCheck:
     max_pole_real: dict
 
     @property
-    def destabilising(self):
+    def destabilising(self) -> tuple[tuple[str, float], ...]:
         """The ``(parameter, delta)`` ends that make the rebuilt loop unstable."""
         return tuple(key for key, pole in self.max_pole_real.items() if pole >= 0.0)
 

@@ -19,13 +19,18 @@ One sample with a closed-loop pole of real part ``>= 0`` contradicts the
 certificate, and the axis fails with that sample's parameters named.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import itertools
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
 from robustlv.data.paths import value_ranges
 from robustlv.data.schema import out_of_range
+from robustlv.data.slice import SliceDataset
+from robustlv.uncertainty import ParameterUncertainty
 
 REGION_FACTOR = 0.999
 MAX_VERTEX_PARAMETERS = 12
@@ -78,11 +83,11 @@ class RegionCheck:
     capped: dict
 
     @property
-    def passed(self):
+    def passed(self) -> bool:
         """No sample inside the certified region is unstable."""
         return self.unstable_count == 0
 
-    def describe(self):
+    def describe(self) -> str:
         """One line naming the worst unstable sample's parameters, or saying none was found."""
         if self.passed:
             return (f"{self.vertices + self.interior} rebuilt samples at radius {self.radius:.4g} stable "
@@ -115,7 +120,8 @@ def reachable_radius(dataset, parameter, radius):
     return reach
 
 
-def region_check(dataset, parameters, mu_upper, largest_pole_real, *, seed=0):
+def region_check(dataset: SliceDataset, parameters: Sequence[ParameterUncertainty], mu_upper: float,
+                 largest_pole_real: Callable[[Mapping[str, float]], float], *, seed: int = 0) -> RegionCheck:
     """Sample the certified region ``|delta_i| <= REGION_FACTOR / mu_upper`` on the rebuilt vehicle.
 
     Parameters

@@ -31,23 +31,31 @@ and in spikes at the lightly damped engine rocking (about 50 rad/s) and
 bending modes, where a small change of frequency moves a sharp resonance.
 """
 
-import dataclasses
+from __future__ import annotations
 
+import dataclasses
+from collections.abc import Callable, Mapping, Sequence
+from typing import Literal
+
+import control
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
 from robustlv.analysis.nested_peaks import nested_sweeps, padded_delta, ray_seeded_sweep
-from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, performance_scaling
+from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, PerformanceScaling, performance_scaling
 from robustlv.analysis.rebuilt import Rebuilder
 from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck, SliceRobustness
 from robustlv.analysis.region_check import with_region_checks
 from robustlv.analysis.worst_case import performance_gain, worst_case
 from robustlv.analysis.margins import axis_margins
 from robustlv.control.plant import analysis_vehicle
-from robustlv.control.slice_analysis import slice_loops
+from robustlv.control.slice_analysis import SliceLoops, slice_loops
 from robustlv.errors import RobustlvError
-from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, mu_sweep
-from robustlv.uncertainty import AXES, REPEATED, extract_ifl, scaled_channels, subsystem
+from robustlv.mu import BlockStructure, ComplexFull, MuOptions, MuSweep, RealScalar, mu_sweep
+from robustlv.uncertainty import AXES, REPEATED, IflModel, extract_ifl, scaled_channels, subsystem
+from robustlv.data.case import Case
+from robustlv.data.slice import SliceDataset
 
 GRID_POINTS = 400
 GRID_LOW_RAD_S = 0.1
@@ -72,7 +80,7 @@ SAMPLE_RADIUS_MAX = 2.0
 """Largest ``|delta|`` the sampling check draws (twice the stated variation) when mu is far below 1."""
 
 
-def frequency_grid(dataset, points=GRID_POINTS):
+def frequency_grid(dataset: SliceDataset, points: int = GRID_POINTS) -> np.ndarray:
     """The default analysis grid of ``dataset`` (rad/s, log-spaced; see ``GRID_*``)."""
     flex = [m.frequency_rad_s for m in dataset.used_flex_modes]
     high = max([GRID_HIGH_RAD_S] + [2.0 * f for f in flex])
@@ -107,13 +115,16 @@ def performance_system(loop, axis, scaling, wire_inputs=(), wire_outputs=()):
                            {GUST_INPUT: scaling.gust_ft_s}, {output: scaling.output_factor})
 
 
-def nominal_performance(loop, axis, scaling, omega, *, options=ANALYSIS_MU_OPTIONS):
+def nominal_performance(loop: control.StateSpace, axis: str, scaling: PerformanceScaling, omega: ArrayLike, *,
+                        options: MuOptions = ANALYSIS_MU_OPTIONS) -> MuSweep:
     """Sweep of ``|T22(j w)|``, the scaled gust-to-incidence gain of ``axis`` (a 1x1 complex mu: the gain itself)."""
     system = performance_system(loop, axis, scaling)
     return mu_sweep(system, [ComplexFull(1, 1)], omega, options=options)
 
 
-def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_MU_OPTIONS):
+def analyse_axis(axis: str, loop: control.StateSpace, ifl: IflModel, scaling: PerformanceScaling, omega: np.ndarray,
+                 rebuild: Callable[[Mapping[str, float]], control.StateSpace], *,
+                 options: MuOptions = ANALYSIS_MU_OPTIONS) -> AxisRobustness:
     """NP, RS and RP of one axis of a closed loop with every wire.
 
     Parameters
@@ -166,7 +177,9 @@ def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_M
         rp_worst_case=worst_case("performance", rp_sweep, ifl, blocks, loop, rebuild, gain))
 
 
-def sampling_check(ifl, axes, rebuild, *, samples=16, seed=0):
+def sampling_check(ifl: IflModel, axes: Mapping[str, AxisRobustness],
+                   rebuild: Callable[[Mapping[str, float]], control.StateSpace], *, samples: int = 16,
+                   seed: int = 0) -> SamplingCheck:
     """Rebuild and close the loop at random parameter combinations inside the certified region.
 
     Each parameter is drawn uniformly in ``[-r, r]`` (every other sample at a
@@ -192,7 +205,8 @@ def sampling_check(ifl, axes, rebuild, *, samples=16, seed=0):
     return SamplingCheck(samples=samples, radius=radius, max_pole_real=float(worst))
 
 
-def one_at_a_time_check(ifl, rebuild):
+def one_at_a_time_check(ifl: IflModel,
+                        rebuild: Callable[[Mapping[str, float]], control.StateSpace]) -> OneAtATimeCheck:
     """The rebuilt closed loop with each parameter alone at delta = -1 and +1 (reference section 4.2, step 2).
 
     A cheap vertex test beside the mu lower bound: a real-parameter lower
@@ -202,9 +216,12 @@ def one_at_a_time_check(ifl, rebuild):
                                           for p in ifl.parameters for delta in (-1.0, 1.0)})
 
 
-def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, convention=REPEATED, build=None,
-                  close=None, loops=None, samples=16, seed=0, region=True, margins=False, options=ANALYSIS_MU_OPTIONS,
-                  **build_options):
+def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scale_uncertainty: float = 1.0,
+                  scaling: PerformanceScaling | None = None, convention: Literal["repeated", "independent"] = REPEATED,
+                  build: Callable[..., control.StateSpace] | None = None,
+                  close: Callable[..., control.StateSpace] | None = None, loops: SliceLoops | None = None,
+                  samples: int = 16, seed: int = 0, region: bool = True, margins: bool = False,
+                  options: MuOptions = ANALYSIS_MU_OPTIONS, **build_options: object) -> SliceRobustness:
     """Robustness of one time slice: NP, RS, RP per axis, worst cases and a sampling check.
 
     Parameters
@@ -286,7 +303,9 @@ def analyse_slice(dataset, *, omega=None, scale_uncertainty=1.0, scaling=None, c
                            sampling=sampling, one_at_a_time=alone)
 
 
-def analyse_case(case, slices=None, *, scalings=None, **options):
+def analyse_case(case: Case, slices: Sequence[str] | None = None, *,
+                 scalings: Mapping[str, PerformanceScaling] | None = None,
+                 **options: object) -> dict[str, SliceRobustness]:
     """:func:`analyse_slice` of every slice of ``case`` (or of ``slices``), in flight order.
 
     ``scalings`` maps slice names to a :class:`PerformanceScaling` (default for

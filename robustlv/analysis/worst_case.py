@@ -19,17 +19,21 @@ system around it:
 The LFT is exact (:mod:`robustlv.uncertainty.ifl`), so the tolerance covers
 the bisection and rounding only, not a model error. Then, for robust
 stability, :func:`vehicle_worst_case` searches the rebuilt vehicle itself
+from collections.abc import Callable, Mapping, Sequence
+import control
 from that point for a smaller destabilising combination: its size is the
 attained lower bound for the vehicle (``1 / size`` a lower bound of the
 vehicle's mu), whatever the LFT says.
 """
 
+from __future__ import annotations
+
 import numpy as np
 
 from robustlv.analysis.loop import largest_pole_real
 from robustlv.analysis.records import WorstCase, WorstCaseParameter
-from robustlv.mu import frequency_response
-from robustlv.uncertainty import REPEATED, upper_lft
+from robustlv.mu import MuSweep, frequency_response
+from robustlv.uncertainty import REPEATED, DeltaBlock, IflModel, upper_lft
 
 SCALE_GRID = np.linspace(0.1, 1.5, 15)
 """Scales of the worst-case ray searched for the first unstable rebuilt loop (then bisected)."""
@@ -93,7 +97,9 @@ def destabilising_scale(rebuilt_pole, grid=SCALE_GRID, bisections=BISECTIONS):
     return None
 
 
-def worst_case(kind, sweep, ifl, blocks, loop, rebuild, performance=None):
+def worst_case(kind: str, sweep: MuSweep, ifl: IflModel, blocks: Sequence[DeltaBlock], loop: control.StateSpace,
+               rebuild: Callable[[Mapping[str, float]], control.StateSpace],
+               performance: Callable[[control.StateSpace, float], float] | None = None) -> WorstCase | None:
     """The worst case of a robust stability (``kind="stability"``) or performance sweep.
 
     Parameters
