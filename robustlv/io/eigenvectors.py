@@ -24,11 +24,15 @@ eigenvalue) are not flex modes: they are left out and counted in
 ``NastranModes.rigid_body_modes``.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
+import os
+from collections.abc import Sequence
 
 from robustlv.errors import DatasetError
-from robustlv.modes.modal_data import FeMode, ModalData
+from robustlv.modes.modal_data import FeMode, ModalData, Node
 from robustlv.modes.scaling import NASTRAN_INCH
 
 RIGID_BODY_HZ = 0.01
@@ -76,7 +80,8 @@ class NastranModes:
     damping: float
 
 
-def modal_data_on_nodes(path, title, vectors, nodes, damping):
+def modal_data_on_nodes(path: str | os.PathLike[str], title: str, vectors: Sequence[NastranEigenvector],
+                        nodes: tuple[Node, ...], damping: float) -> NastranModes:
     """Elastic modes of ``vectors`` at the grid points of ``nodes``, mass-normalised.
 
     With ``phi`` a printed eigenvector and ``m`` its generalized mass, the mode

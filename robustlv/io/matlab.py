@@ -14,9 +14,14 @@ by default); MATLAB 7.3 (HDF5) files are not read. The JSON form holds the same
 variables, matrices as lists of rows.
 """
 
+from __future__ import annotations
+
 import json
 import math
+import os
 import pathlib
+from collections.abc import Mapping
+from typing import Any
 
 import control
 import numpy as np
@@ -31,7 +36,7 @@ NAMES = {"StateName": "states", "InputName": "inputs", "OutputName": "outputs"}
 WHAT = ".mat file with A, B, C, D and StateName, InputName, OutputName cell arrays of strings"
 
 
-def state_space_variables(system):
+def state_space_variables(system: control.StateSpace) -> dict[str, Any]:
     """The seven variables of ``system`` (a named python-control ``StateSpace``) in the layout above."""
     return {"A": np.asarray(system.A, float), "B": np.asarray(system.B, float), "C": np.asarray(system.C, float),
             "D": np.asarray(system.D, float), "StateName": list(system.state_labels),
@@ -74,7 +79,7 @@ def _to_json(value):
     return value
 
 
-def save_variables(path, variables, file_format):
+def save_variables(path: str | os.PathLike[str], variables: Mapping[str, Any], file_format: str) -> pathlib.Path:
     """Write ``variables`` (a dict of top-level variables) as a MATLAB 5 ``.mat`` or a JSON file; returns the path."""
     path = pathlib.Path(path)
     if file_format == "mat":
@@ -146,7 +151,7 @@ def _names(path, variables, key, count):
     return names
 
 
-def load_state_space(path):
+def load_state_space(path: str | os.PathLike[str]) -> control.StateSpace:
     """Read a state space from a ``.mat`` (or ``.json``) file in the layout of the module docstring.
 
     The file may be one ``robustlv export`` wrote or a MATLAB user's own, saved

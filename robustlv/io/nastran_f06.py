@@ -22,6 +22,9 @@ and extra points (``TYPE`` S, E) are skipped. Every eigenvector printed must
 have a row in the eigenvalue summary, which gives its generalized mass.
 """
 
+from __future__ import annotations
+
+import os
 import re
 
 from robustlv.errors import DatasetError
@@ -100,7 +103,7 @@ def _vectors(path, lines):
     return vectors
 
 
-def read_f06(path):
+def read_f06(path: str | os.PathLike[str]) -> tuple[str, tuple[NastranEigenvector, ...]]:
     """The real eigenvectors printed in a SOL 103 ``.f06`` file (layout in the module docstring).
 
     Returns

@@ -1,9 +1,12 @@
 """SOL 103 modal data from whichever Nastran output a user has: ``.f06``, punch or OP2, chosen by suffix."""
 
+from __future__ import annotations
+
+import os
 import pathlib
 
 from robustlv.errors import DatasetError
-from robustlv.io.eigenvectors import modal_data_on_nodes
+from robustlv.io.eigenvectors import NastranModes, modal_data_on_nodes
 from robustlv.io.nastran_f06 import read_f06
 from robustlv.io.nastran_op2 import read_op2
 from robustlv.io.nastran_punch import read_punch
@@ -16,12 +19,13 @@ DEFAULT_DAMPING = 0.005
 """Damping ratio given to every mode: SOL 103 computes none; 0.005 is the reference document's (section 3.3)."""
 
 
-def is_nastran_output(path):
+def is_nastran_output(path: str | os.PathLike[str]) -> bool:
     """Whether ``path`` names a Nastran output robustlv reads (by its suffix: .f06, .pch, .op2)."""
     return pathlib.Path(path).suffix.lower() in READERS
 
 
-def read_nastran_modes(path, nod_path, *, damping=DEFAULT_DAMPING):
+def read_nastran_modes(path: str | os.PathLike[str], nod_path: str | os.PathLike[str], *,
+                       damping: float = DEFAULT_DAMPING) -> NastranModes:
     """The elastic modes of a SOL 103 output at the grid points of a ``.nod`` node map.
 
     Parameters

@@ -25,6 +25,9 @@ after ``1 0`` ends the data block. Two data blocks are read:
   type (1 a grid point), T1 T2 T3 R1 R2 R3.
 """
 
+from __future__ import annotations
+
+import os
 import struct
 
 from robustlv.errors import DatasetError
@@ -155,7 +158,7 @@ def _eigenvectors(path, order, name, records):
     return vectors
 
 
-def read_op2(path):
+def read_op2(path: str | os.PathLike[str]) -> tuple[str, tuple[NastranEigenvector, ...]]:
     """The real eigenvectors of a SOL 103 OP2 file (layout in the module docstring).
 
     Returns

@@ -20,6 +20,9 @@ another normalisation is read from its ``.f06`` or OP2 instead, which print
 the generalized masses.
 """
 
+from __future__ import annotations
+
+import os
 import re
 
 from robustlv.errors import DatasetError
@@ -42,7 +45,7 @@ def _values(path, number, text, count, what):
     return values
 
 
-def read_punch(path):
+def read_punch(path: str | os.PathLike[str]) -> tuple[str, tuple[NastranEigenvector, ...]]:
     """The real eigenvectors of a punch file (layout in the module docstring).
 
     Returns

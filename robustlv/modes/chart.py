@@ -1,6 +1,10 @@
 """Bar chart of mode strength versus mode number (log scale), selected modes highlighted."""
 
+from __future__ import annotations
+
+import os
 import textwrap
+from collections.abc import Collection, Sequence
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -8,7 +12,9 @@ from matplotlib.figure import Figure
 SELECTED_COLOUR, OTHER_COLOUR = "tab:green", "tab:red"
 
 
-def strength_chart(numbers, strengths, selected, path, title="", threshold=None):
+def strength_chart(numbers: Sequence[int], strengths: Sequence[float], selected: Collection[int],
+                   path: str | os.PathLike[str], title: str = "",
+                   threshold: float | None = None) -> str | os.PathLike[str]:
     """Write a PNG bar chart of relative mode strength (strength / strongest) on a log axis.
 
     Bars of the ``selected`` mode numbers are green, the others red, as in the

@@ -8,6 +8,8 @@ mass in lb-s^2/in, slopes in rad/in) or already vehicle units (``"vehicle"``:
 slug, rad/ft), see :mod:`robustlv.modes.scaling`.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import numpy as np
 
@@ -49,11 +51,11 @@ class ModalData:
     modes: tuple[FeMode, ...]
 
     @property
-    def mode_numbers(self):
+    def mode_numbers(self) -> tuple[int, ...]:
         """Mode numbers in file order."""
         return tuple(m.number for m in self.modes)
 
-    def mode(self, number):
+    def mode(self, number: int) -> FeMode:
         """The mode numbered ``number``; an unknown number is a :class:`DatasetError`."""
         for m in self.modes:
             if m.number == number:
@@ -61,7 +63,7 @@ class ModalData:
         raise DatasetError(self.source, "modes", f"no mode {number}",
                            f"a mode number among {list(self.mode_numbers)}")
 
-    def node_index(self, number):
+    def node_index(self, number: int) -> int:
         """Position in the map of node ``number``; an unknown number is a :class:`DatasetError`."""
         for k, node in enumerate(self.nodes):
             if node.number == number:
@@ -69,7 +71,7 @@ class ModalData:
         listed = ", ".join(f"{n.number} ({n.description})" for n in self.nodes)
         raise DatasetError(self.source, "nodes", f"no node {number}", f"a node of the map: {listed}")
 
-    def shape_at(self, mode_number, node_number):
+    def shape_at(self, mode_number: int, node_number: int) -> tuple[np.ndarray, np.ndarray]:
         """(shape, slope) arrays of a mode at a node, in this data's units."""
         m, k = self.mode(mode_number), self.node_index(node_number)
         return np.asarray(m.shapes[k], float), np.asarray(m.slopes[k], float)

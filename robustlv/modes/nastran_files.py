@@ -28,6 +28,9 @@ The outputs of a Nastran SOL 103 run itself (``.f06``, punch, OP2) are read by
 being grid IDs; ``robustlv modes`` chooses the reader by the file's suffix.
 """
 
+from __future__ import annotations
+
+import os
 import pathlib
 import re
 
@@ -74,7 +77,7 @@ def _is_int(token):
     return re.fullmatch(r"[+-]?\d+", token) is not None
 
 
-def read_node_map(path):
+def read_node_map(path: str | os.PathLike[str]) -> tuple[str, tuple[Node, ...]]:
     """Read a ``.nod`` node map (format in the module docstring).
 
     Returns
@@ -136,7 +139,7 @@ def _frame_header(path, lines, start):
     return (int(mode), frequency, damping, mass), nxt
 
 
-def read_modes(path, n_nodes):
+def read_modes(path: str | os.PathLike[str], n_nodes: int) -> tuple[str, tuple[FeMode, ...]]:
     """Read the frames of a ``.mod`` file with ``n_nodes`` node lines each (format in the module docstring).
 
     Returns
@@ -190,7 +193,7 @@ def read_modes(path, n_nodes):
     return title, tuple(modes)
 
 
-def read_modal_data(mod_path, nod_path):
+def read_modal_data(mod_path: str | os.PathLike[str], nod_path: str | os.PathLike[str]) -> ModalData:
     """The modes of ``mod_path`` on the node map ``nod_path``, in the finite-element units (``"nastran-in"``)."""
     _, nodes = read_node_map(nod_path)
     title, modes = read_modes(mod_path, len(nodes))

@@ -7,12 +7,15 @@ generalized mass by 12, the slopes by 12, and leave the displacements (in/in =
 ft/ft) as they are.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
 
 from robustlv.data.schema import spec
 from robustlv.errors import RobustlvError
+from robustlv.modes.modal_data import ModalData
 
 NASTRAN_INCH = "nastran-in"
 VEHICLE = "vehicle"
@@ -35,7 +38,7 @@ class ModalScaling:
             yield ("axis_signs", f"{list(self.axis_signs)}", "three values, each +1 or -1")
 
 
-def scale_modes(modal, scaling=ModalScaling()):
+def scale_modes(modal: ModalData, scaling: ModalScaling = ModalScaling()) -> ModalData:
     """Modal data in vehicle units and axes.
 
     With S = diag(axis_signs), every mode becomes

@@ -1,10 +1,14 @@
 """Choosing modes by strength or by number, and the selected set as a :class:`FlexModeSet`."""
 
+from __future__ import annotations
+
 import numpy as np
 
+from collections.abc import Collection, Mapping, Sequence
 from robustlv.data.vehicle import FlexMode, FlexModeSet, ModePoint
 from robustlv.errors import RobustlvError
 from robustlv.modes.scaling import VEHICLE
+from robustlv.modes.modal_data import ModalData
 
 
 def _by_strength(numbers, strengths):
@@ -16,7 +20,7 @@ def _by_strength(numbers, strengths):
     return numbers[order], strengths[order]
 
 
-def strongest(numbers, strengths, count):
+def strongest(numbers: Sequence[int], strengths: Sequence[float], count: int) -> tuple[int, ...]:
     """The ``count`` strongest modes, strongest first."""
     ranked, _ = _by_strength(numbers, strengths)
     if not 1 <= count <= ranked.size:
@@ -24,7 +28,7 @@ def strongest(numbers, strengths, count):
     return tuple(int(n) for n in ranked[:count])
 
 
-def above_threshold(numbers, strengths, threshold):
+def above_threshold(numbers: Sequence[int], strengths: Sequence[float], threshold: float) -> tuple[int, ...]:
     """Modes whose strength is at least ``threshold`` times the strongest, strongest first."""
     ranked, values = _by_strength(numbers, strengths)
     if not 0 < threshold <= 1:
@@ -33,7 +37,7 @@ def above_threshold(numbers, strengths, threshold):
     return tuple(int(n) for n, s in zip(ranked, values) if s >= threshold * values[0])
 
 
-def by_number(numbers, strengths, chosen):
+def by_number(numbers: Sequence[int], strengths: Sequence[float], chosen: Collection[int]) -> tuple[int, ...]:
     """The modes numbered ``chosen``, strongest first; a number not in ``numbers`` is an error."""
     known = [int(n) for n in numbers]
     unknown = [n for n in chosen if n not in known]
@@ -49,7 +53,8 @@ def _rounded(vector):
     return tuple(float(f"{v:.12g}") for v in vector)
 
 
-def flex_mode_set(modal, numbers, locations, *, title, notes):
+def flex_mode_set(modal: ModalData, numbers: Sequence[int], locations: Mapping[str, int], *, title: str,
+                  notes: str) -> FlexModeSet:
     """The modes ``numbers`` of ``modal`` (vehicle units) at the vehicle ``locations`` ({name: node}).
 
     Each :class:`FlexMode` keeps its finite-element mode number and carries, for

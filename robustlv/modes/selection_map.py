@@ -28,14 +28,20 @@ Example (stage 2 of the bundled vehicle, reference document section 3.3)::
     axis_signs = [1, 1, 1]
 """
 
+from __future__ import annotations
+
 import dataclasses
 import difflib
+import os
+from collections.abc import Mapping
 
 from robustlv.data.schema import from_toml, spec
 from robustlv.data.toml_io import read_toml
 from robustlv.errors import DatasetError
 from robustlv.modes.scaling import ModalScaling
 from robustlv.modes.strength import EXCITATION_KINDS, MEASURES, SENSING_KINDS, ModalPoint
+from robustlv.data.slice import SliceDataset
+from robustlv.modes.modal_data import ModalData
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -62,17 +68,17 @@ class SelectionMap:
             yield ("measure", f'"{self.measure}"', f"one of {', '.join(MEASURES)}")
 
 
-def load_selection_map(path):
+def load_selection_map(path: str | os.PathLike[str]) -> SelectionMap:
     """Read and validate a selection map file (format in the module docstring)."""
     return from_toml(SelectionMap, read_toml(path), file=path)
 
 
-def with_locations(selection_map, assignments):
+def with_locations(selection_map: SelectionMap, assignments: Mapping[str, int]) -> SelectionMap:
     """The map with ``{name: node}`` assignments (from the command line) overriding its locations."""
     return dataclasses.replace(selection_map, locations={**selection_map.locations, **assignments})
 
 
-def check_nodes(selection_map, modal, file):
+def check_nodes(selection_map: SelectionMap, modal: ModalData, file: str | os.PathLike[str]) -> None:
     """Every node the map names must be a node of the modal data's node map."""
     known = [n.number for n in modal.nodes]
     named = [(f"excitation[{i}].node", p.node) for i, p in enumerate(selection_map.excitation)]
@@ -84,7 +90,8 @@ def check_nodes(selection_map, modal, file):
             raise DatasetError(file, key, f"node {node}", f"a node of {modal.source}: {listed}")
 
 
-def vehicle_locations(selection_map, dataset, file):
+def vehicle_locations(selection_map: SelectionMap, dataset: SliceDataset,
+                     file: str | os.PathLike[str]) -> dict[str, int]:
     """``{location: node}`` for exactly the locations the slice's flex modes need, in the slice's order."""
     needed = dataset.flex_points()
     given = selection_map.locations

@@ -5,13 +5,17 @@ translational and rotational sensors at sensing nodes, chosen for the
 comparison only (not necessarily the actuators and sensors of the model).
 """
 
+from __future__ import annotations
+
 import dataclasses
+from collections.abc import Sequence
 
 import numpy as np
 
 from robustlv.data.schema import spec
 from robustlv.errors import RobustlvError
 from robustlv.modes.scaling import VEHICLE
+from robustlv.modes.modal_data import FeMode, ModalData
 
 AXES = {"x": 0, "y": 1, "z": 2, "roll": 0, "pitch": 1, "yaw": 2}
 EXCITATION_KINDS = ("force", "torque")
@@ -19,7 +23,7 @@ SENSING_KINDS = ("translation", "rotation")
 MEASURES = ("displacement", "rate", "acceleration")
 
 
-def axis_direction(text):
+def axis_direction(text: str) -> np.ndarray:
     """Unit vector of a signed axis word: ``"+y"``, ``"-z"``, ``"+roll"`` (roll, pitch, yaw = x, y, z)."""
     word = str(text).strip().lower()
     sign = -1.0 if word.startswith("-") else 1.0
@@ -51,11 +55,11 @@ class ModalPoint:
         if word not in AXES:
             yield ("direction", f'"{self.direction}"', "a signed axis: +x, -x, +y, -y, +z, -z, +roll, +pitch, +yaw")
 
-    def vector(self):
+    def vector(self) -> np.ndarray:
         """Unit direction vector in vehicle axes."""
         return axis_direction(self.direction)
 
-    def on_slope(self):
+    def on_slope(self) -> bool:
         """Whether the point acts on (or reads) the rotation rather than the translation."""
         return self.kind in ("torque", "rotation")
 
@@ -65,7 +69,8 @@ def _gain(modal, mode, point):
     return float(point.vector() @ (slope if point.on_slope() else shape))
 
 
-def modal_gains(modal, mode, excitations, sensors):
+def modal_gains(modal: ModalData, mode: FeMode, excitations: Sequence[ModalPoint],
+                sensors: Sequence[ModalPoint]) -> tuple[np.ndarray, np.ndarray]:
     """Input and output vectors of one mode.
 
     ``b[i] = d_i . phi(n_i)`` for a force (``sigma`` for a torque) and
@@ -84,7 +89,7 @@ def modal_gains(modal, mode, excitations, sensors):
     return b, c
 
 
-def resonance_peak(frequency_rad_s, damping, measure="displacement"):
+def resonance_peak(frequency_rad_s: float, damping: float, measure: str = "displacement") -> float:
     """Peak over frequency of ``|s^k / (s^2 + 2 zeta w s + w^2)|``, k = 0, 1, 2 for displacement, rate, acceleration.
 
     Closed forms (zeta < 1/sqrt(2) for k = 0, 2)::
@@ -108,7 +113,8 @@ def resonance_peak(frequency_rad_s, damping, measure="displacement"):
     return peak / w**2 if measure == "displacement" else peak
 
 
-def mode_strength(modal, excitations, sensors, measure="displacement"):
+def mode_strength(modal: ModalData, excitations: Sequence[ModalPoint], sensors: Sequence[ModalPoint],
+                  measure: str = "displacement") -> np.ndarray:
     """Strength of every mode of ``modal`` from ``excitations`` to ``sensors``.
 
     One mode with modal coordinate eta obeys

@@ -8,6 +8,8 @@ would refuse (a location the slice needs, a count it cannot use) leaves the
 files on disk untouched.
 """
 
+from __future__ import annotations
+
 import difflib
 import os
 import pathlib
@@ -16,15 +18,16 @@ import tempfile
 
 import tomlkit
 
-from robustlv.data.case import load_case
+from robustlv.data.case import Case, load_case
 from robustlv.data.save import dumps_record, edit_file
 from robustlv.data.toml_io import inside, write_atomic
 from robustlv.errors import DatasetError
+from robustlv.data.vehicle import FlexModeSet
 
 MARK = "Written by robustlv modes select."
 
 
-def default_target(case, slice_name, out_dir=None):
+def default_target(case: Case, slice_name: str, out_dir: str | os.PathLike[str] | None = None) -> pathlib.Path:
     """Where the set of ``slice_name`` goes: ``<out_dir>/<slice>_modes.toml``.
 
     Without ``out_dir``: the folder of the slice's current flex-mode set, else
@@ -87,7 +90,8 @@ def _validate(case, slice_file, slice_text, target, set_text):
             raise DatasetError(file, exc.key, exc.found, exc.expected) from None
 
 
-def write_selection(case, slice_name, mode_set, target, *, header="", dry_run=False):
+def write_selection(case: Case, slice_name: str, mode_set: FlexModeSet, target: str | os.PathLike[str], *,
+                    header: str = "", dry_run: bool = False) -> str:
     """Write ``mode_set`` to ``target`` and point slice ``slice_name`` at it (``n_modes`` = all its modes).
 
     Parameters
