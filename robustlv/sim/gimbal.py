@@ -21,6 +21,8 @@ states ``x<a>_<i>`` (ft), ``d<a>_<i>`` (rad), ``d<a>_<i>_rate`` (rad/s); outputs
 ``d<a>_<i>`` (rad) and ``dd<a>_<i>`` (rad/s^2) for the vehicle's tail-wags-dog inputs.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
@@ -28,6 +30,7 @@ import numpy as np
 from robustlv.errors import DatasetError
 from robustlv.sim.errors import SimulationError
 from robustlv.vehicle.effectors import gimbal_planes
+from robustlv.data.slice import SliceDataset
 
 
 @dataclasses.dataclass(frozen=True)
@@ -71,29 +74,29 @@ class GimbalActuators:
     name = "gimbal_actuators"
 
     @property
-    def states(self):
+    def states(self) -> tuple[str, ...]:
         return tuple(x for g in self.gimbals for x in (f"x{g[1:]}", g, f"{g}_rate"))
 
     @property
-    def inputs(self):
+    def inputs(self) -> tuple[str, ...]:
         return tuple(f"{g}_cmd" for g in self.gimbals) + tuple(f"torque_{g[1:]}" for g in self.gimbals)
 
     @property
-    def outputs(self):
+    def outputs(self) -> tuple[str, ...]:
         return tuple(self.gimbals) + tuple(f"d{g}" for g in self.gimbals)
 
     @property
-    def friction(self):
+    def friction(self) -> bool:
         return bool(np.any(self.static_friction_ft_lbf > 0) or np.any(self.dynamic_friction_ft_lbf > 0))
 
     @property
-    def sample_s(self):
+    def sample_s(self) -> float | None:
         return self.period_s if (self.friction or np.any(self.noise_rad > 0)) else None
 
-    def initial_state(self):
+    def initial_state(self) -> np.ndarray:
         return np.zeros(3 * len(self.gimbals))
 
-    def initial_mode(self):
+    def initial_mode(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(stuck, sliding direction, noise sample) per plane; a gimbal with friction starts stuck."""
         n = len(self.gimbals)
         stuck = (self.static_friction_ft_lbf > 0) | (self.dynamic_friction_ft_lbf > 0)
@@ -113,18 +116,20 @@ class GimbalActuators:
         stuck, direction, _ = mode
         return np.where(stuck, 0.0, (torque - self.dynamic_friction_ft_lbf * direction) / self.inertia_slug_ft2)
 
-    def derivative(self, t, x, u, mode):
+    def derivative(self, t: float, x: np.ndarray, u: np.ndarray,
+               mode: tuple[np.ndarray, np.ndarray, np.ndarray]) -> np.ndarray:
         torque, stroke_rate = self._torque_and_stroke_rate(x, u, mode[2])
         xdot = np.empty_like(x)
         xdot[0::3], xdot[1::3], xdot[2::3] = stroke_rate, np.where(mode[0], 0.0, x[2::3]), \
             self._acceleration(torque, mode)
         return xdot
 
-    def output(self, t, x, u, mode):
+    def output(self, t: float, x: np.ndarray, u: np.ndarray,
+           mode: tuple[np.ndarray, np.ndarray, np.ndarray]) -> np.ndarray:
         torque, _ = self._torque_and_stroke_rate(x, u, mode[2])
         return np.concatenate([x[1::3], self._acceleration(torque, mode)])
 
-    def feedthrough(self, mode):
+    def feedthrough(self, mode: tuple[np.ndarray, np.ndarray, np.ndarray]) -> np.ndarray:
         """d(outputs)/d(inputs): ``delta''`` per load torque ``1 / I_e`` while sliding (the command enters through
         the shaft state and the damper; its direct part ``c k / I_e`` holds inside the limits)."""
         n = len(self.gimbals)
@@ -136,7 +141,8 @@ class GimbalActuators:
                                    0.0)
         return h
 
-    def update(self, k, t, x, u, mode):
+    def update(self, k: int, t: float, x: np.ndarray, u: np.ndarray, mode: tuple[np.ndarray, np.ndarray, np.ndarray]
+           ) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]:
         """Friction logic (module docstring) and new noise samples at ``t = k period_s``."""
         n = len(self.gimbals)
         noise = self.noise_rad * np.random.default_rng([self.seed, k]).standard_normal(n)
@@ -157,7 +163,8 @@ class GimbalActuators:
         return x, (new_stuck, new_direction, noise)
 
 
-def gimbal_actuators(dataset, *, limits=True, friction=True, noise_deg=0.0, seed=0, period_s=0.005):
+def gimbal_actuators(dataset: SliceDataset, *, limits: bool = True, friction: bool = True, noise_deg: float = 0.0,
+                     seed: int = 0, period_s: float = 0.005) -> GimbalActuators:
     """The non-linear actuators of every gimbal plane of the slice's TVC engines, in the vehicle's order.
 
     Parameters

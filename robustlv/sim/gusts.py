@@ -12,7 +12,10 @@ The samples are the exact discretisation of that process at the time step:
 (``A P + P A^T + B B^T = 0``), started from the stationary distribution.
 """
 
+from __future__ import annotations
+
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.linalg import expm, solve_continuous_lyapunov
 from scipy.signal import tf2ss
 
@@ -29,7 +32,8 @@ def dryden_filter(length_ft, velocity_ft_s):
     return a, b, c
 
 
-def dryden_gust(time_s, *, sigma_ft_s, length_ft, velocity_ft_s, seed=0):
+def dryden_gust(time_s: ArrayLike, *, sigma_ft_s: float, length_ft: float, velocity_ft_s: float,
+                seed: int = 0) -> np.ndarray:
     """Samples of a Dryden lateral gust (ft/s) at evenly spaced ``time_s`` (module docstring).
 
     Parameters

@@ -1,6 +1,9 @@
 """Time histories of a simulation: named signals sampled at common times, written as CSV."""
 
+from __future__ import annotations
+
 import dataclasses
+import os
 import pathlib
 
 import numpy as np
@@ -39,12 +42,12 @@ class TimeHistory:
     def __contains__(self, name):
         return name in self.names
 
-    def after(self, start_s):
+    def after(self, start_s: float) -> TimeHistory:
         """The part of the history from ``start_s`` on."""
         keep = self.time_s >= start_s
         return TimeHistory(self.time_s[keep].copy(), self.names, self.values[:, keep].copy())
 
-    def write_csv(self, path):
+    def write_csv(self, path: str | os.PathLike[str]) -> str | os.PathLike[str]:
         """Write ``time_s`` and every signal as CSV columns; returns the path."""
         path = pathlib.Path(path)
         table = np.vstack([self.time_s, self.values]).T
@@ -53,7 +56,7 @@ class TimeHistory:
         return path
 
 
-def read_csv(path):
+def read_csv(path: str | os.PathLike[str]) -> TimeHistory:
     """A :class:`TimeHistory` from a CSV file written by :meth:`TimeHistory.write_csv`."""
     path = pathlib.Path(path)
     with path.open() as handle:

@@ -18,13 +18,17 @@ replaces is left open by name:
   drives only the gimbals.
 """
 
+from __future__ import annotations
+
+import control
 from robustlv.control.analysis_law import analysis_law
-from robustlv.control.fcs import flight_control_system
+from robustlv.control.fcs import FlightControlLaw, flight_control_system
 from robustlv.control.plant import actuator_system, mixing_system, rigid_vehicle
 from robustlv.control.signals import connect, renamed, subsystem
 from robustlv.sim.errors import SimulationError
 from robustlv.vehicle import build_model
 from robustlv.vehicle.effectors import gimbal_loads
+from robustlv.data.slice import SliceDataset
 
 COMMANDS = ("phi_cmd", "theta_cmd", "psi_cmd")
 CHOICES = {"slosh": ("internal", "external", "none"), "actuators": ("linear", "external"), "roll": ("fcs", "rcs")}
@@ -41,7 +45,8 @@ def gimbal_names(dataset):
     return [ld.name for ld in gimbal_loads(dataset)]
 
 
-def simulation_loop(dataset, *, slosh="internal", actuators="linear", roll="fcs", flex=True, law=None):
+def simulation_loop(dataset: SliceDataset, *, slosh: str = "internal", actuators: str = "linear", roll: str = "fcs",
+                    flex: bool = True, law: FlightControlLaw | None = None) -> control.StateSpace:
     """The closed loop of a slice with the parts that non-linear blocks replace left open (module docstring).
 
     Parameters

@@ -30,14 +30,18 @@ at the mass: on the external-slosh vehicle the lateral force at the slosh point
 spring-mass equations of :mod:`robustlv.sim.slosh` with ``w_s^2 = A_x / l``.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
 from robustlv.sim.errors import SimulationError
 from robustlv.sim.slosh import slosh_inputs, slosh_outputs
 from robustlv.vehicle import slosh_frequency_at
+from robustlv.data.slice import SliceDataset
 
 
 def pendulum_position(length_ft, theta_rad, phi_rad, theta_dot_rad_s=0.0, phi_dot_rad_s=0.0):
@@ -123,49 +127,51 @@ class SphericalPendulum:
     sample_s = None
 
     @property
-    def name(self):
+    def name(self) -> str:
         return f"pendulum_{self.tank}"
 
     @property
-    def frequency_rad_s(self):
+    def frequency_rad_s(self) -> float:
         """Small-angle frequency ``sqrt(A_x / l)``."""
         return float(np.sqrt(self.axial_accel_ft_s2 / self.length_ft))
 
     @property
-    def states(self):
+    def states(self) -> tuple[str, ...]:
         t = self.tank
         return (f"pendulum_{t}_y", f"pendulum_{t}_z", f"pendulum_{t}_ydot", f"pendulum_{t}_zdot")
 
     @property
-    def inputs(self):
+    def inputs(self) -> tuple[str, ...]:
         return slosh_inputs(self.tank)
 
     @property
-    def outputs(self):
+    def outputs(self) -> tuple[str, ...]:
         return slosh_outputs(self.tank)
 
-    def initial_state(self):
+    def initial_state(self) -> np.ndarray:
         return pendulum_position(self.length_ft, *self.initial)
 
-    def initial_mode(self):
+    def initial_mode(self) -> None:
         return None
 
     def _solve(self, x, u):
         return pendulum_dynamics(self.length_ft, 2.0 * self.damping * self.frequency_rad_s, x,
                                  (self.axial_accel_ft_s2, u[0], u[1]))
 
-    def derivative(self, t, x, u, mode):
+    def derivative(self, t: float, x: np.ndarray, u: np.ndarray, mode: None) -> np.ndarray:
         _, acceleration, _ = self._solve(x, u)
         return np.array([x[2], x[3], acceleration[1], acceleration[2]])
 
-    def output(self, t, x, u, mode):
+    def output(self, t: float, x: np.ndarray, u: np.ndarray, mode: None) -> np.ndarray:
         r, _, reaction = self._solve(x, u)
         fx, fy, fz = self.mass_slug * reaction
         dx, dy, dz = self.length_ft + r[0], r[1], r[2]
         return np.array([fy, fz, dz * fx - dx * fz, dx * fy - dy * fx])
 
 
-def spherical_pendulums(dataset, *, length_ft=None, initial=None):
+def spherical_pendulums(dataset: SliceDataset, *, length_ft: Mapping[str, float] | None = None,
+                        initial: Mapping[str, tuple[float, float, float, float]] | None = None
+                        ) -> tuple[SphericalPendulum, ...]:
     """The slice's slosh tanks as :class:`SphericalPendulum` blocks.
 
     Parameters

@@ -15,11 +15,16 @@ contribution fires with it, at full thrust (on-off), up to ``max_jets``
 jets; the others are off.
 """
 
+from __future__ import annotations
+
 import dataclasses
+from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robustlv.sim.errors import SimulationError
+from robustlv.data.slice import SliceDataset
 
 AXES = {"roll": ("phi", "p"), "pitch": ("theta", "q"), "yaw": ("psi", "r")}
 SELECTION_FRACTION = 0.72
@@ -57,7 +62,8 @@ def phase_plane_request(plane, error_rad, rate_rad_s, request):
     return request
 
 
-def select_jets(torques, direction, *, fraction=SELECTION_FRACTION, max_jets=None):
+def select_jets(torques: ArrayLike, direction: ArrayLike, *, fraction: float = SELECTION_FRACTION,
+                max_jets: int | None = None) -> np.ndarray:
     """Jets to fire for a rotation ``direction``: the best contributor and all giving ``fraction`` of its torque.
 
     Parameters
@@ -129,31 +135,33 @@ class ReactionControl:
     states = ()
 
     @property
-    def sample_s(self):
+    def sample_s(self) -> float:
         return self.period_s
 
     @property
-    def inputs(self):
+    def inputs(self) -> tuple[str, ...]:
         return tuple(s for a in self.axes for s in (f"{AXES[a][0]}_imu", f"{AXES[a][0]}_cmd", f"{AXES[a][1]}_imu"))
 
     @property
-    def outputs(self):
+    def outputs(self) -> tuple[str, ...]:
         return tuple(f"rcs_{j}" for j in self.jets)
 
-    def initial_state(self):
+    def initial_state(self) -> np.ndarray:
         return np.zeros(0)
 
-    def initial_mode(self):
+    def initial_mode(self) -> tuple[tuple[int, ...], np.ndarray]:
         """(torque requests per axis, jet forces)."""
         return ((0,) * len(self.axes), np.zeros(len(self.jets)))
 
-    def derivative(self, t, x, u, mode):
+    def derivative(self, t: float, x: np.ndarray, u: np.ndarray,
+                   mode: tuple[tuple[int, ...], np.ndarray]) -> np.ndarray:
         return np.zeros(0)
 
-    def output(self, t, x, u, mode):
+    def output(self, t: float, x: np.ndarray, u: np.ndarray, mode: tuple[tuple[int, ...], np.ndarray]) -> np.ndarray:
         return mode[1]
 
-    def update(self, k, t, x, u, mode):
+    def update(self, k: int, t: float, x: np.ndarray, u: np.ndarray, mode: tuple[tuple[int, ...], np.ndarray]
+           ) -> tuple[np.ndarray, tuple[tuple[int, ...], np.ndarray]]:
         """New requests from the phase plane, then the jets that fire for them."""
         requests = tuple(phase_plane_request(plane, u[3 * i] - u[3 * i + 1], u[3 * i + 2], mode[0][i])
                          for i, plane in enumerate(self.planes))
@@ -180,8 +188,9 @@ def jet_torques(dataset):
     return np.array(rows).reshape(-1, 3)
 
 
-def reaction_control(dataset, *, axes=("roll",), deadband_deg=0.5, hysteresis_deg=0.1, rate_gain_s=1.0,
-                     period_s=0.01, max_jets=None):
+def reaction_control(dataset: SliceDataset, *, axes: Sequence[str] = ("roll",), deadband_deg: float = 0.5,
+                     hysteresis_deg: float = 0.1, rate_gain_s: float = 1.0, period_s: float = 0.01,
+                     max_jets: int | None = None) -> ReactionControl:
     """The slice's RCS jets under phase-plane control of ``axes`` (stage 2: roll).
 
     Parameters

@@ -1,5 +1,7 @@
 """Run a :class:`~robustlv.sim.scenario.Scenario` on a slice: build the loop and blocks, the inputs, simulate."""
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
@@ -13,6 +15,8 @@ from robustlv.sim.pendulum import pendulum_angles, spherical_pendulums
 from robustlv.sim.rcs import reaction_control
 from robustlv.sim.simulator import simulate
 from robustlv.sim.slosh import spring_mass_slosh
+from robustlv.data.slice import SliceDataset
+from robustlv.sim.scenario import Scenario
 
 ATTITUDES = ("phi", "theta", "psi")
 RTOL, ATOL = 1e-6, 1e-9
@@ -70,7 +74,7 @@ def scenario_inputs(dataset, scenario, time_s):
     return inputs
 
 
-def run_scenario(dataset, scenario, *, duration_s=None):
+def run_scenario(dataset: SliceDataset, scenario: Scenario, *, duration_s: float | None = None) -> TimeHistory:
     """Simulate ``scenario`` on the slice.
 
     Returns

@@ -23,8 +23,11 @@ per-tank tables for the slosh::
 Unknown keys are errors with a suggestion.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import difflib
+import os
 import pathlib
 import tomllib
 
@@ -174,7 +177,7 @@ def scenario_from_mapping(table, source, *, name=None):
     return Scenario(**values)
 
 
-def load_scenario(name_or_path):
+def load_scenario(name_or_path: str | os.PathLike[str]) -> Scenario:
     """A built-in scenario by name (:data:`BUILT_IN`) or a scenario TOML file.
 
     Raises

@@ -31,9 +31,14 @@ acceleration under a pendulum's force), the algebraic loop
 (zero for a block without ``feedthrough``: a fixed-point iteration).
 """
 
-import bisect
+from __future__ import annotations
 
+import bisect
+from collections.abc import Callable, Mapping, Sequence
+
+import control
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 from scipy.linalg import block_diag
 
@@ -106,8 +111,11 @@ def _check_names(system, blocks, inputs, initial):
         raise SimulationError("initial state", f"the states {unknown}", f"states among {states}")
 
 
-def simulate(system, time_s, *, inputs=None, blocks=(), initial=None, method="DOP853", rtol=1e-9, atol=1e-12,
-             sample_s=None, max_step=np.inf):
+def simulate(system: control.StateSpace, time_s: ArrayLike, *,
+             inputs: Mapping[str, ArrayLike | float | Callable[[float], float]] | None = None,
+             blocks: Sequence[object] = (), initial: Mapping[str, float] | None = None, method: str = "DOP853",
+             rtol: float = 1e-9, atol: float = 1e-12, sample_s: float | None = None,
+             max_step: float = np.inf) -> TimeHistory:
     """Simulate ``system`` with ``blocks`` wrapped around it (module docstring) and return the time history.
 
     Solves ``x' = A x + B [w; y_b]``, ``x_b' = f_b(t, x_b, u_b, mode_b)``,

@@ -10,11 +10,14 @@ axial acceleration ``A_x``. These are the equations of the vehicle's internal
 slosh (:mod:`robustlv.vehicle.model`), so the two simulations agree.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
 
 from robustlv.vehicle import slosh_frequency_at
+from robustlv.data.slice import SliceDataset
 
 
 def slosh_inputs(tank):
@@ -48,41 +51,41 @@ class SpringMassSlosh:
     sample_s = None
 
     @property
-    def name(self):
+    def name(self) -> str:
         return f"slosh_{self.tank}"
 
     @property
-    def states(self):
+    def states(self) -> tuple[str, ...]:
         t = self.tank
         return (f"slosh_{t}_y", f"slosh_{t}_ydot", f"slosh_{t}_z", f"slosh_{t}_zdot")
 
     @property
-    def inputs(self):
+    def inputs(self) -> tuple[str, ...]:
         return slosh_inputs(self.tank)
 
     @property
-    def outputs(self):
+    def outputs(self) -> tuple[str, ...]:
         return slosh_outputs(self.tank)
 
-    def initial_state(self):
+    def initial_state(self) -> np.ndarray:
         return np.zeros(4)
 
-    def initial_mode(self):
+    def initial_mode(self) -> None:
         return None
 
-    def derivative(self, t, x, u, mode):
+    def derivative(self, t: float, x: np.ndarray, u: np.ndarray, mode: None) -> np.ndarray:
         w, z = self.frequency_rad_s, self.damping
         y, ydot, zs, zdot = x
         return np.array([ydot, -w * w * y - 2 * z * w * ydot - u[0], zdot, -w * w * zs - 2 * z * w * zdot - u[1]])
 
-    def output(self, t, x, u, mode):
+    def output(self, t: float, x: np.ndarray, u: np.ndarray, mode: None) -> np.ndarray:
         w, z, m = self.frequency_rad_s, self.damping, self.mass_slug
         y, ydot, zs, zdot = x
         return np.array([m * (w * w * y + 2 * z * w * ydot), m * (w * w * zs + 2 * z * w * zdot),
                          -m * self.axial_accel_ft_s2 * zs, m * self.axial_accel_ft_s2 * y])
 
 
-def spring_mass_slosh(dataset):
+def spring_mass_slosh(dataset: SliceDataset) -> tuple[SpringMassSlosh, ...]:
     """The slice's slosh tanks as :class:`SpringMassSlosh` blocks (mass, frequency and damping of the dataset)."""
     flight = dataset.flight
     return tuple(SpringMassSlosh(t.name, t.mass_slug, float(slosh_frequency_at(t, flight)), t.damping,

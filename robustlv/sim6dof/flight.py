@@ -32,9 +32,12 @@ the target's (or the propellant is out). At separation and jettison the state ke
 of the vehicle's CG, shifted to the new CG.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
 import time
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -65,6 +68,7 @@ from robustlv.sim6dof.rigid_body import (
 )
 from robustlv.sim6dof.vectors import cross
 from robustlv.sim6dof.winds import gust_samples, wind_east_north
+from robustlv.sim6dof.vehicle import FlightVehicle
 
 EVENTS = ("lift_off", "fairing_jettison", "separation", "ignition", "cut_off")
 PLANES_PER_VECTOR = 9
@@ -119,7 +123,7 @@ class Flight:
     snapshots: dict = dataclasses.field(default_factory=dict)
 
     @property
-    def realtime_factor(self):
+    def realtime_factor(self) -> float:
         """Simulated seconds per wall-clock second."""
         return float(self.history.time_s[-1] - self.history.time_s[0]) / max(self.wall_s, 1e-9)
 
@@ -340,7 +344,8 @@ def _signals(vehicle, phase, held, x, aux):
             "c": quaternion.to_matrix(x[ATTITUDE])}
 
 
-def fly(vehicle, *, until_s=None, seed=0, max_time_s=900.0, record_period_s=RECORD_PERIOD_S, snapshot_times_s=()):
+def fly(vehicle: FlightVehicle, *, until_s: float | None = None, seed: int = 0, max_time_s: float = 900.0,
+        record_period_s: float = RECORD_PERIOD_S, snapshot_times_s: Sequence[float] = ()) -> Flight:
     """Fly ``vehicle`` from lift-off to insertion (or ``until_s``).
 
     Parameters

@@ -10,6 +10,8 @@ the fairing, and the lumped masses whose fill level sets the mass properties
 (:mod:`robustlv.sim6dof.mass_model`).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
 
@@ -20,12 +22,13 @@ from robustlv.errors import DatasetError
 from robustlv.sim.gimbal import gimbal_actuators
 from robustlv.sim.rcs import reaction_control
 from robustlv.sim6dof.aerodynamics import aero_tables
-from robustlv.sim6dof.earth import WGS84
+from robustlv.sim6dof.earth import WGS84, Earth
 from robustlv.sim6dof.fcs import stage_schedule
 from robustlv.sim6dof.guidance import Guidance, steering_start_s, target_plane_normal
 from robustlv.sim6dof.mass_model import mass_schedule
 from robustlv.sim6dof.parameters import FlightParameters, StagePerformance
 from robustlv.sim6dof.propulsion import EngineSet
+from robustlv.data.case import Case
 
 DESCRIPTION_FILE = "vehicle_description.toml"
 RCS_HOLD_DEADBAND_DEG = 0.5
@@ -107,7 +110,7 @@ def description_of(case):
     return read_description(path)
 
 
-def nominal_parameters(case):
+def nominal_parameters(case: Case) -> FlightParameters:
     """The :class:`~robustlv.sim6dof.parameters.FlightParameters` of the case's description."""
     description = description_of(case)
 
@@ -185,7 +188,7 @@ def _stage_model(case, description, parameters, number):
         trajectory_start_s=float(trajectory.time_s[0]))
 
 
-def flight_vehicle(case, parameters=None, *, earth=WGS84):
+def flight_vehicle(case: Case, parameters: FlightParameters | None = None, *, earth: Earth = WGS84) -> FlightVehicle:
     """The :class:`FlightVehicle` of a case (nominal parameters unless given).
 
     Raises
