@@ -9,6 +9,8 @@ its edges. By the symmetry of a cylindrical body the lateral coefficients are
 ``Cy(beta) = Cz(alpha = beta)`` and ``Cn(beta) = -Cm(alpha = beta)``.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import functools
 
@@ -54,7 +56,7 @@ def _splines(table: AeroTable):
             for name in COEFFICIENTS}
 
 
-def aero_point(table: AeroTable, mach, alpha_rad):
+def aero_point(table: AeroTable, mach: float, alpha_rad: float) -> AeroPoint:
     """Coefficients of ``table`` and their alpha-derivatives at ``mach`` and ``alpha_rad``.
 
     Parameters
@@ -100,7 +102,7 @@ def cmq_at(table: AeroTable, mach):
     return float(np.interp(mach, table.mach, table.cmq_per_rad))
 
 
-def nearby_machs(table: AeroTable, mach, count=5):
+def nearby_machs(table: AeroTable, mach: float, count: int = 5) -> tuple[float, ...]:
     """The ``count`` Mach breakpoints of ``table`` closest to ``mach``, in increasing order."""
     breakpoints = np.asarray(table.mach, float)
     order = np.argsort(np.abs(breakpoints - mach), kind="stable")[:count]

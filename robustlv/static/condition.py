@@ -14,6 +14,8 @@ throttle by a small ``throttle_room`` for the trim only (the dynamic models
 ignore it).
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
@@ -23,6 +25,7 @@ from robustlv.data.tables import AeroTable, MassTable, Trajectory
 from robustlv.data.vehicle import Aerodynamics, FlightCondition, MassProperties
 from robustlv.errors import DatasetError, RobustlvError
 from robustlv.static.aero_table import aero_point, cmq_at
+from robustlv.data.case import Case
 
 # Reference document section 1.1: the engine files allow "a little room for throttling" to
 # match the trajectory's axial acceleration in the trim; 5 % of thrust is that room here.
@@ -57,7 +60,7 @@ class StageData:
     source: str = ""
 
 
-def stage_data(case, stage, throttle_room=DEFAULT_THROTTLE_ROOM):
+def stage_data(case: Case, stage: int, throttle_room: float = DEFAULT_THROTTLE_ROOM) -> StageData:
     """Collect :class:`StageData` of stage ``stage`` from a loaded case.
 
     The template is the first slice of the stage in flight order. A missing table or a
@@ -81,7 +84,7 @@ def stage_data(case, stage, throttle_room=DEFAULT_THROTTLE_ROOM):
                      source=str(where))
 
 
-def aerodynamics_at(table: AeroTable, mach, alpha_rad, beta_rad=0.0):
+def aerodynamics_at(table: AeroTable, mach: float, alpha_rad: float, beta_rad: float = 0.0) -> Aerodynamics:
     """Slice aerodynamics (:class:`~robustlv.data.Aerodynamics`) at (``mach``, ``alpha_rad``, ``beta_rad``).
 
     Pitch coefficients at alpha, lateral ones at beta through the body symmetry
@@ -97,7 +100,7 @@ def aerodynamics_at(table: AeroTable, mach, alpha_rad, beta_rad=0.0):
                         cz0=pitch.cz, cm0=pitch.cm, cy0=yaw.cz, cn0=-yaw.cm)
 
 
-def mass_at(table: MassTable, mass_slug):
+def mass_at(table: MassTable, mass_slug: float) -> MassProperties:
     """Mass properties at vehicle mass ``mass_slug`` (CG on the x axis, no products of inertia)."""
     return MassProperties(mass_slug=float(mass_slug), cg_ft=(table.at("cg_x_ft", mass_slug), 0.0, 0.0),
                           ixx_slug_ft2=table.at("ixx_slug_ft2", mass_slug),
@@ -105,7 +108,7 @@ def mass_at(table: MassTable, mass_slug):
                           izz_slug_ft2=table.at("izz_slug_ft2", mass_slug))
 
 
-def at_incidence(data: StageData, vehicle: SliceDataset, alpha_deg, beta_deg=0.0):
+def at_incidence(data: StageData, vehicle: SliceDataset, alpha_deg: float, beta_deg: float = 0.0) -> SliceDataset:
     """``vehicle`` (from :func:`slice_at`) flown at another incidence: aerodynamics and flight alpha, beta."""
     flight = dataclasses.replace(vehicle.flight, alpha_deg=float(alpha_deg), beta_deg=float(beta_deg))
     aero = aerodynamics_at(data.aero_table, flight.mach, np.radians(alpha_deg), np.radians(beta_deg))
@@ -117,7 +120,8 @@ def _throttle_range(engine, room):
     return (1.0 - room, 1.0 + room) if low == high else (low, high)
 
 
-def slice_at(data: StageData, time_s, *, alpha_deg=None, beta_deg=0.0):
+def slice_at(data: StageData, time_s: float, *, alpha_deg: float | None = None,
+             beta_deg: float = 0.0) -> SliceDataset:
     """The vehicle of ``data`` at trajectory time ``time_s`` as a :class:`~robustlv.data.SliceDataset`.
 
     Parameters

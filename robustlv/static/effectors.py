@@ -9,6 +9,8 @@ pitch and yaw angular accelerations and the axial acceleration: 25 x 4 for a
 The partials are those of :func:`robustlv.vehicle.effectors.effector_partials`.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
@@ -43,19 +45,19 @@ class StaticEffectors:
     upper: np.ndarray
 
     @property
-    def half_range(self):
+    def half_range(self) -> np.ndarray:
         """Half the span of each command's limits (the scale of one unit of effort)."""
         return 0.5 * (self.upper - self.lower)
 
 
-def with_trim_throttles(dataset: SliceDataset):
+def with_trim_throttles(dataset: SliceDataset) -> SliceDataset:
     """``dataset`` with ``throttle`` set exactly on the engines whose ``throttle_range`` is wider than a point."""
     engines = tuple(dataclasses.replace(e, throttle=e.throttle_range[1] > e.throttle_range[0])
                     for e in dataset.engines)
     return dataclasses.replace(dataset, engines=engines)
 
 
-def static_effectors(dataset: SliceDataset):
+def static_effectors(dataset: SliceDataset) -> StaticEffectors:
     """All effectors of ``dataset`` with their 4-DOF partials and limits (see the module docstring)."""
     full = with_trim_throttles(dataset)
     partials, _, names = effector_partials(full, gimbals=True, throttles=True, rcs=True, axial=True)

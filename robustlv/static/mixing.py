@@ -1,14 +1,17 @@
 """The static-analysis mixing logic (full participation of every effector) and what it can achieve."""
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
 
 from robustlv.static.effectors import DEMANDS, StaticEffectors, with_trim_throttles
 from robustlv.vehicle.mixing import mixing_matrix
+from robustlv.data.slice import SliceDataset
 
 
-def static_mixing(dataset, effectors: StaticEffectors):
+def static_mixing(dataset: SliceDataset, effectors: StaticEffectors) -> np.ndarray:
     """Mixing matrix K (n_effectors x 4, columns roll, pitch, yaw, axial): u = K a_demanded.
 
     The 4-DOF static-analysis form of :func:`robustlv.vehicle.mixing.mixing_matrix` over
@@ -46,7 +49,7 @@ class ControlAuthority:
     demands: tuple = DEMANDS
 
 
-def control_authority(effectors: StaticEffectors, mixing):
+def control_authority(effectors: StaticEffectors, mixing: np.ndarray) -> ControlAuthority:
     """Maximum accelerations along each demand through ``mixing`` from zero command.
 
     For demand k the command is ``u = c K e_k``; the largest c > 0 keeping

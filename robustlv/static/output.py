@@ -11,11 +11,14 @@ Files written in ``out_dir`` (``<n>`` the stage number):
   ``vectors_<name>.png`` per vector diagram at the chosen time.
 """
 
+from __future__ import annotations
+
 import csv
 import dataclasses
 import io
 import json
 import math
+import os
 import pathlib
 
 import numpy as np
@@ -66,12 +69,14 @@ def _write(path, text):
     return path
 
 
-def max_q_time(data: StageData):
+def max_q_time(data: StageData) -> float:
     """Trajectory time of the largest dynamic pressure."""
     return float(data.trajectory.time_s[int(np.argmax(data.trajectory.qbar_psf))])
 
 
-def write_static_analysis(data: StageData, out_dir, *, time_s=None, dispersions=Dispersions(), initial_trim=None):
+def write_static_analysis(data: StageData, out_dir: str | os.PathLike[str], *, time_s: float | None = None,
+                          dispersions: Dispersions = Dispersions(),
+                          initial_trim: TrimHistory | None = None) -> StaticAnalysis:
     """Trim, static performance and vector diagrams of ``data``, written to ``out_dir``.
 
     Parameters

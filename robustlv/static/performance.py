@@ -21,9 +21,12 @@ At every trajectory time, with the dispersions ``alpha_max``, ``beta_max``
 - Cn-beta-dynamic and the normalised LCDP (:mod:`robustlv.static.stability`).
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
 import types
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -81,7 +84,7 @@ class StaticPerformance:
     def __getitem__(self, name):
         return self.columns[name]
 
-    def worst(self, name, largest=True):
+    def worst(self, name: str, largest: bool = True) -> tuple[float, float]:
         """(time_s, value) where column ``name`` is largest (or smallest)."""
         values = self.columns[name]
         i = int(np.nanargmax(values) if largest else np.nanargmin(values))
@@ -96,7 +99,7 @@ def _fraction(needed, positive, negative):
     return abs(needed) / available if available > 0 else math.inf
 
 
-def performance_at(data: StageData, time_s, dispersions=Dispersions()):
+def performance_at(data: StageData, time_s: float, dispersions: Dispersions = Dispersions()) -> dict[str, float]:
     """One row of :class:`StaticPerformance` columns at ``time_s`` (see the module docstring)."""
     nominal = slice_at(data, time_s)
     flight = nominal.flight
@@ -144,7 +147,8 @@ def performance_at(data: StageData, time_s, dispersions=Dispersions()):
     return row
 
 
-def static_performance(data: StageData, dispersions=Dispersions(), times_s=None):
+def static_performance(data: StageData, dispersions: Dispersions = Dispersions(),
+                       times_s: Sequence[float] | None = None) -> StaticPerformance:
     """Static performance at every trajectory time (or at ``times_s``).
 
     Returns

@@ -14,12 +14,15 @@ The vehicle diverges in pitch when ``M_alpha > 0`` and in yaw when ``N_beta < 0`
 (``beta = -psi`` for a fixed velocity vector).
 """
 
+from __future__ import annotations
+
 import math
 
 import numpy as np
+from robustlv.data.slice import SliceDataset
 
 
-def incidence_partials(dataset):
+def incidence_partials(dataset: SliceDataset) -> tuple[np.ndarray, np.ndarray]:
     """Angular accelerations (roll, pitch, yaw) about the CG per radian of alpha and of beta.
 
     Returns
@@ -42,7 +45,7 @@ def incidence_partials(dataset):
             force_beta[1] / m)
 
 
-def time_to_double(divergence_per_s2):
+def time_to_double(divergence_per_s2: float) -> float:
     """Time for a static divergence to double: T2 = ln 2 / sqrt(M_alpha) (s); infinite when stable.
 
     ``divergence_per_s2`` is M_alpha in pitch or -N_beta in yaw: the rigid attitude obeys
@@ -53,14 +56,14 @@ def time_to_double(divergence_per_s2):
     return math.log(2.0) / math.sqrt(divergence_per_s2)
 
 
-def cn_beta_about_cg(dataset):
+def cn_beta_about_cg(dataset: SliceDataset) -> float:
     """Yaw-moment derivative about the CG: Cn_beta + (x_mrc - x_cg) Cy_beta / L (1/rad)."""
     aero = dataset.aero
     arm = aero.mrc_ft[0] - dataset.mass.cg_ft[0]
     return aero.cn_beta_per_rad + arm * aero.cy_beta_per_rad / aero.ref_length_ft
 
 
-def cn_beta_dynamic(dataset):
+def cn_beta_dynamic(dataset: SliceDataset) -> float:
     """Dynamic directional stability: Cn_beta,dyn = Cn_beta cos(alpha) - (Izz / Ixx) Cl_beta sin(alpha).
 
     Moul and Paulson's departure criterion (NACA RM L58E16, 1958), with Cn_beta about the
@@ -71,7 +74,8 @@ def cn_beta_dynamic(dataset):
     return cn_beta_about_cg(dataset) * math.cos(alpha) - ratio * dataset.aero.cl_beta_per_rad * math.sin(alpha)
 
 
-def lateral_control_departure(dataset, yaw_per_roll_command, roll_per_roll_command):
+def lateral_control_departure(dataset: SliceDataset, yaw_per_roll_command: float,
+                              roll_per_roll_command: float) -> float:
     """LCDP normalised by Cn_beta: 1 - (Cl_beta / Cn_beta) (N_da / L_da).
 
     Weissman's lateral control departure parameter (J. Aircraft 12(12), 1975, and AFFDL-TR-72-139)

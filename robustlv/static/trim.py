@@ -21,16 +21,23 @@ nearest the initial guess ``u_0`` (a previously saved trim, else zero). SciPy's
 :func:`scipy.optimize.lsq_linear` (bounded-variable least squares) solves it.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import json
+import os
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import lsq_linear
 
 from robustlv.errors import DatasetError
 from robustlv.static.condition import StageData, slice_at
 from robustlv.static.effectors import static_effectors
 from robustlv.vehicle.effectors import throttle_loads
+from robustlv.data.slice import SliceDataset
 
 REGULARISATION = 1e-6
 TRIM_TOLERANCE = 1e-6
@@ -48,7 +55,8 @@ def aero_force_moment(dataset):
     return force, couple + np.cross(arm, force)
 
 
-def disturbance_accelerations(dataset, external_torque_ft_lbf=(0.0, 0.0, 0.0)):
+def disturbance_accelerations(dataset: SliceDataset,
+                              external_torque_ft_lbf: ArrayLike = (0.0, 0.0, 0.0)) -> np.ndarray:
     """Accelerations the effectors must cancel: (roll, pitch, yaw) rad/s^2 and axial ft/s^2.
 
     See the module docstring for the equations; the engines are at zero deflection and
@@ -90,7 +98,8 @@ class TrimSolution:
     trimmed: bool
 
 
-def trim_slice(dataset, external_torque_ft_lbf=(0.0, 0.0, 0.0), initial=None):
+def trim_slice(dataset: SliceDataset, external_torque_ft_lbf: ArrayLike = (0.0, 0.0, 0.0),
+               initial: np.ndarray | None = None) -> TrimSolution:
     """Trim one vehicle state (see the module docstring for the problem solved).
 
     Parameters
@@ -155,13 +164,13 @@ class TrimHistory:
         for name in ("time_s", "command", "residual_moment_ft_lbf", "residual_axial_ft_s2", "trimmed"):
             getattr(self, name).setflags(write=False)
 
-    def initial_at(self, time_s, names):
+    def initial_at(self, time_s: float, names: Sequence[str]) -> np.ndarray:
         """Commands at ``time_s`` (linear in time) in the order ``names``; unknown names start at 0."""
         column = {n: i for i, n in enumerate(self.names)}
         return np.array([np.interp(time_s, self.time_s, self.command[:, column[n]]) if n in column else 0.0
                          for n in names])
 
-    def to_json(self):
+    def to_json(self) -> dict[str, Any]:
         """A JSON-ready dict (angles stay in rad, as named)."""
         return {"stage": self.stage, "time_s": self.time_s.tolist(), "names": list(self.names),
                 "command": self.command.tolist(), "residual_moment_ft_lbf": self.residual_moment_ft_lbf.tolist(),
@@ -185,7 +194,7 @@ def trim_history_from_json(data, source="trim file"):
                        trimmed=np.asarray(data["trimmed"], bool))
 
 
-def load_trim(path):
+def load_trim(path: str | os.PathLike[str]) -> TrimHistory:
     """Read a saved trim (JSON written from :meth:`TrimHistory.to_json`)."""
     try:
         with open(path, encoding="utf-8") as f:
@@ -196,7 +205,8 @@ def load_trim(path):
     return trim_history_from_json(data, source=path)
 
 
-def trim_along(data: StageData, times_s=None, previous: TrimHistory | None = None):
+def trim_along(data: StageData, times_s: Sequence[float] | None = None,
+               previous: TrimHistory | None = None) -> TrimHistory:
     """Trim at every trajectory time (or at ``times_s``), each from the previous trim if given.
 
     Returns

@@ -13,6 +13,8 @@ and the pitch (pitch-normal) planes:
   equal the unit demands when the mixing decouples the axes.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 import numpy as np
@@ -50,7 +52,8 @@ def _pair(vector, i, j):
     return (float(vector[i]), float(vector[j]))
 
 
-def vector_diagrams(data: StageData, time_s, dispersions=Dispersions()):
+def vector_diagrams(data: StageData, time_s: float,
+                    dispersions: Dispersions = Dispersions()) -> tuple[VectorDiagram, ...]:
     """The controllability vector diagrams of ``data`` at ``time_s`` (see the module docstring).
 
     Returns
