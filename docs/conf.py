@@ -14,6 +14,9 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+import numpy.typing  # noqa: E402
+from sphinx.util.typing import stringify_annotation  # noqa: E402
+
 import robustlv  # noqa: E402
 
 project = "robustlv"
@@ -148,5 +151,18 @@ def _resolve_robustlv_reference(app, env, node, contnode):
     return None
 
 
+_ARRAY_LIKE = stringify_annotation(numpy.typing.ArrayLike, "smart")
+
+
+def _name_array_like(app, what, name, obj, options, signature, return_annotation):
+    """Show ``numpy.typing.ArrayLike`` by name rather than as the union of protocols numpy defines it as
+    (``autodoc_type_aliases`` cannot do this for an alias inside a union)."""
+    if signature is None and return_annotation is None:
+        return None
+    return tuple(None if text is None else text.replace(_ARRAY_LIKE, "~numpy.typing.ArrayLike")
+                 for text in (signature, return_annotation))
+
+
 def setup(app):
+    app.connect("autodoc-process-signature", _name_array_like)
     app.connect("missing-reference", _resolve_robustlv_reference)

@@ -19,8 +19,6 @@ system around it:
 The LFT is exact (:mod:`robustlv.uncertainty.ifl`), so the tolerance covers
 the bisection and rounding only, not a model error. Then, for robust
 stability, :func:`vehicle_worst_case` searches the rebuilt vehicle itself
-from collections.abc import Callable, Mapping, Sequence
-import control
 from that point for a smaller destabilising combination: its size is the
 attained lower bound for the vehicle (``1 / size`` a lower bound of the
 vehicle's mu), whatever the LFT says.
@@ -28,6 +26,9 @@ vehicle's mu), whatever the LFT says.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
+
+import control
 import numpy as np
 
 from robustlv.analysis.loop import largest_pole_real
