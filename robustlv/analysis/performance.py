@@ -3,7 +3,7 @@
 Reference document section 4.4: at max-Q the gust input is multiplied by the
 largest gust speed (25 ft/s) and the angle of attack and sideslip outputs are
 divided by the largest allowed incidence (0.068 rad, about 4 deg), so the
-requirement "|alpha| and |beta| below 4 deg for gusts up to 25 ft/s" reads
+requirement "``|alpha|`` and ``|beta|`` below 4 deg for gusts up to 25 ft/s" reads
 ``sigma_max < 1`` at every frequency. The incidences are those of the air
 flow, wind included, which make the loads: the vehicle outputs
 ``qalpha = Q (alpha - alpha_w)`` and ``qbeta = Q (beta - beta_w)`` divided by the
@@ -11,10 +11,13 @@ dynamic pressure Q, as the control layer's gust sensitivity
 (:func:`robustlv.control.gust.gust_sensitivity`) reads them.
 """
 
+from __future__ import annotations
+
 import dataclasses
 
 from robustlv.errors import RobustlvError
 from robustlv.uncertainty import LATERAL, PITCH
+from robustlv.data.slice import SliceDataset
 
 LOAD_OUTPUT = {PITCH: "qalpha", LATERAL: "qbeta"}
 """Performance output of each axis (psf rad)."""
@@ -49,12 +52,12 @@ class PerformanceScaling:
                                     "(the reference document's max-Q values are 25 ft/s and 0.068 rad).")
 
     @property
-    def output_factor(self):
+    def output_factor(self) -> float:
         """Factor on ``qalpha`` and ``qbeta``: ``1 / (Q incidence_max)``."""
         return 1.0 / ((self.qbar_psf if self.qbar_psf > 0 else 1.0) * self.incidence_max_rad)
 
 
-def performance_scaling(dataset):
+def performance_scaling(dataset: SliceDataset) -> PerformanceScaling:
     """The slice's scaling: gust speed and allowed incidence from its FCS settings, its dynamic pressure.
 
     The allowed incidence is the FCS settings' ``gust_dispersion_rad``, or

@@ -1,10 +1,13 @@
 """Stability margins of a broken loop: gain and phase margins, crossover, and the Nichols exclusion zones."""
 
+from __future__ import annotations
+
 import dataclasses
 import functools
 
 import control
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robustlv.control.errors import ControlError
 
@@ -30,7 +33,7 @@ class LoopMargins:
     Attributes
     ----------
     gain_margin_db : float
-        Smallest gain increase that makes |L| = 1 where the phase crosses -180 deg (+inf if none).
+        Smallest gain increase that makes ``|L| = 1`` where the phase crosses -180 deg (+inf if none).
     gain_reduction_margin_db : float
         Smallest gain decrease (negative dB) at a -180 deg crossing below 0 dB gain, the
         low-frequency margin of an aerodynamically unstable vehicle (-inf if none).
@@ -49,7 +52,7 @@ class LoopMargins:
     gain_margin_rad_s: float
     gain_reduction_margin_rad_s: float
 
-    def meets(self, gain_db, phase_deg):
+    def meets(self, gain_db: float, phase_deg: float) -> bool:
         """Whether both gain margins exceed ``gain_db`` and the phase margin ``phase_deg``."""
         return (self.gain_margin_db >= gain_db and self.gain_reduction_margin_db <= -gain_db
                 and abs(self.phase_margin_deg) >= phase_deg and self.phase_margin_deg > 0)
@@ -121,7 +124,7 @@ def _margins(data):
     return tuple(np.atleast_1d(np.asarray(v, float)) for v in (gm, pm, wpc, wgc))
 
 
-def loop_margins(loop, omega=None):
+def loop_margins(loop: control.StateSpace, omega: ArrayLike | None = None) -> LoopMargins:
     """Gain and phase margins of the broken loop ``loop`` by :func:`control.stability_margins`.
 
     A loop of at most ``POLYNOMIAL_STATES`` states goes to python-control as
@@ -177,7 +180,8 @@ def nichols_coordinates(response):
     return phase, 20.0 * np.log10(np.abs(response))
 
 
-def exclusion_zone_violations(response, omega, *, phase_deg=NICHOLS_ZONE_DEG, gain_db=NICHOLS_ZONE_DB):
+def exclusion_zone_violations(response: ArrayLike, omega: ArrayLike, *, phase_deg: float = NICHOLS_ZONE_DEG,
+                              gain_db: float = NICHOLS_ZONE_DB) -> np.ndarray:
     """Frequencies where the Nichols locus enters a critical-point diamond.
 
     The diamond around each critical point (-180 + k 360 deg, 0 dB) is
@@ -201,10 +205,10 @@ class Crossing:
     Attributes
     ----------
     kind : str
-        ``"gain"`` (|L| = 1: a phase margin is read here) or ``"phase"`` (a critical phase: a gain margin).
+        ``"gain"`` (``|L| = 1``: a phase margin is read here) or ``"phase"`` (a critical phase: a gain margin).
     frequency_rad_s : float
     gain_db : float
-        20 log10 |L| there (0 for a gain crossing).
+        ``20 log10 |L|`` there (0 for a gain crossing).
     phase_deg : float
         Phase of L there, in (-360, 0].
     """
