@@ -54,7 +54,8 @@ html_static_path = []
 # that :mod:`robustlv.<package>.<module>` references resolve.
 PAGES = ["robustlv", "robustlv.errors", "robustlv.data", "robustlv.vehicle", "robustlv.control",
          "robustlv.uncertainty", "robustlv.mu", "robustlv.analysis", "robustlv.modes", "robustlv.io",
-         "robustlv.static", "robustlv.sim", "robustlv.sim6dof", "robustlv.runner"]
+         "robustlv.static", "robustlv.sim", "robustlv.sim6dof", "robustlv.runner",
+         "robustlv.montecarlo"]
 
 
 def _submodules(package):

@@ -74,7 +74,7 @@ def unresolved_hints(function):
 
 def test_the_packages_with_an_all_are_found():
     packages = public_packages()
-    assert len(packages) == 13
+    assert len(packages) == 14
     for package in packages:
         assert list(exported_callables(package)), f"{package} exports no callable"
 

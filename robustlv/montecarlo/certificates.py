@@ -2,7 +2,7 @@
 robust-stability peak.
 
 Either from the slices' analyses as this run makes them (:func:`from_slice_result`, a
-:class:`robustlv.report.run.SliceResult`) or from the ``summary.json`` of a report made at the same
+``robustlv.report.run.SliceResult``) or from the ``summary.json`` of a report made at the same
 uncertainty scale (:func:`from_summary`, ``robustlv montecarlo --mu FILE``). ``summary.json`` keeps 6
 significant digits of ``rs.upper``; the region read from it is shrunk by ``SUMMARY_ROUNDING`` so that the
 rounding never enlarges it.
@@ -40,7 +40,7 @@ class AxisCertificate:
 
 def from_slice_result(result):
     """The :class:`AxisCertificate` of each axis with parameters of a slice's
-    :class:`robustlv.report.run.SliceResult` (its ``summary`` names them, its rs checks hold the bounds)."""
+    ``robustlv.report.run.SliceResult`` (its ``summary`` names them, its rs checks hold the bounds)."""
     rs = {c.axis: c.upper for c in result.checks if isinstance(c, Check) and c.criterion == "rs"}
     return [AxisCertificate(axis=axis, parameters=tuple(entry["parameters"]), rs_upper=rs.get(axis))
             for axis, entry in result.summary["axes"].items() if entry["parameters"]]

@@ -1,5 +1,5 @@
 """Figures of a Monte Carlo run: histograms of each margin and a gain-phase margin scatter (PNG bytes, matplotlib's
-object API on the Agg canvas, reproducible bytes by :func:`robustlv.report.figures.png_bytes`)."""
+object API on the Agg canvas, reproducible bytes by ``robustlv.report.figures.png_bytes``)."""
 
 import numpy as np
 from matplotlib.figure import Figure

@@ -3,7 +3,7 @@ and the figures.
 
 The robust-stability certificates and each axis's parameters come from a report's ``summary.json`` when one
 is given (``mu_summary``), else from the slices' analyses, run as the ``check`` command runs them
-(:func:`robustlv.report.run.slice_runs` without pages, on the same scheduler and cache: a slice
+(``robustlv.report.run.slice_runs`` without pages, on the same scheduler and cache: a slice
 ``robustlv check`` has analysed is read from the cache); see :mod:`robustlv.montecarlo.certificates`. The samples then run in batches of
 ``BATCH_SAMPLES``, one :class:`robustlv.runner.Task` each, keyed by the slice's dataset as loaded, the axis, its
 parameters, the seed, the scale factor and the sample numbers; every sample draws from its own generator
@@ -13,6 +13,8 @@ workers.
 
 import dataclasses
 import json
+import os
+from collections.abc import Sequence
 
 from robustlv import __version__
 from robustlv.data import load_case, write_atomic
@@ -23,6 +25,7 @@ from robustlv.montecarlo.sample import sample_batch
 from robustlv.montecarlo.statistics import certificate_check
 from robustlv.montecarlo.summary import axis_entry, run_header
 from robustlv.report.evaluate import REPORT_POINTS
+from robustlv.runner import ResultCache
 from robustlv.report.run import slice_runs
 from robustlv.report.write import prepare_folder, select_slices
 from robustlv.runner import Task, content_key, run_tasks
@@ -76,8 +79,10 @@ def slice_certificates(case, names, *, mu_summary, scale_uncertainty, points, ru
         analyses
 
 
-def run_montecarlo(case_path, out, *, samples, slices=None, seed=0, scale_uncertainty=1.0, scheduler=None,
-                   workers=None, cache=None, points=REPORT_POINTS, mu_summary=None):
+def run_montecarlo(case_path: str | os.PathLike, out: str | os.PathLike, *, samples: int,
+                   slices: Sequence[str] | None = None, seed: int = 0, scale_uncertainty: float = 1.0,
+                   scheduler: str | None = None, workers: int | None = None, cache: ResultCache | None = None,
+                   points: int = REPORT_POINTS, mu_summary: dict | None = None) -> MonteCarloRun:
     """Draw ``samples`` parameter combinations per slice and axis, evaluate them on the rebuilt vehicle and write
     ``out/montecarlo.json`` with ``<slice>_<axis>_histograms.png`` and ``<slice>_<axis>_scatter.png``.
 

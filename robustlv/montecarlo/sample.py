@@ -11,12 +11,14 @@ runner task.
 """
 
 import dataclasses
+from collections.abc import Sequence
 
 from robustlv.analysis.loop import control_layer_close
 from robustlv.analysis.margins import axis_margins
 from robustlv.analysis.rebuilt import Rebuilder
 from robustlv.control.plant import analysis_vehicle, assemble_plant
 from robustlv.control.slice_analysis import slice_loops
+from robustlv.data import SliceDataset
 from robustlv.montecarlo.draws import draw_sample
 from robustlv.uncertainty import dataset_at, parameter_ranges
 
@@ -56,11 +58,11 @@ class SampleOutcome:
     disk_phase_deg: float
 
     @property
-    def stable(self):
+    def stable(self) -> bool:
         """Every pole of the rebuilt closed loop in the open left half-plane."""
         return self.max_pole_real < 0.0
 
-    def figure(self, name):
+    def figure(self, name: str) -> float:
         """One of :data:`FIGURES`."""
         return getattr(self, name)
 
@@ -113,7 +115,8 @@ class SampleEvaluator:
                              disk_alpha=margins.multiloop.alpha, disk_phase_deg=margins.multiloop.phase_deg)
 
 
-def sample_batch(dataset, axis, names, seed, scale_uncertainty, start, stop):
+def sample_batch(dataset: SliceDataset, axis: str, names: Sequence[str], seed: int, scale_uncertainty: float,
+                 start: int, stop: int) -> tuple[SampleOutcome, ...]:
     """Samples ``start`` to ``stop - 1`` of one slice and axis (a runner task): a tuple of :class:`SampleOutcome`."""
     evaluate = SampleEvaluator(dataset, axis, names, seed, scale_uncertainty)
     return tuple(evaluate(index) for index in range(start, stop))
