@@ -66,7 +66,9 @@ def test_branch_and_bound_peak_as_tight_as_full_effort_everywhere():
     sweep = mu_sweep(system, blocks, omega, options=MuOptions(sdp="never"))
     reference = np.moveaxis(system.frequency_response(sweep.evaluated_omega).complex, -1, 0)
     pointwise = mu(reference, blocks, options=MuOptions(sdp="never"))
-    assert sweep.peak_upper <= pointwise.upper.max() * (1 + 1e-3)
+    assert sweep.evaluated_upper.max() <= pointwise.upper.max() * (1 + 1e-3)
+    # The covering of the axis is at the largest bound evaluated plus cover_rtol.
+    assert sweep.peak_upper <= pointwise.upper.max() * (1 + 1e-3) * (1 + MuOptions().cover_rtol)
     assert np.all(sweep.evaluated_upper >= pointwise.lower * (1 - 1e-9))
     assert sweep.peak_upper >= pointwise.lower.max() * (1 - 1e-9)
 

@@ -20,11 +20,18 @@ class Curve:
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Peak:
-    """The largest upper bound of a curve, refined between grid points."""
+    """The largest upper bound of a curve, refined between grid points.
+
+    ``certified`` is ``"axis"`` when ``upper`` bounds mu at every frequency (a covering of ``[0, inf]`` by
+    ``intervals`` certified intervals, :func:`robustlv.mu.mu_sweep`), ``"grid"`` when only at the frequencies
+    evaluated.
+    """
 
     upper: float
     lower: float
     frequency_rad_s: float
+    certified: str = "grid"
+    intervals: int = 0
 
     @property
     def margin(self):

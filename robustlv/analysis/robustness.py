@@ -90,7 +90,8 @@ def _curve(sweep):
 
 def _peak(sweep):
     return Peak(upper=float(sweep.peak_upper), lower=float(sweep.peak_lower),
-                frequency_rad_s=float(sweep.peak_upper_omega))
+                frequency_rad_s=float(sweep.peak_upper_omega), certified=sweep.certified,
+                intervals=len(sweep.intervals))
 
 
 def _zero_curve(omega):
@@ -140,7 +141,7 @@ def analyse_axis(axis, loop, ifl, scaling, omega, rebuild, *, options=ANALYSIS_M
     if not blocks:
         return AxisRobustness(axis=axis, parameters=(), block_sizes=(), nominal_performance=_curve(np_sweep),
                               robust_stability=_zero_curve(omega), robust_performance=_curve(np_sweep),
-                              np_peak=_peak(np_sweep), rs_peak=Peak(upper=0.0, lower=0.0, frequency_rad_s=0.0),
+                              np_peak=_peak(np_sweep), rs_peak=Peak(upper=0.0, lower=0.0, frequency_rad_s=0.0, certified="axis"),
                               rp_peak=_peak(np_sweep), rs_worst_case=None, rp_worst_case=None)
     structure = [RealScalar(b.size) for b in blocks]
     rs_system = subsystem(system, wp, zp)

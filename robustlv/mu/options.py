@@ -62,6 +62,12 @@ class MuOptions:
         the best lower bound by more than this (relative), to that level.
     box_max : int
         Most sub-boxes per frequency in that branch and bound (0: none).
+    cover_rtol : float
+        The covering of the frequency axis (:mod:`robustlv.mu.covering`) is
+        at the largest bound evaluated times ``1 + cover_rtol``.
+    cover_points : int
+        Most frequencies a sweep of a model adds to close that covering (past
+        it the sweep is certified on its grid only).
     peak_candidates : int
         Number of grid intervals a sweep refines when searching for the peak
         (0: no search between grid points and no local search for the lower
@@ -86,6 +92,8 @@ class MuOptions:
     seed: int = 0
     peak_rtol: float = 1e-5
     peak_candidates: int = 3
+    cover_rtol: float = 5e-4
+    cover_points: int = 200
     box_rtol: float = 0.02
     box_max: int = 32
 
@@ -95,13 +103,13 @@ class MuOptions:
         if isinstance(self.grid_effort, bool) or not isinstance(self.grid_effort, (int, float)) \
                 or not 0 < self.grid_effort <= 1:
             raise MuError(f"MuOptions.grid_effort: found {self.grid_effort!r}; expected a number in (0, 1].")
-        for name in ("gap_rtol", "sdp_rtol", "sweep_sdp_rtol", "lmi_rtol", "peak_rtol", "box_rtol"):
+        for name in ("gap_rtol", "sdp_rtol", "sweep_sdp_rtol", "lmi_rtol", "peak_rtol", "box_rtol", "cover_rtol"):
             value = getattr(self, name)
             if not 0 < value < 1:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a number in (0, 1).")
         for name in ("max_sdp", "upper_iterations", "lower_restarts", "lower_iterations",
                      "search_max_blocks", "search_starts", "peak_candidates", "max_refine", "sdp_max_size",
-                     "box_max"):
+                     "box_max", "cover_points"):
             value = getattr(self, name)
             if not isinstance(value, int) or value < 0:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a non-negative integer.")

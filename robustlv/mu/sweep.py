@@ -34,7 +34,9 @@ import numpy as np
 
 from robustlv.mu.blocks import BlockStructure, ComplexScalar
 from robustlv.mu.bounds import as_structure, exact_upper, fast_upper, search_starts, stack_bounds
+from robustlv.mu.axis_intervals import Realisation
 from robustlv.mu.certificate import certify
+from robustlv.mu.covering import ScaledPoint, cover_axis
 from robustlv.mu.lower import lower_bound, verified_lower
 from robustlv.mu.lower_search import local_search
 from robustlv.mu.errors import MuError
@@ -57,6 +59,9 @@ BETWEEN_SPAN = 1.05
 (:func:`_between`; the analysis grid's is 1.04)."""
 BETWEEN_RTOL = 1e-2
 """Largest excess of such a point's bound over its larger neighbour's that is kept without optimisation."""
+COVER_ROUNDS = 4
+"""Most coverings of the axis a sweep tries: after each that stops at a peak its frequencies missed, the peak is
+zoomed in on (as a grid candidate is) and the covering starts again at the new level."""
 SPIKE_STARTS = 4
 """Random structured starts of the local search over (real parameters, frequency) in an interval."""
 
@@ -88,6 +93,16 @@ class MuSweep:
     box_partitions : tuple of (float, BoxCertificate)
         Each frequency whose upper bound the box branch and bound certified, with
         its certificate (sorted by frequency): a start for a frequency next to it.
+    intervals : tuple of FrequencyInterval
+        For a model: closed intervals ``(omega_low, omega_high, upper)`` in order,
+        each with the scalings that certify ``mu <= upper`` on all of it
+        (:mod:`robustlv.mu.covering`); empty for frequency-response data.
+    certified : str
+        ``"axis"`` when ``intervals`` cover ``[0, inf]``: then ``peak_upper``
+        is their largest ``upper``, a bound of mu at every frequency.
+        ``"grid"`` for frequency-response data or a covering that did not close
+        within ``options.cover_points`` added frequencies: then ``peak_upper``
+        bounds mu at the frequencies evaluated only.
     """
 
     omega: np.ndarray
@@ -102,6 +117,8 @@ class MuSweep:
     evaluated_upper: np.ndarray
     evaluated_lower: np.ndarray
     box_partitions: tuple = ()
+    intervals: tuple = ()
+    certified: str = "grid"
 
 
 def _check_stable(system):
@@ -329,6 +346,9 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None, known
     fast = replace(options, sdp="never")
     points = _Points()
     grid = _grid_bounds(points, structure, omega, m, fast, progress)
+    if matrix_at is not None and omega[0] > 0:
+        # The covering starts at 0 rad/s: the peak search sees that frequency too.
+        _evaluate(points, structure, np.zeros(1), matrix_at(np.zeros(1)), fast)
     if known_lower is not None and matrix_at is not None and np.isfinite(known_lower[1]):
         _add_known(points, structure, matrix_at, known_lower, fast)
     searched = not structure.is_complex and len(structure.blocks) <= options.search_max_blocks
@@ -366,14 +386,47 @@ def mu_sweep(system, blocks, omega, *, options=MuOptions(), progress=None, known
     certificates = {}
     if not structure.is_complex and options.box_max:
         certificates = _box_refine(points, structure, options)
+    partitions = tuple(sorted(((points.omega[i], c) for i, c in certificates.items()), key=lambda pair: pair[0]))
+    covering = None
+    if matrix_at is not None:
+        added = ()
+        for round_ in range(COVER_ROUNDS):
+            covering = _covering(points, structure, system, certificates, partitions, options, added,
+                                 final=round_ == COVER_ROUNDS - 1)
+            added += covering.added
+            if covering.rise is None:
+                break
+            low, high = covering.rise
+            _zoom(points, structure, matrix_at, low, min(high, 2 * low + 1.0), fast, options.peak_rtol)
+            _refine(points, structure, options, max(points.lower), (options.max_refine, None))
     all_omega, all_upper, all_lower = (np.array(x) for x in (points.omega, points.upper, points.lower))
     best = int(np.argmax(all_lower))
     top = int(np.argmax(all_upper))
     order = np.argsort(all_omega, kind="stable")
+    peak_upper, peak_upper_omega = float(all_upper[top]), float(all_omega[top])
+    if covering is not None and covering.complete:
+        peak_upper = covering.upper
     return MuSweep(omega, all_upper[grid], all_lower[grid], float(all_lower[best]), float(all_omega[best]),
-                   points.delta[best], float(all_upper[top]), float(all_omega[top]),
-                   all_omega[order], all_upper[order], all_lower[order],
-                   tuple(sorted(((points.omega[i], c) for i, c in certificates.items()), key=lambda pair: pair[0])))
+                   points.delta[best], peak_upper, peak_upper_omega,
+                   all_omega[order], all_upper[order], all_lower[order], partitions,
+                   () if covering is None else covering.intervals,
+                   "axis" if covering is not None and covering.complete else "grid")
+
+
+def _covering(points, structure, system, certificates, partitions, options, added, final):
+    """:func:`robustlv.mu.covering.cover_axis` from every frequency evaluated (its D,G scalings, or its box
+    partition where the box branch and bound certified it) and those an earlier covering ``added``."""
+    realisation = Realisation.padded(structure, system.A, system.B, system.C, system.D)
+    scaled = []
+    for i, w in enumerate(points.omega):
+        mp = structure.pad(points.matrix[i][None])[0]
+        scaled.append(ScaledPoint(w, mp, points.upper[i], points.d[i], points.g[i], points.warm[i],
+                                  certificates.get(i)))
+    box_level = None
+    if certificates:
+        box_level = max(points.upper[i] for i in certificates)
+    return cover_axis(structure, realisation, scaled + list(added), options, options.cover_points, box_level,
+                      partitions, final)
 
 
 def _add_known(points, structure, matrix_at, known, options):
@@ -421,6 +474,7 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
     """
     cold = hi > BETWEEN_SPAN * lo
     known = max(points.lower)
+    scale = hi
     while True:
         count = _ZOOM_POINTS_COLD if cold else _ZOOM_POINTS_WARM
         w = np.linspace(lo, hi, count)
@@ -431,7 +485,7 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
         score = low if low.max() > 0 else up
         centre = w[int(np.argmax(score))]
         step = (hi - lo) / (count - 1)
-        if step <= rtol * max(centre, 1e-300):
+        if step <= rtol * max(centre, scale):
             return
         lo, hi = max(centre - step, lo), min(centre + step, hi)
 

@@ -61,7 +61,7 @@ class BoxCertificate:
     bounds: np.ndarray
 
 
-def _recentred(structure, mp, beta, centre, half):
+def recentred(structure, mp, beta, centre, half):
     """``M' = (I - M C)^-1 M R`` for sub-boxes (k, n_blocks) in box coordinates, and ``sigma_min(I - M C)``
     (``mp`` one matrix, or one per sub-box)."""
     expand = np.repeat(np.arange(len(structure.blocks)), structure.padded_sizes)
@@ -73,7 +73,7 @@ def _recentred(structure, mp, beta, centre, half):
 
 def _bounds(structure, mp, beta, centre, half, iterations, warm, lmi_rtol):
     """Certified D,G bounds of the sub-boxes' ``M'`` (inf where the centre is singular) and the scalings reached."""
-    m_box, smallest = _recentred(structure, mp, beta, centre, half)
+    m_box, smallest = recentred(structure, mp, beta, centre, half)
     upper, _, _, reached = fast_upper(structure, m_box, iterations, warm, lmi_rtol)
     return np.where(smallest > SINGULAR_CENTRE, upper, np.inf), reached
 
@@ -141,7 +141,7 @@ def box_certificate(structure, mp, beta, *, iterations, max_boxes, start=None, l
         if worst[0] < 1 or boxes + 2 > max_boxes or not np.isfinite(worst[0]):
             break
         leaves.pop(0)
-        m_box, _ = _recentred(structure, mp, beta, worst[1][None], worst[2][None])
+        m_box, _ = recentred(structure, mp, beta, worst[1][None], worst[2][None])
         coupling = np.where(real, _self_coupling(structure, m_box[0]), -np.inf)
         candidates = [i for i in np.argsort(-coupling)[:BOX_CANDIDATES] if real[i]]
         c_try = np.repeat(worst[1][None], 2 * len(candidates), axis=0)

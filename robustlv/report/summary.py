@@ -54,16 +54,23 @@ def margins_summary(margins, axis):
             "loop": weakest}
 
 
+def certified_summary(peak):
+    """Where a peak's upper bound holds: ``certified`` ``"axis"`` (every frequency, by ``intervals`` certified
+    intervals covering ``[0, inf]``) or ``"grid"`` (the frequencies evaluated only)."""
+    return {"certified": peak.certified, "intervals": int(peak.intervals)}
+
+
 def axis_summary(result, margins, checks):
     """One axis of a slice: NP, RS and RP peaks, margins, worst cases, its verdict from ``checks`` (the axis's
     :class:`~robustlv.report.verdict.Check` list) and the design's waivers of its failing criteria (criterion to
     reason)."""
     return {
-        "np": {"peak": number(result.np_peak.upper), "freq_rad_s": number(result.np_peak.frequency_rad_s)},
+        "np": {"peak": number(result.np_peak.upper), "freq_rad_s": number(result.np_peak.frequency_rad_s),
+               **certified_summary(result.np_peak)},
         "rs": {"upper": number(result.rs_peak.upper), "lower": number(result.rs_peak.lower),
-               "freq_rad_s": number(result.rs_peak.frequency_rad_s)},
+               "freq_rad_s": number(result.rs_peak.frequency_rad_s), **certified_summary(result.rs_peak)},
         "rp": {"upper": number(result.rp_peak.upper), "lower": number(result.rp_peak.lower),
-               "freq_rad_s": number(result.rp_peak.frequency_rad_s)},
+               "freq_rad_s": number(result.rp_peak.frequency_rad_s), **certified_summary(result.rp_peak)},
         "margins": margins_summary(margins, result.axis) if margins is not None else None,
         "worst_case": {"rs": worst_case_summary(result.rs_worst_case),
                        "rp": worst_case_summary(result.rp_worst_case)},

@@ -1,7 +1,9 @@
 """Pass/fail verdicts from certified bounds, and JUnit XML for CI systems.
 
-A pass needs the certified upper bound below the limit (then the pass is a
-proof); a fail is proven when the attained lower bound reaches the limit; when
+A pass needs the certified upper bound below the limit and certified at every
+frequency (a covering of the whole axis, ``certified == "axis"``: then the pass
+is a proof); an upper bound below the limit certified only at the frequencies
+evaluated is GRID_ONLY, not a pass; a fail is proven when the attained lower bound reaches the limit; when
 the bounds straddle the limit the check fails, saying it is not proven either way.
 A check that does not pass but that the slice's design waives (its owner accepts
 it, with a reason, e.g. cleared by non-linear simulation) is WAIVED: shown with
@@ -12,6 +14,7 @@ import dataclasses
 from xml.sax.saxutils import escape, quoteattr
 
 PASS, FAIL, STRADDLE, WAIVED = "PASS", "FAIL", "FAIL (bounds straddle the limit)", "WAIVED"
+GRID_ONLY = "FAIL (upper bound certified on the grid only)"
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -26,12 +29,13 @@ class Check:
     freq_rad_s: float
     limit: float
     waiver: str | None = None
+    certified: str = "axis"
 
     @property
     def verdict(self):
-        """PASS, FAIL or STRADDLE from the bounds alone."""
+        """PASS, FAIL, STRADDLE or GRID_ONLY from the bounds and where the upper bound holds."""
         if self.upper < self.limit:
-            return PASS
+            return PASS if self.certified == "axis" else GRID_ONLY
         if self.lower >= self.limit:
             return FAIL
         return STRADDLE
@@ -49,7 +53,10 @@ class Check:
     def line(self):
         """One human line: value, bounds, frequency and the verdict with its reason."""
         if self.verdict == PASS:
-            why = f"certified upper bound {self.upper:.4f} < {self.limit:g}"
+            why = f"certified upper bound {self.upper:.4f} < {self.limit:g} at every frequency"
+        elif self.verdict == GRID_ONLY:
+            why = (f"upper bound {self.upper:.4f} < {self.limit:g} certified at the frequencies evaluated only "
+                   "(no covering of the whole axis)")
         elif self.verdict == FAIL:
             why = f"attained lower bound {self.lower:.4f} >= {self.limit:g} (a perturbation inside the set breaks it)"
         else:
@@ -89,7 +96,7 @@ def checks_of(name, robustness, limit=1.0, design=None):
         peaks = {"np": result.np_peak, "rs": result.rs_peak, "rp": result.rp_peak}
         for criterion, peak in peaks.items():
             out.append(Check(slice=name, axis=axis, criterion=criterion, upper=peak.upper, lower=peak.lower,
-                             freq_rad_s=peak.frequency_rad_s, limit=limit,
+                             freq_rad_s=peak.frequency_rad_s, limit=limit, certified=peak.certified,
                              waiver=None if design is None else design.waiver_for(axis, criterion)))
     return out
 

@@ -1,0 +1,156 @@
+"""The covering of the whole frequency axis by certified intervals (robustlv.mu.covering).
+
+Every check is against something independent of the D,G machinery: the sign changes of the
+certificate's eigenvalues on a dense grid, slycot's H-infinity norm (ab13dd, through
+python-control), and mu known exactly at each frequency (Packard & Doyle 1993: sigma_max for one
+full complex block, the spectral radius for a repeated complex scalar, the largest real
+eigenvalue in modulus for a repeated real scalar), or by brute force over the parameters.
+"""
+
+import control
+import numpy as np
+import pytest
+
+from robustlv.mu import BlockStructure, ComplexFull, ComplexScalar, MuOptions, RealScalar, mu_sweep
+from robustlv.mu.axis_intervals import Realisation, crossings
+from robustlv.mu.certificate import lmi_matrix
+
+GRID = np.logspace(-1, 2, 10)
+"""A coarse grid: the lightly damped modes are placed between its points."""
+FAST = MuOptions(sdp="never", upper_iterations=40, lower_restarts=1, lower_iterations=20, peak_candidates=1)
+SYSTEMS = 60
+"""Random systems per structure (four structures: 240 in all)."""
+
+
+def _lightly_damped(rng, size):
+    """A stable system with ``size`` inputs and outputs: a real pole and two lightly damped modes (damping
+    1e-3 to 1e-2), each at a frequency between two points of ``GRID``, in modal form."""
+    blocks = [np.array([[-rng.uniform(0.2, 5.0)]])]
+    for _ in range(2):
+        i = rng.integers(0, GRID.size - 1)
+        w = GRID[i] * (GRID[i + 1] / GRID[i]) ** rng.uniform(0.2, 0.8)
+        zeta = 10 ** rng.uniform(-3, -2)
+        blocks.append(np.array([[-zeta * w, w], [-w, -zeta * w]]))
+    a = np.block([[blocks[i] if i == j else np.zeros((blocks[i].shape[0], blocks[j].shape[0]))
+                   for j in range(len(blocks))] for i in range(len(blocks))])
+    n = a.shape[0]
+    scale = np.abs(np.diag(a)).repeat(1)[:, None]
+    b = rng.standard_normal((n, size)) * np.sqrt(scale)
+    c = rng.standard_normal((size, n)) * np.sqrt(scale.T) * 0.1
+    d = 0.1 * rng.standard_normal((size, size))
+    return control.ss(a, b, c, d)
+
+
+def _dense_response(system):
+    """``M(j w)`` on a grid dense around every mode (1e-5 relative steps within 5 % of each) and log-spaced
+    elsewhere, with 0 rad/s."""
+    poles = np.abs(np.linalg.eigvals(system.A))
+    near = [w * (1 + np.linspace(-0.05, 0.05, 10001)) for w in poles]
+    omega = np.sort(np.concatenate([[0.0], np.logspace(-3, 4, 4000)] + near))
+    return np.moveaxis(system.frequency_response(omega).complex, -1, 0)
+
+
+def test_crossings_are_the_sign_changes_of_the_certificate():
+    # Independent: the eigenvalues of the LMI matrix on a dense grid change sign (det = 0) exactly at the
+    # Hamiltonian's imaginary-axis eigenvalues.
+    rng = np.random.default_rng(3)
+    structure = BlockStructure.from_blocks([RealScalar(1), ComplexScalar(1), RealScalar(1)])
+    for _ in range(5):
+        system = control.rss(6, 3, 3)
+        realisation = Realisation.padded(structure, system.A, system.B, system.C, system.D)
+        d = np.diag(rng.uniform(0.5, 2.0, 3)).astype(complex)
+        g = np.diag([rng.normal(), 0.0, rng.normal()]).astype(complex)
+        omega = np.linspace(0, 20, 40001)
+        a, b, c = (np.asarray(x) for x in (system.A, system.B, system.C))
+        resolvent = np.linalg.solve(1j * omega[:, None, None] * np.eye(a.shape[0]) - a, np.broadcast_to(b, (omega.size,) + b.shape))
+        m = c @ resolvent + np.asarray(system.D)
+        lam = np.linalg.eigvalsh(lmi_matrix(m, np.broadcast_to(d, m.shape), np.broadcast_to(g, m.shape),
+                                            np.ones(omega.size)))
+        changes = omega[np.flatnonzero(np.diff(np.sign(lam).prod(axis=1)) != 0)]
+        found = crossings(realisation, d, g, 1.0)
+        found = found[found < 20]
+        assert found.size == changes.size
+        assert np.allclose(found, changes, atol=2 * (omega[1] - omega[0]))
+
+
+def _check_covering(sweep):
+    if sweep.certified != "axis":
+        return False
+    ends = [(i.omega_low, i.omega_high) for i in sweep.intervals]
+    assert ends[0][0] == 0.0 and ends[-1][1] == np.inf
+    assert all(ends[k][1] >= ends[k + 1][0] for k in range(len(ends) - 1))
+    assert sweep.peak_upper == pytest.approx(max(i.upper for i in sweep.intervals), rel=1e-12)
+    return True
+
+
+def test_full_complex_block_peak_is_above_the_hinf_norm():
+    # One full complex block: mu = sigma_max, so the supremum is the H-infinity norm (slycot ab13dd).
+    rng = np.random.default_rng(10)
+    for _ in range(SYSTEMS):
+        system = _lightly_damped(rng, 2)
+        sweep = mu_sweep(system, [ComplexFull(2, 2)], GRID, options=FAST)
+        assert _check_covering(sweep)
+        hinf = control.norm(system, "inf")
+        assert sweep.peak_upper >= hinf * (1 - 1e-9)
+        assert sweep.peak_upper <= hinf * 1.01
+
+
+def _exact_peak(system, kind):
+    m = _dense_response(system)
+    eig = np.linalg.eigvals(m)
+    if kind == "complex":
+        return np.abs(eig).max()
+    real = np.abs(eig.imag) <= 1e-9 * np.maximum(1.0, np.abs(eig))
+    return np.where(real, np.abs(eig.real), 0.0).max()
+
+
+@pytest.mark.parametrize("kind, block", [("complex", ComplexScalar(2)), ("real", RealScalar(2))])
+def test_repeated_scalar_peak_is_above_the_exact_supremum(kind, block):
+    # A repeated complex scalar: mu = spectral radius; a repeated real scalar: the largest |real eigenvalue|
+    # (Packard & Doyle 1993), on a grid dense around every mode.
+    rng = np.random.default_rng(20 if kind == "complex" else 30)
+    closed = 0
+    for _ in range(SYSTEMS):
+        system = _lightly_damped(rng, 2)
+        sweep = mu_sweep(system, [block], GRID, options=FAST)
+        if _check_covering(sweep):
+            closed += 1
+            assert sweep.peak_upper >= _exact_peak(system, kind) * (1 - 1e-9)
+    print(kind, closed)
+    assert closed >= 0.9 * SYSTEMS
+
+
+def _brute_force_mixed(m, count=2001):
+    """mu of 2x2 matrices for ``diag(delta_r, delta_c)`` (real, complex): for each real ``delta_r`` on a grid,
+    ``det(I - M Delta) = 0`` fixes ``delta_c``; ``1 / mu`` is the smallest ``max(|delta_r|, |delta_c|)``."""
+    m11, m22, det = m[:, 0, 0], m[:, 1, 1], np.linalg.det(m)
+    radius = 10.0 / np.maximum(np.linalg.norm(m, 2, axis=(1, 2)), 1e-12)
+    best = np.full(m.shape[0], np.inf)
+    for t in np.linspace(-1, 1, count):
+        dr = t * radius
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dc = np.abs((1 - m11 * dr) / (m22 - det * dr))
+        best = np.minimum(best, np.where(np.isfinite(dc), np.maximum(np.abs(dr), dc), np.inf))
+    # The real parameter alone (delta_c = 0): 1 - m11 delta_r = 0 with m11 real.
+    alone = np.where(np.abs(m11.imag) <= 1e-9 * np.abs(m11), 1.0 / np.abs(m11), np.inf)
+    return 1.0 / np.minimum(best, alone)
+
+
+def test_mixed_real_and_complex_peak_is_above_brute_force():
+    rng = np.random.default_rng(40)
+    closed = 0
+    for _ in range(SYSTEMS):
+        system = _lightly_damped(rng, 2)
+        sweep = mu_sweep(system, [RealScalar(1), ComplexScalar(1)], GRID, options=FAST)
+        if _check_covering(sweep):
+            closed += 1
+            assert sweep.peak_upper >= _brute_force_mixed(_dense_response(system)).max() * (1 - 1e-9)
+    print("mixed", closed)
+    assert closed >= 0.9 * SYSTEMS
+
+
+def test_frequency_response_data_keeps_the_grid_certificate():
+    system = control.rss(3, 2, 2)
+    data = np.moveaxis(system.frequency_response(GRID).complex, -1, 0)
+    sweep = mu_sweep(data, [ComplexFull(2, 2)], GRID)
+    assert sweep.certified == "grid" and sweep.intervals == ()
