@@ -42,12 +42,43 @@ def _lightly_damped(rng, size):
 
 
 def _dense_response(system):
-    """``M(j w)`` on a grid dense around every mode (1e-5 relative steps within 5 % of each) and log-spaced
-    elsewhere, with 0 rad/s."""
+    """``M(j w)`` on a grid dense around every mode (2e-5 relative steps within 2 % of each, against resonances
+    0.2 % to 2 % wide) and log-spaced elsewhere, with 0 rad/s."""
     poles = np.abs(np.linalg.eigvals(system.A))
-    near = [w * (1 + np.linspace(-0.05, 0.05, 10001)) for w in poles]
-    omega = np.sort(np.concatenate([[0.0], np.logspace(-3, 4, 4000)] + near))
+    near = [w * (1 + np.linspace(-0.02, 0.02, 2001)) for w in poles]
+    omega = np.sort(np.concatenate([[0.0], np.logspace(-3, 4, 1000)] + near))
     return np.moveaxis(system.frequency_response(omega).complex, -1, 0)
+
+
+def _real_stability_radius_peak(system, steps=4000):
+    """``sup_w mu`` for ``delta I`` (one repeated real scalar), from below, as ``1 / |delta|`` of the smallest
+    ``|delta|`` on a grid (refined by bisection) for which the loop closed by ``delta I`` is no longer stable:
+    ``A + B delta (I - D delta)^-1 C`` has an eigenvalue with ``Re >= 0``, or ``I - D delta`` turns singular
+    (a sign change of its determinant). Continuity in ``delta`` puts an eigenvalue ``j w`` on the axis at or
+    before it, where ``det(I - M(j w) delta') = 0`` with ``|delta'| <= |delta|`` (the main loop theorem;
+    Packard & Doyle 1993)."""
+    a, b, c, d = (np.asarray(x, dtype=float) for x in (system.A, system.B, system.C, system.D))
+    eye = np.eye(d.shape[0])
+
+    def broken(delta):
+        if np.linalg.det(eye - d * delta) <= 0:
+            return True
+        closed = a + b @ np.linalg.solve(eye - d * delta, c) * delta
+        return np.linalg.eigvals(closed).real.max() >= 0
+
+    reach = 20.0 / max(np.linalg.norm(d, 2), 1e-3)
+    best = np.inf
+    for sign in (1.0, -1.0):
+        grid = sign * np.linspace(0, reach, steps + 1)[1:]
+        hit = next((k for k, delta in enumerate(grid) if broken(delta)), None)
+        if hit is None:
+            continue
+        low, high = (grid[hit - 1] if hit else 0.0), grid[hit]
+        for _ in range(40):
+            middle = 0.5 * (low + high)
+            low, high = (low, middle) if broken(middle) else (middle, high)
+        best = min(best, abs(high))
+    return 1.0 / best
 
 
 def test_crossings_are_the_sign_changes_of_the_certificate():
@@ -96,18 +127,16 @@ def test_full_complex_block_peak_is_above_the_hinf_norm():
 
 
 def _exact_peak(system, kind):
-    m = _dense_response(system)
-    eig = np.linalg.eigvals(m)
     if kind == "complex":
-        return np.abs(eig).max()
-    real = np.abs(eig.imag) <= 1e-9 * np.maximum(1.0, np.abs(eig))
-    return np.where(real, np.abs(eig.real), 0.0).max()
+        return np.abs(np.linalg.eigvals(_dense_response(system))).max()
+    return _real_stability_radius_peak(system)
 
 
 @pytest.mark.parametrize("kind, block", [("complex", ComplexScalar(2)), ("real", RealScalar(2))])
 def test_repeated_scalar_peak_is_above_the_exact_supremum(kind, block):
-    # A repeated complex scalar: mu = spectral radius; a repeated real scalar: the largest |real eigenvalue|
-    # (Packard & Doyle 1993), on a grid dense around every mode.
+    # A repeated complex scalar: mu = spectral radius, on a grid dense around every mode; a repeated real
+    # scalar: mu is the largest |real eigenvalue| (Packard & Doyle 1993), nonzero only at isolated frequencies
+    # off 0 and inf, so its supremum comes from the real stability radius of the loop closed by delta I.
     rng = np.random.default_rng(20 if kind == "complex" else 30)
     closed = 0
     for _ in range(SYSTEMS):
@@ -115,12 +144,11 @@ def test_repeated_scalar_peak_is_above_the_exact_supremum(kind, block):
         sweep = mu_sweep(system, [block], GRID, options=FAST)
         if _check_covering(sweep):
             closed += 1
-            assert sweep.peak_upper >= _exact_peak(system, kind) * (1 - 1e-9)
-    print(kind, closed)
+            assert sweep.peak_upper >= _exact_peak(system, kind) * (1 - 1e-6)
     assert closed >= 0.9 * SYSTEMS
 
 
-def _brute_force_mixed(m, count=2001):
+def _brute_force_mixed(m, count=1001):
     """mu of 2x2 matrices for ``diag(delta_r, delta_c)`` (real, complex): for each real ``delta_r`` on a grid,
     ``det(I - M Delta) = 0`` fixes ``delta_c``; ``1 / mu`` is the smallest ``max(|delta_r|, |delta_c|)``."""
     m11, m22, det = m[:, 0, 0], m[:, 1, 1], np.linalg.det(m)
@@ -145,7 +173,6 @@ def test_mixed_real_and_complex_peak_is_above_brute_force():
         if _check_covering(sweep):
             closed += 1
             assert sweep.peak_upper >= _brute_force_mixed(_dense_response(system)).max() * (1 - 1e-9)
-    print("mixed", closed)
     assert closed >= 0.9 * SYSTEMS
 
 

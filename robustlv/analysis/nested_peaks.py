@@ -53,7 +53,8 @@ def with_frequencies(sweep, system, blocks, omegas, options):
                    evaluated_upper=np.concatenate([sweep.evaluated_upper, upper])[order],
                    evaluated_lower=np.concatenate([sweep.evaluated_lower, lower])[order])
     top = int(np.argmax(upper))
-    if upper[top] > sweep.peak_upper:
+    # A sweep certified on the whole axis keeps its covering's bound: a looser bound at a point does not raise it.
+    if upper[top] > sweep.peak_upper and sweep.certified != "axis":
         changes.update(peak_upper=float(upper[top]), peak_upper_omega=float(omegas[top]))
     best = int(np.argmax(lower))
     if lower[best] > sweep.peak_lower:
@@ -138,7 +139,8 @@ def nested_sweeps(rs, rp, rs_system, rp_system, rs_blocks, rp_blocks, options):
 def _capped_by_performance(rs, rp):
     """``rs`` with its upper bound lowered to RP's at every frequency both evaluated (``mu_RS <= mu_RP``
     there, so a certified RP bound is an RS bound), never below RS's own lower bound there; its peak
-    upper bound is then the largest over its frequencies again."""
+    upper bound is then the largest over its frequencies again; for a sweep certified on the whole axis, the
+    smaller of its covering's bound and RP's (an RP covering bounds ``mu_RS`` at every frequency too)."""
     rp_upper = {}
     for w, up in zip(rp.evaluated_omega.tolist(), rp.evaluated_upper.tolist()):
         rp_upper[w] = min(up, rp_upper.get(w, np.inf))
@@ -147,5 +149,10 @@ def _capped_by_performance(rs, rp):
     grid_cap = np.array([rp_upper.get(w, np.inf) for w in rs.omega.tolist()])
     grid = np.maximum(np.minimum(rs.upper, grid_cap), rs.lower)
     top = int(np.argmax(evaluated))
-    return dataclasses.replace(rs, upper=grid, evaluated_upper=evaluated, peak_upper=float(evaluated[top]),
-                               peak_upper_omega=float(rs.evaluated_omega[top]))
+    peak_upper, peak_upper_omega = float(evaluated[top]), float(rs.evaluated_omega[top])
+    if rs.certified == "axis":
+        peak_upper, peak_upper_omega = rs.peak_upper, rs.peak_upper_omega
+        if rp.certified == "axis" and rp.peak_upper < peak_upper:
+            peak_upper, peak_upper_omega = rp.peak_upper, rp.peak_upper_omega
+    return dataclasses.replace(rs, upper=grid, evaluated_upper=evaluated, peak_upper=peak_upper,
+                               peak_upper_omega=peak_upper_omega)

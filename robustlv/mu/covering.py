@@ -1,23 +1,33 @@
 """A covering of the whole frequency axis ``[0, inf]`` by intervals with certified mu upper bounds.
 
 Each frequency a sweep evaluated has scalings that certify its upper bound
-there; with the bound raised to a level, the same scalings certify that level
-on a whole interval around it, found exactly from the state-space realisation
-(:mod:`robustlv.mu.axis_intervals`). The covering runs from 0 to infinity:
-from the left end ``pos`` of what is not yet covered it takes, among the
-frequencies evaluated at or past ``pos`` (offsets 0, 1, 3, 7, ... in their
-order, while their intervals still reach back to ``pos``), the interval that
-reaches farthest; where none reaches ``pos``, the bound is computed at ``pos``
-itself (the full fast optimisation, warm started from the nearest frequency)
-and its interval taken. ``M(inf)`` (the feedthrough) is one of the
-frequencies, so the last interval can close at infinity.
+there; at a level above that bound, the same scalings certify the level on a
+whole interval around it, found exactly from the state-space realisation
+(:mod:`robustlv.mu.axis_intervals`). The level is one for the whole covering:
+the largest bound evaluated times ``1 + cover_rtol`` (so the covering's bound
+is within ``cover_rtol`` of the largest pointwise one), and never below
+``LEVEL_FLOOR`` times the largest ``sigma_max(M)`` (real mu can be 0 off
+isolated frequencies).
 
-The level of an interval is its frequency's bound times ``1 + COVER_STEP``
-(at least ``COVER_FLOOR`` times the covering level, at most the covering
-level), and the covering level is the largest bound evaluated times ``1 +
-cover_rtol``: intervals are wide where mu is low and the largest ``upper`` is
-within ``cover_rtol`` of the largest pointwise bound. A frequency certified by
-the branch and bound over the real-parameter box
+The covering runs from 0 to infinity. From the left end ``pos`` of what is not
+yet covered it takes, among the frequency just below ``pos`` and those at or
+past it (offsets 0, 1, 3, 7, ... in their order, while their intervals still
+reach back to ``pos``), the interval that reaches farthest. Where none does,
+the bound is computed at ``pos`` itself (warm started from the nearest
+frequency) and its interval taken. ``M(inf)`` (the feedthrough) is one of the
+frequencies, so the last interval can close at infinity. Two rules handle
+what a grid hides:
+
+- a bound found there above every bound known is a peak the sweep missed:
+  the covering stops and says where (``rise``), for the sweep to search it
+  and cover again; on the last attempt the level is raised to that bound
+  times ``1 + COVER_STEP`` instead;
+- intervals that keep ending at one frequency close in on a jump of real mu
+  (its optimal ``G`` grows without bound there): the bound is computed at
+  that end with other scalings too (a cold start, and ``G = 0``), and after
+  ``STALLS`` such frequencies in a row the level is raised by ``COVER_STEP``.
+
+A frequency certified by the branch and bound over the real-parameter box
 (:mod:`robustlv.mu.upper_box`) gives the intersection of the intervals of its
 sub-boxes, each the interval of the D,G certificate of the recentred problem
 ``M' = (I - M C)^-1 M R`` (a state-space system too), cut where ``I - M C``
@@ -188,7 +198,8 @@ class _Cover:
 
     def reach(self, pos):
         """The interval reaching farthest past ``pos`` among those of the frequency just below ``pos`` and of
-        the frequencies at or past it at offsets 0, 1, 3, 7, ... (while they still contain ``pos``)."""
+        the frequencies at or past it at offsets 0, 1, 3, 7, ... (while they still contain ``pos``; a frequency
+        whose certificate gives no interval is passed over)."""
         start = bisect.bisect_left(self.omegas, pos)
         best = None
         if start > 0:
@@ -198,9 +209,9 @@ class _Cover:
         offset = 0
         while start + offset < len(self.points):
             found = self.interval(start + offset)
-            if found is None or found.omega_low > pos:
+            if found is not None and found.omega_low > pos:
                 break
-            if best is None or found.omega_high > best.omega_high:
+            if found is not None and (best is None or found.omega_high > best.omega_high):
                 best = found
             offset = 2 * offset + 1
         return best
