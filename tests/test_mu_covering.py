@@ -18,8 +18,11 @@ from robustlv.mu.certificate import lmi_matrix
 GRID = np.logspace(-1, 2, 10)
 """A coarse grid: the lightly damped modes are placed between its points."""
 FAST = MuOptions(sdp="never", upper_iterations=40, lower_restarts=1, lower_iterations=20, peak_candidates=1)
-SYSTEMS = 60
-"""Random systems per structure (four structures: 240 in all)."""
+SYSTEMS = 30
+"""Random systems per structure in the default suite (four structures: 120 in all)."""
+SYSTEMS_SLOW = 60
+"""The same seeds continued, marked slow (240 in all)."""
+COUNTS = [SYSTEMS, pytest.param(SYSTEMS_SLOW, marks=pytest.mark.slow)]
 
 
 def _lightly_damped(rng, size):
@@ -114,10 +117,11 @@ def _check_covering(sweep):
     return True
 
 
-def test_full_complex_block_peak_is_above_the_hinf_norm():
+@pytest.mark.parametrize("count", COUNTS)
+def test_full_complex_block_peak_is_above_the_hinf_norm(count):
     # One full complex block: mu = sigma_max, so the supremum is the H-infinity norm (slycot ab13dd).
     rng = np.random.default_rng(10)
-    for _ in range(SYSTEMS):
+    for _ in range(count):
         system = _lightly_damped(rng, 2)
         sweep = mu_sweep(system, [ComplexFull(2, 2)], GRID, options=FAST)
         assert _check_covering(sweep)
@@ -132,20 +136,21 @@ def _exact_peak(system, kind):
     return _real_stability_radius_peak(system)
 
 
+@pytest.mark.parametrize("count", COUNTS)
 @pytest.mark.parametrize("kind, block", [("complex", ComplexScalar(2)), ("real", RealScalar(2))])
-def test_repeated_scalar_peak_is_above_the_exact_supremum(kind, block):
+def test_repeated_scalar_peak_is_above_the_exact_supremum(kind, block, count):
     # A repeated complex scalar: mu = spectral radius, on a grid dense around every mode; a repeated real
     # scalar: mu is the largest |real eigenvalue| (Packard & Doyle 1993), nonzero only at isolated frequencies
     # off 0 and inf, so its supremum comes from the real stability radius of the loop closed by delta I.
     rng = np.random.default_rng(20 if kind == "complex" else 30)
     closed = 0
-    for _ in range(SYSTEMS):
+    for _ in range(count):
         system = _lightly_damped(rng, 2)
         sweep = mu_sweep(system, [block], GRID, options=FAST)
         if _check_covering(sweep):
             closed += 1
             assert sweep.peak_upper >= _exact_peak(system, kind) * (1 - 1e-6)
-    assert closed >= 0.9 * SYSTEMS
+    assert closed >= 0.9 * count
 
 
 def _brute_force_mixed(m, count=1001):
@@ -164,16 +169,19 @@ def _brute_force_mixed(m, count=1001):
     return 1.0 / np.minimum(best, alone)
 
 
-def test_mixed_real_and_complex_peak_is_above_brute_force():
+@pytest.mark.parametrize("count", COUNTS)
+def test_mixed_real_and_complex_peak_is_above_brute_force(count):
+    # diag(real scalar, complex scalar): mu by brute force over the real parameter (a lower bound of the
+    # supremum, from perturbations that make I - M Delta singular).
     rng = np.random.default_rng(40)
     closed = 0
-    for _ in range(SYSTEMS):
+    for _ in range(count):
         system = _lightly_damped(rng, 2)
         sweep = mu_sweep(system, [RealScalar(1), ComplexScalar(1)], GRID, options=FAST)
         if _check_covering(sweep):
             closed += 1
             assert sweep.peak_upper >= _brute_force_mixed(_dense_response(system)).max() * (1 - 1e-9)
-    assert closed >= 0.9 * SYSTEMS
+    assert closed >= 0.9 * count
 
 
 def test_frequency_response_data_keeps_the_grid_certificate():
