@@ -11,7 +11,14 @@ import control
 import numpy as np
 import pytest
 
-from robustlv.mu import BlockStructure, ComplexFull, ComplexScalar, MuOptions, RealScalar, mu_sweep
+from robustlv.mu import (
+    BlockStructure,
+    ComplexFull,
+    ComplexScalar,
+    MuOptions,
+    RealScalar,
+    mu_sweep,
+)
 from robustlv.mu.axis_intervals import Realisation, crossings
 from robustlv.mu.certificate import lmi_matrix
 
