@@ -8,7 +8,7 @@ the standard library.
 
 import xml.etree.ElementTree as ET
 
-from robustlv.report.verdict import FAIL, PASS, STRADDLE, WAIVED, Check, junit_xml
+from robustlv.report.verdict import FAIL, GRID_ONLY, PASS, STRADDLE, WAIVED, Check, junit_xml
 
 
 def _check(upper, lower, waiver=None):
@@ -20,6 +20,18 @@ def test_verdicts_from_the_bounds():
     assert _check(0.9, 0.8).status == PASS and _check(0.9, 0.8).passed
     assert _check(7.3, 7.3).status == FAIL and not _check(7.3, 7.3).passed
     assert _check(1.2, 0.8).status == STRADDLE and not _check(1.2, 0.8).passed
+
+
+def test_an_upper_bound_certified_on_the_grid_only_is_not_a_pass():
+    """Source: issue 22: ``robustlv check`` passes an axis only on a complete covering of the frequency axis."""
+    grid = Check(slice="T80", axis="pitch", criterion="rp", upper=0.9, lower=0.8, freq_rad_s=0.3, limit=1.0,
+                 certified="grid")
+    assert grid.status == GRID_ONLY and not grid.passed
+    assert "frequencies evaluated only" in grid.line()
+    assert "at every frequency" in _check(0.9, 0.8).line()
+    proven = Check(slice="T80", axis="pitch", criterion="rp", upper=1.3, lower=1.2, freq_rad_s=0.3, limit=1.0,
+                   certified="grid")
+    assert proven.status == FAIL   # a lower bound at the limit fails wherever the upper bound holds
 
 
 def test_a_waiver_lets_a_fail_through_and_says_why():
