@@ -78,6 +78,25 @@ def mixed_against_ab13md(stride=10):
           f"at {peak.peak_omega:.6g} rad/s; ab13md's largest on its grid {reference.max():.6g}")
 
 
+def covering_against_ab13md(stride=10):
+    """The whole-axis covering (robustlv.mu.covering) on the 16x16 mixed problem: the sweep of the model (peak
+    search and covering of [0, inf]) against the sweep of its frequency response on the same grid (grid
+    certificates only), and against AB13MD on every ``stride``-th frequency (extrapolated to the grid)."""
+    blocks = [RealScalar(1)] * 15 + [ComplexScalar(1)]
+    system = _stable(30, 16, 16, seed=1)
+    omega = np.logspace(-2, 2, 400)
+    sub = omega[::stride]
+    _, t_ab = _timed(lambda: _ab13md_curve(frequency_response(system, sub), blocks))
+    data = frequency_response(system, omega)
+    grid, t_grid = _timed(lambda: mu_sweep(data, blocks, omega, options=CURVE))
+    axis, t_axis = _timed(lambda: mu_sweep(system, blocks, omega, options=CURVE))
+    print("whole-axis covering, 16x16, 15 real + 1 complex scalar, 400 frequencies (branch and bound curve)")
+    print(f"  frequency-response sweep (grid only)     {t_grid:8.2f} s   peak upper {grid.peak_upper:.6g}")
+    print(f"  model sweep ({axis.certified}, {len(axis.intervals)} intervals)   {t_axis:8.2f} s   peak upper "
+          f"{axis.peak_upper:.6g}   ratio to the grid sweep {t_axis / t_grid:6.2f}")
+    print(f"  ratio of the model sweep to ab13md(400, extrapolated x{stride}) {t_axis / (stride * t_ab):8.4f}")
+
+
 def complex_against_dkpy(frequencies=20):
     blocks = [ComplexScalar(1)] * 8 + [ComplexFull(2, 2)] * 4
     dk_blocks = [dkpy.ComplexFullBlock(1, 1)] * 8 + [dkpy.ComplexFullBlock(2, 2)] * 4
@@ -112,5 +131,6 @@ def growth():
 
 if __name__ == "__main__":
     mixed_against_ab13md()
+    covering_against_ab13md()
     complex_against_dkpy()
     growth()
