@@ -3,8 +3,9 @@
 Shape::
 
     {"case": ..., "robustlv_version": ..., "slices": {"T80": {"time_s": ..., "qbar_psf": ..., "axes": {
-        "pitch": {"np": {"peak", "freq_rad_s"}, "rs": {"upper", "lower", "freq_rad_s"},
-                  "rp": {"upper", "lower", "freq_rad_s"},
+        "pitch": {"np": {"peak", "freq_rad_s", "certified", "intervals"},
+                  "rs": {"upper", "lower", "freq_rad_s", "certified", "intervals"},
+                  "rp": {"upper", "lower", "freq_rad_s", "certified", "intervals"},
                   "margins": {"loop", "gain_low_db", "gain_high_db", "phase_deg", "delay_s", "crossover_rad_s",
                               "modes": [{"name", "kind", "stabilised", "margin_db" | "margin_deg", "freq_rad_s"}],
                               "nichols_entries": [{"freq_rad_s", "gain_db", "phase_deg", "depth"}],
@@ -80,6 +81,12 @@ def rigid_margins_summary(margins):
             "loop": weakest}
 
 
+def certified_summary(peak):
+    """Where a peak's upper bound holds: ``certified`` ``"axis"`` (every frequency, by ``intervals`` certified
+    intervals covering ``[0, inf]``) or ``"grid"`` (the frequencies evaluated only)."""
+    return {"certified": peak.certified, "intervals": int(peak.intervals)}
+
+
 def mode_summary(mode):
     """One slosh or flex mode: how it is stabilised and its margin."""
     out = {"name": mode.name, "kind": mode.kind, "stabilised": mode.stabilised, "freq_rad_s": number(mode.freq_rad_s)}
@@ -132,11 +139,13 @@ def disk_summary(result, checks):
 
 
 def _peak_bounds(peak):
-    return {"upper": number(peak.upper), "lower": number(peak.lower), "freq_rad_s": number(peak.frequency_rad_s)}
+    return {"upper": number(peak.upper), "lower": number(peak.lower), "freq_rad_s": number(peak.frequency_rad_s),
+            **certified_summary(peak)}
 
 
 AXIS_FIELDS = (
-    ("np", lambda r, c: {"peak": number(r.np_peak.upper), "freq_rad_s": number(r.np_peak.frequency_rad_s)}),
+    ("np", lambda r, c: {"peak": number(r.np_peak.upper), "freq_rad_s": number(r.np_peak.frequency_rad_s),
+                         **certified_summary(r.np_peak)}),
     ("rs", lambda r, c: _peak_bounds(r.rs_peak)),
     ("rp", lambda r, c: _peak_bounds(r.rp_peak)),
     ("margins", margins_summary),

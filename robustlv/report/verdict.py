@@ -1,7 +1,10 @@
 """Pass/fail verdicts of a slice, computed once, and JUnit XML for CI systems.
 
 Two kinds of check. A mu check (:class:`Check`: np, rs, rp) passes when the
-certified upper bound is below the limit (then the pass is a proof); a fail
+certified upper bound is below the limit and certified at every frequency (a
+covering of the whole axis, ``certified == "axis"``: then the pass is a
+proof); an upper bound below the limit certified only at the frequencies
+evaluated (``"grid"``) is GRID_ONLY, not a pass; a fail
 is proven when the attained lower bound reaches the limit; when the bounds
 straddle the limit the check fails, saying it is not proven either way. A
 margin check (:class:`MarginCheck`: margins, disk, and the rebuilt vehicle's
@@ -27,6 +30,7 @@ from xml.sax.saxutils import escape, quoteattr
 from robustlv.data.design import AXES, CRITERIA
 
 PASS, FAIL, STRADDLE, WAIVED = "PASS", "FAIL", "FAIL (bounds straddle the limit)", "WAIVED"
+GRID_ONLY = "FAIL (upper bound certified on the grid only)"
 MU_CRITERIA = ("np", "rs", "rp")
 
 
@@ -44,14 +48,17 @@ class Check:
     waiver: str | None = None
     contradicted: str | None = None
     """Why the rebuilt vehicle contradicts the certificate (an unstable sample inside the certified region)."""
+    certified: str = "axis"
+    """Where the upper bound holds: ``"axis"`` (every frequency) or ``"grid"`` (the frequencies evaluated)."""
 
     @property
     def verdict(self):
-        """PASS, FAIL or STRADDLE from the bounds; FAIL whatever they say when the rebuilt vehicle contradicts them."""
+        """PASS, FAIL, STRADDLE or GRID_ONLY from the bounds and where the upper bound holds; FAIL whatever they
+        say when the rebuilt vehicle contradicts them."""
         if self.contradicted:
             return FAIL
         if self.upper < self.limit:
-            return PASS
+            return PASS if self.certified == "axis" else GRID_ONLY
         if self.lower >= self.limit:
             return FAIL
         return STRADDLE
@@ -74,9 +81,12 @@ class Check:
     def line(self):
         """One human line: value, bounds, frequency and the verdict with its reason."""
         if self.verdict == PASS:
-            why = f"certified upper bound {self.upper:.4f} < {self.limit:g}"
+            why = f"certified upper bound {self.upper:.4f} < {self.limit:g} at every frequency"
         elif self.contradicted:
             why = f"the rebuilt vehicle contradicts the certificate: {self.contradicted}"
+        elif self.verdict == GRID_ONLY:
+            why = (f"upper bound {self.upper:.4f} < {self.limit:g} certified at the frequencies evaluated only "
+                   "(no covering of the whole axis)")
         elif self.verdict == FAIL:
             why = f"attained lower bound {self.lower:.4f} >= {self.limit:g} (a perturbation inside the set breaks it)"
         else:
@@ -174,7 +184,7 @@ def _mu_checks(name, axis, result, waiver):
     contradicted = region.describe() if region is not None and not region.passed else None
     return [Check(slice=name, axis=axis, criterion=criterion, upper=peak.upper, lower=peak.lower,
                   freq_rad_s=peak.frequency_rad_s, limit=1.0, waiver=waiver(criterion),
-                  contradicted=contradicted if criterion == "rs" else None)
+                  contradicted=contradicted if criterion == "rs" else None, certified=peak.certified)
             for criterion, peak in peaks.items()]
 
 
