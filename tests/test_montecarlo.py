@@ -17,7 +17,7 @@ from robustlv.cli.main import main
 from robustlv.data import UncertainParameter, load_case
 from robustlv.errors import DatasetError
 from robustlv.montecarlo import FIGURES, SampleOutcome, run_montecarlo, sample_batch
-from robustlv.montecarlo.certificates import from_slice_result
+from robustlv.montecarlo.certificates import from_slice_result, from_summary
 from robustlv.montecarlo.draws import delta_of_offset, draw_delta
 from robustlv.montecarlo.statistics import certificate_check, margin_percentiles, worst_sample
 from robustlv.report.montecarlo_section import load_montecarlo, montecarlo_section
@@ -36,10 +36,10 @@ def t350():
     return load_case(CLASSIC_CASE).slice(SLICE)
 
 
-def mu_summary(path, rs_upper, scale=1.0):
+def mu_summary(path, rs_upper, scale=1.0, certified="axis"):
     """A report summary holding one pitch certificate for T350."""
     path.write_text(json.dumps({"slices": {SLICE: {"error": None, "scale_uncertainty": scale, "axes": {
-        "pitch": {"rs": {"upper": rs_upper}, "parameters": list(PITCH)}}}}}))
+        "pitch": {"rs": {"upper": rs_upper, "certified": certified}, "parameters": list(PITCH)}}}}}))
     return path
 
 
@@ -138,12 +138,25 @@ def test_percentiles_are_numpys_and_order_statistics():
 
 
 def test_certificates_are_read_from_a_slice_result():
+    """Only a bound certified on the whole frequency axis is a certificate; a grid-only bound certifies nothing."""
     checks = (Check(slice="T1", axis="pitch", criterion="rs", upper=0.731, lower=0.7, freq_rad_s=2.0, limit=1.0),
-              Check(slice="T1", axis="pitch", criterion="np", upper=0.2, lower=0.2, freq_rad_s=2.0, limit=1.0))
+              Check(slice="T1", axis="pitch", criterion="np", upper=0.2, lower=0.2, freq_rad_s=2.0, limit=1.0),
+              Check(slice="T1", axis="lateral", criterion="rs", upper=0.5, lower=0.4, freq_rad_s=2.0, limit=1.0,
+                    certified="grid"))
     result = SliceResult(name="T1", checks=checks, html=None, error=None,
-                         summary={"axes": {"pitch": {"parameters": ["mass", "qbar"]}, "lateral": {"parameters": []}}})
-    (certificate,) = from_slice_result(result)
-    assert certificate.axis == "pitch" and certificate.parameters == ("mass", "qbar") and certificate.rs_upper == 0.731
+                         summary={"axes": {"pitch": {"parameters": ["mass", "qbar"]},
+                                           "lateral": {"parameters": ["izz"]}}})
+    pitch, lateral = from_slice_result(result)
+    assert pitch.axis == "pitch" and pitch.parameters == ("mass", "qbar") and pitch.rs_upper == 0.731
+    assert lateral.parameters == ("izz",) and lateral.rs_upper is None
+
+
+def test_a_grid_only_bound_in_a_summary_is_no_certificate(tmp_path):
+    (entry,) = from_summary(mu_summary(tmp_path / "summary.json", 0.5, certified="grid"), [SLICE], 1.0)
+    (pitch,) = entry.axes
+    assert pitch.rs_upper is None and pitch.parameters == PITCH
+    (entry,) = from_summary(mu_summary(tmp_path / "summary.json", 0.5), [SLICE], 1.0)
+    assert entry.axes[0].rs_upper == pytest.approx(0.5, rel=2e-5) and entry.axes[0].rs_upper > 0.5
 
 
 # --- the command ---------------------------------------------------------------------------------------------

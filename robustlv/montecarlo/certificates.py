@@ -5,7 +5,9 @@ Either from the slices' analyses as this run makes them (:func:`from_slice_resul
 ``robustlv.report.run.SliceResult``) or from the ``summary.json`` of a report made at the same
 uncertainty scale (:func:`from_summary`, ``robustlv montecarlo --mu FILE``). ``summary.json`` keeps 6
 significant digits of ``rs.upper``; the region read from it is shrunk by ``SUMMARY_ROUNDING`` so that the
-rounding never enlarges it.
+rounding never enlarges it. Only a bound certified on the whole frequency axis (``certified = "axis"``) is a
+certificate; a bound that holds on the evaluated frequencies only (``"grid"``) certifies no region, and the axis
+then has none.
 """
 
 import dataclasses
@@ -16,6 +18,8 @@ import pathlib
 from robustlv.errors import DatasetError
 from robustlv.report.verdict import Check
 
+AXIS_CERTIFIED = "axis"
+"""A peak's ``certified`` value when its upper bound holds at every frequency."""
 SUMMARY_ROUNDING = 1e-5
 """Relative amount added to a bound read from ``summary.json`` (more than its 6 digits' rounding)."""
 
@@ -30,7 +34,7 @@ class AxisCertificate:
     parameters : tuple of str
         The uncertain parameters the axis's analysis perturbs (its own and coupled wires).
     rs_upper : float or None
-        Certified upper bound of the robust-stability mu peak (None: none was computed).
+        Upper bound of the robust-stability mu peak certified on the whole frequency axis (None: none).
     """
 
     axis: str
@@ -41,7 +45,8 @@ class AxisCertificate:
 def from_slice_result(result):
     """The :class:`AxisCertificate` of each axis with parameters of a slice's
     ``robustlv.report.run.SliceResult`` (its ``summary`` names them, its rs checks hold the bounds)."""
-    rs = {c.axis: c.upper for c in result.checks if isinstance(c, Check) and c.criterion == "rs"}
+    rs = {c.axis: c.upper for c in result.checks
+          if isinstance(c, Check) and c.criterion == "rs" and c.certified == AXIS_CERTIFIED}
     return [AxisCertificate(axis=axis, parameters=tuple(entry["parameters"]), rs_upper=rs.get(axis))
             for axis, entry in result.summary["axes"].items() if entry["parameters"]]
 
@@ -90,6 +95,8 @@ def from_summary(path, names, scale_uncertainty):
         for axis, data in (entry.get("axes") or {}).items():
             try:
                 parameters, upper = tuple(data["parameters"]), data["rs"]["upper"]
+                if data["rs"].get("certified") != AXIS_CERTIFIED:
+                    upper = None
             except (KeyError, TypeError):
                 raise DatasetError(path, f"slices.{name}.axes.{axis}", "no rs.upper or parameters",
                                    "a report summary's axis entry") from None
