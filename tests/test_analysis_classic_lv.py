@@ -50,8 +50,8 @@ def test_max_q_set_is_the_detailed_set():
 
 
 # T350: the LOX mode is phase-unstable as the reference has it (section 5; robustlv.sim's T350 tests rely on
-# it) and keeps 0.0004 of its 0.002 tank damping, so +5 % LOX frequency or -0.5 ft CG alone destabilise it; the
-# reference clears that slice by the non-linear (pendulum) simulation, not by the linear analysis.
+# it) and, as the reference's, unstable at its 0.002 tank damping, so every end of every parameter leaves it
+# unstable; the reference clears that slice by the non-linear (pendulum) simulation, not by the linear analysis.
 PHASE_UNSTABLE_SLOSH = pytest.mark.xfail(strict=True, reason="T350 LOX slosh mode phase-unstable (reference 5)")
 
 

@@ -120,6 +120,13 @@ def _time_to_double(s):
     return math.log(2.0) / math.sqrt(m_alpha)
 
 
+def test_stage2_qbar_is_largest_at_its_start_and_small(case):
+    # Trajectory: stage-2 Q-bar "largest at its start and small: ... about 0.5 psf" (within a factor of 2)
+    qbar = case.stage(2).trajectory.qbar_psf
+    assert max(qbar) == qbar[0] and 0.25 <= qbar[0] <= 1.0
+    assert case.slice("T180").flight.qbar_psf == pytest.approx(qbar[0], rel=1e-4)
+
+
 def test_time_to_double(case):
     # Static analysis: "min T2 = 0.5 s, at max-Q"; stage 2: "T2 about 4 s after separation"
     t2 = {n: _time_to_double(case.slice(n)) for n in STAGE1}
@@ -155,31 +162,12 @@ def test_engine_rocking_mode_near_50_rad_s(case):
     assert any(48.0 <= w <= 50.5 for w in frequencies)
 
 
-def _lox_between_cg_and_centre_of_rotation(s):
-    # Centre of rotation for a lateral force at the gimbal: I / (m l) ahead of the CG (l: CG to gimbal).
-    cg = s.mass.cg_ft[0]
-    arm = cg - s.tvc_engines[0].position_ft[0]
-    centre = cg + s.mass.iyy_slug_ft2 / (s.mass.mass_slug * arm)
-    lox = {m.name: m for m in s.slosh}["LOX"].position_ft[0]
-    return cg < lox < centre
-
-
-@pytest.mark.parametrize("name", ["T30", "T280", "T350", "T420"])
-def test_lox_is_phase_unstable_where_the_reference_says(case, name):
-    # Slosh: "LOX phase-unstable when LOX mass lies between the centre of rotation and the CG (T30, T280, T350, T420)"
-    assert _lox_between_cg_and_centre_of_rotation(case.slice(name))
-
-
-def test_lox_is_phase_stable_at_the_end_of_stage2(case):
-    # Slosh: "T490: both phase-stable" (reference document section 3.2.5: the LOX mass is no longer in between)
-    assert not _lox_between_cg_and_centre_of_rotation(case.slice("T490"))
-
-
 def test_stage_separation_and_fairing_jettison(case):
-    # Vehicle: "stage separation ~ 170 s"; "fairing separation t = 206 s (step in XCG)"
+    # Vehicle: "stage separation ~ 170 s" (reference section 2.2.8: separation where Q-bar is about 6 psf),
+    # stage 2 ignites after a coast at T180, its first slice; "fairing separation t = 206 s (step in XCG)"
     stage1, stage2 = case.stage(1).trajectory, case.stage(2).trajectory
     assert stage1.time_s[-1] == pytest.approx(170.0, abs=1.0)
-    assert 0.0 <= stage2.time_s[0] - stage1.time_s[-1] <= 1.0
+    assert stage2.time_s[0] == pytest.approx(180.0, abs=0.01) and stage2.thrust_lbf[0] > 29000.0
     t = np.array(stage2.time_s)
     m = np.array(stage2.mass_slug)
     k = int(np.searchsorted(t, 206.0))

@@ -71,7 +71,12 @@ def test_tangent_ogive_volume_and_planform_against_closed_forms():
     # Tangent ogive of length L, base radius R, arc radius rho = (R^2 + L^2) / (2 R):
     # V = pi (rho^2 L - L^3 / 3 - (rho - R) rho^2 asin(L / rho)), planform A = rho^2 asin(L / rho) - (rho - R) L
     # (integrals of pi y^2 and 2 y with y = sqrt(rho^2 - (L - x)^2) + R - rho; sqrt(rho^2 - L^2) = rho - R).
-    from robustlv.casegen.aero import BodyGeometry, nose_centre_of_pressure_ft, nose_volume_ft3, planform
+    from robustlv.casegen.aero import (
+        BodyGeometry,
+        nose_centre_of_pressure_ft,
+        nose_volume_ft3,
+        planform,
+    )
 
     length, radius = 22.0, 6.25
     rho = (radius ** 2 + length ** 2) / (2.0 * radius)
@@ -82,3 +87,32 @@ def test_tangent_ogive_volume_and_planform_against_closed_forms():
     assert planform(body)[0] == pytest.approx(area, rel=1e-6)
     # slender-body centre of pressure l - V / S_base
     assert nose_centre_of_pressure_ft(body) == pytest.approx(length - volume / (math.pi * radius ** 2), rel=1e-6)
+
+
+def _cylinder_frequency_1g(height_ft, radius_ft):
+    # Abramson (NASA SP-106, 1966), first antisymmetric mode of a flat-bottomed cylinder at 1 g.
+    return math.sqrt(XI_1 * 9.80665 / 0.3048 / radius_ft * math.tanh(XI_1 * height_ft / radius_ft))
+
+
+def test_t350_pendulum_is_three_quarters_of_the_tank_radius_at_the_tanks_own_frequency():
+    # Non-linear slosh (T350): "pendulum length about 3/4 of tank radius"; slosh frequency 3.12 rad/s at 1 g.
+    # The pendulum of the case's frequency, l = g0 / w^2, against the tank it swings in; and the cylinder's own
+    # first mode at the LOX depth of T350 (h = m / (rho pi R^2) of the liquid) against the case's 3.12 rad/s.
+    from robustlv.casegen.description import read_description
+    from robustlv.casegen.mass_properties import liquid_height_ft, tank_loads
+    from robustlv.casegen.trajectory import (
+        point_at,
+        remaining_fraction,
+        simulate_ascent,
+    )
+    description = read_description(CASE / "vehicle_description.toml")
+    lox = {t.name: t for t in description.stage2.tanks}["LOX"]
+    t350 = robustlv.load_case(CASE).slice("T350")
+    slosh = {s.name: s for s in t350.slosh}["LOX"]
+    length = 9.80665 / 0.3048 / slosh.frequency_1g_rad_s ** 2
+    assert slosh.tank_radius_ft == lox.radius_ft
+    assert length / lox.radius_ft == pytest.approx(0.75, abs=0.05)
+    ascent = simulate_ascent(description)
+    fill = remaining_fraction(description, point_at([p for p in ascent if p.stage == 2], 350.0))
+    height = liquid_height_ft(description, lox, tank_loads(description, 2, fill)["LOX"])
+    assert _cylinder_frequency_1g(height, lox.radius_ft) == pytest.approx(slosh.frequency_1g_rad_s, rel=0.03)

@@ -7,6 +7,10 @@ slice stable with slosh and flex, rigid-body margins of at least 6 dB and
 published ones, the first bending mode phase-stabilised at T10 (+22 dB
 between two critical points) and the LOX slosh mode phase-unstable at T30
 (LOX between the centre of rotation and the CG) yet stable through its damping.
+The LOX phase pattern is measured through the loop: closed-loop against
+open-loop damping of the LOX mode (robustlv.control.modes.slosh_damping) in the
+analysis loop of each slice. T350 is the one slice the reference leaves
+unstable in the linear model (its LOX mode, at the case's zeta 0.002).
 """
 
 import pytest
@@ -28,9 +32,32 @@ def analyses():
     return {name: analyze_slice(case.slice(name)) for name in SLICES}
 
 
-@pytest.mark.parametrize("name", SLICES)
+@pytest.mark.parametrize("name", [n for n in SLICES if n != "T350"])
 def test_closed_loop_stable_with_slosh_and_flex(analyses, name):
     assert analyses[name].max_real_pole < NEUTRAL_POLE
+
+
+def test_t350_is_unstable_through_its_lox_mode_alone(analyses):
+    """Reference "Non-linear slosh (T350)": the linear LOX mode is unstable at zeta 0.002 (waived in the design file
+    on the pendulum simulation); every other closed-loop pole is stable."""
+    a = analyses["T350"]
+    lox = {s.tank: s for s in a.slosh}["LOX"]
+    assert lox.closed_loop_damping < 0
+    assert a.max_real_pole == pytest.approx(-lox.closed_loop_damping * lox.closed_loop_frequency_rad_s, rel=1e-3)
+
+
+@pytest.mark.parametrize("name", ["T30", "T280", "T350", "T420"])
+def test_lox_phase_unstable_in_the_loop_where_the_reference_says(analyses, name):
+    """Slosh: "LOX phase-unstable when the LOX mass lies between the centre of rotation and the CG (T30, T280,
+    T350, T420)": the loop takes damping from the LOX mode."""
+    lox = {s.tank: s for s in analyses[name].slosh}["LOX"]
+    assert lox.closed_loop_damping < lox.open_loop_damping
+
+
+def test_both_tanks_phase_stable_in_the_loop_at_the_end_of_stage2(analyses):
+    """Slosh: "T490: 0.001 both phase-stable" (reference section 3.2.5): the loop adds damping to both modes."""
+    modes = {s.tank: s for s in analyses["T490"].slosh}
+    assert modes["LOX"].phase_stable and modes["LH2"].phase_stable
 
 
 @pytest.mark.parametrize("name", SLICES)

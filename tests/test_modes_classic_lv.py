@@ -11,10 +11,10 @@ The generated modal data has 5 bending modes of an axisymmetric beam, each in
 pitch and in yaw at the same frequency with the same shapes (one strength per
 y/z pair), and 2 torsion modes (modes 11 and 12), which only the roll torque
 and roll sensing see. With the threshold 0.005 (of the strongest mode)
-robustlv keeps 9 of 12, as the reference does: the bending pairs at 49, 165,
-484 and 898 rad/s and the first torsion mode at 299 rad/s, dropping the pair
-at 1647 rad/s (relative strength 1.9e-3) and the second torsion mode
-(2.6e-3).
+robustlv keeps 9 of 12, as the reference does: the bending pairs at 182, 49
+(the engine rocking pair, relative strength 0.48), 641 and 1204 rad/s (8.0e-3)
+and the first torsion mode at 346 rad/s (1.1e-2), dropping the pair at
+1966 rad/s (1.8e-4) and the second torsion mode (3.8e-3).
 """
 
 import dataclasses
@@ -31,7 +31,7 @@ from robustlv.modes import (ModalPoint, above_threshold, flex_mode_set, load_sel
 from conftest import CLASSIC_CASE, ROOT
 
 STRUCTURE = CLASSIC_CASE / "structure"
-MOD, NOD = STRUCTURE / "stage2_T180_fill097.mod", STRUCTURE / "stage2_T180_fill097.nod"
+MOD, NOD = STRUCTURE / "stage2_T180_fill100.mod", STRUCTURE / "stage2_T180_fill100.nod"
 MAP = ROOT / "tests" / "fixtures" / "modal" / "classic_lv_stage2_map.toml"
 THRESHOLD = 0.005
 
@@ -94,7 +94,7 @@ def test_select_write_on_a_copy_of_the_case(tmp_path, monkeypatch, capsys):
     assert "kept 9 of 12 modes" in capsys.readouterr().out
     dataset = load_case(case).slice("T180")
     assert dataset.flex.modes_file == "../modes/T180_modes.toml" and dataset.flex.n_modes == 9
-    assert [m.number for m in dataset.flex_modes] == [3, 4, 5, 6, 1, 2, 11, 7, 8]
+    assert [m.number for m in dataset.flex_modes] == [3, 4, 1, 2, 5, 6, 11, 7, 8]
     untouched = load_case(CLASSIC_CASE).slice("T180")
     assert dataclasses.replace(dataset, flex=untouched.flex, flex_modes=untouched.flex_modes,
                                source=untouched.source) == untouched

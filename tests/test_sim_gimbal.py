@@ -80,3 +80,17 @@ def test_noise_is_seeded_and_enters_the_shaft_loop(dataset):
     x = h["xy_1"][::1]
     noise = np.array([sigma * np.random.default_rng([7, k]).standard_normal(2)[0] for k in range(x.size - 1)])
     assert x[1:] == pytest.approx(a * x[:-1] + (1 - a) * dataset.actuator.moment_arm_ft * noise, abs=1e-10)
+
+
+def test_the_case_gimbal_friction_holds_a_small_command():
+    """Source: hand check with the case's own friction (no dataset edit): the stage-2 bearing torque is mu F_vac r =
+    0.015 x 29,850 lbf x 0.25 ft = 111.9 ft lbf breakaway (case README, vehicle_description.toml); a 0.01 deg
+    command pushes with 337,500 x 1.745e-4 = 58.9 ft lbf < 111.9, so the nozzle of the case does not move, while
+    without friction it swings to the command (and past it: the rocking mode)."""
+    t350 = load_case("cases/classic_lv").slice("T350")
+    assert t350.actuator.static_friction_ft_lbf == pytest.approx(0.015 * 29850.0 * 0.25, rel=1e-5)
+    assert t350.actuator.dynamic_friction_ft_lbf == pytest.approx(0.01 * 29850.0 * 0.25, rel=1e-5)
+    stuck = _run(gimbal_actuators(t350, friction=True), 0.01, duration=0.5)
+    assert np.all(stuck["dy_1"] == 0.0)
+    free = _run(gimbal_actuators(t350, friction=False), 0.01, duration=0.5)
+    assert np.degrees(np.abs(free["dy_1"])).max() > 0.009

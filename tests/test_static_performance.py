@@ -144,15 +144,32 @@ def test_stage1_reference_figures(stage1):
 
 
 def test_stage2_reference_figures(stage2):
-    # REFERENCE-FIGURES.md: T2 grows after separation; Q-alpha worst early in stage 2; LCDP = 1; Cn-beta-dynamic
-    # negative. (The case's T2 at separation is 1.9 s and its Q-alpha 18 psf-deg, against the reference's
-    # 4 s and 2 psf-deg: its Q-bar at separation, 4.6 psf, is higher; .notes/static-needs.md.)
+    # REFERENCE-FIGURES.md: T2 about 4 s after separation and growing; Q-alpha worst early in stage 2, about
+    # 2 psf-deg (Q-bar about 0.5 psf, within a factor of 2); LCDP = 1; Cn-beta-dynamic negative. T2 grows up to
+    # the fairing jettison at 206 s, where the CG steps aft and T2 steps down (the case README).
     _, perf = stage2
-    early = perf["time_s"] <= perf["time_s"][0] + 30.0
+    early = perf["time_s"] < 206.0
+    assert perf["t2_pitch_s"][0] == pytest.approx(4.0, rel=0.15)
     assert np.all(np.diff(perf["t2_pitch_s"][early]) > 0)
     assert perf.worst("q_alpha_psf_deg")[0] == perf["time_s"][0]
+    assert 1.0 <= perf.worst("q_alpha_psf_deg")[1] <= 4.0
     np.testing.assert_allclose(perf["lcdp"], 1.0, atol=1e-12)
     assert (perf["cn_beta_dynamic_per_rad"] < 0).all()
+
+
+def test_stage2_lcdp_is_one_from_the_mixing_with_a_roll_derivative(stage2):
+    # LCDP = 1 - (Cl_beta / Cn_beta)(N_da / L_da) (Weissman): the case's cylindrical body has Cl_beta = 0 (case README),
+    # so its LCDP = 1 says nothing; with a table Cl_beta of -0.02 per rad it is 1 only because the RCS roll control
+    # makes no yaw moment (N_da = 0), and Cn_beta,dyn moves by -(Izz / Ixx) Cl_beta sin(alpha) (Moul and Paulson).
+    data, perf = stage2
+    table = dataclasses.replace(data.aero_table, cl_beta_per_rad=(-0.02,) * len(data.aero_table.mach))
+    rolled = static_performance(dataclasses.replace(data, aero_table=table))
+    np.testing.assert_allclose(rolled["lcdp"], 1.0, atol=1e-12)
+    masses = np.array(data.trajectory.mass_slug)
+    assert len(masses) == len(perf["time_s"])
+    ratio = np.array([data.mass_table.at("izz_slug_ft2", m) / data.mass_table.at("ixx_slug_ft2", m) for m in masses])
+    np.testing.assert_allclose(rolled["cn_beta_dynamic_per_rad"] - perf["cn_beta_dynamic_per_rad"],
+                               0.02 * ratio * np.sin(np.radians(perf["alpha_deg"])), atol=1e-9)
 
 
 def test_vector_diagrams_decouple_the_axes_and_reach_the_maximum(stage1):

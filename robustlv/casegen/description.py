@@ -9,8 +9,11 @@ reported like a bad dataset.
 
 import dataclasses
 
+from robustlv.casegen.orbit import inclination_deg
+from robustlv.data.orbit import LaunchSite, OrbitTarget
 from robustlv.data.schema import Vec3, from_toml, spec
 from robustlv.data.toml_io import read_toml
+from robustlv.errors import DatasetError
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -18,9 +21,16 @@ class Launch:
     kick_start_s: float = spec("s", "end of the vertical rise", low=0)
     kick_duration_s: float = spec("s", "pitch-over duration", low=0, low_open=True)
     kick_angle_deg: float = spec("deg", "flight-path angle removed in the pitch-over", low=0, high=45)
-    stage2_pitch_up_deg: float = spec("deg", "stage-2 lofting angle of attack", low=0, high=30)
-    stage2_pitch_up_start_s: float = spec("s", "start of the lofting", low=0)
-    stage2_pitch_up_ramp_s: float = spec("s", "lofting ramp", low=0, low_open=True)
+    stage2_ignition_delay_s: float = spec("s", "coast from stage-1 burnout (separation) to stage-2 ignition",
+                                          low=0)
+    stage2_steering_start_s: float = spec("s", "end of the zero-alpha flight of stage 2, start of its steering",
+                                          low=0)
+    stage2_steering_ramp_s: float = spec("s", "time the steering takes to reach the linear-tangent angle",
+                                         low=0, low_open=True)
+    stage2_pitch_initial_deg: float = spec("deg", "linear-tangent steering: thrust above the horizon at its start",
+                                           low=-89, high=89)
+    stage2_pitch_final_deg: float = spec("deg", "linear-tangent steering: thrust above the horizon at burnout",
+                                         low=-89, high=89)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -96,6 +106,9 @@ class ActuatorData:
     moment_arm_ft: float = spec("ft", "moment arm", low=0, low_open=True)
     rate_limit_deg_s: float = spec("deg/s", "rate limit", low=0, low_open=True)
     rocking_damping: float = spec("-", "damping ratio of the engine rocking mode", low=0, high=1, high_open=True)
+    bearing_radius_ft: float = spec("ft", "radius of the gimbal bearing (where its friction acts)", low=0)
+    bearing_friction_static: float = spec("-", "breakaway friction coefficient of the gimbal bearing", low=0)
+    bearing_friction_dynamic: float = spec("-", "sliding friction coefficient of the gimbal bearing", low=0)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -141,6 +154,8 @@ class VehicleDescription:
     diameter_ft: float = spec("ft", "body diameter", low=0, low_open=True)
     mixture_ratio: float = spec("-", "LOX / LH2 mass ratio", low=0, low_open=True)
     launch: Launch = spec("-", "trajectory knobs")
+    launch_site: LaunchSite = spec("-", "launch site and azimuth")
+    orbit: OrbitTarget = spec("-", "target orbit of stage 2")
     aero: AeroShape = spec("-", "aerodynamic shape")
     payload: LumpedItem = spec("-", "payload")
     fairing: Fairing = spec("-", "payload fairing")
@@ -156,5 +171,20 @@ class VehicleDescription:
 
 
 def read_description(path):
-    """Read and validate a vehicle description file."""
-    return from_toml(VehicleDescription, read_toml(path), file=path)
+    """Read and validate a vehicle description file.
+
+    The target orbit's inclination must be the one the launch site and azimuth give
+    (:func:`robustlv.casegen.orbit.inclination_deg`): the ascent is flown in one plane.
+    """
+    description = from_toml(VehicleDescription, read_toml(path), file=path)
+    site, orbit = description.launch_site, description.orbit
+    planar = inclination_deg(site.latitude_deg, site.azimuth_deg)
+    if abs(orbit.inclination_deg - planar) > 0.01:
+        raise DatasetError(path, "orbit.inclination_deg", f"{orbit.inclination_deg:g}",
+                           f"{planar:.2f} deg, the inclination of the plane through the launch site at latitude "
+                           f"{site.latitude_deg:g} deg along azimuth {site.azimuth_deg:g} deg (the ascent is "
+                           "planar: cos i = cos(latitude) sin(azimuth))")
+    if orbit.apogee_nmi < orbit.perigee_nmi:
+        raise DatasetError(path, "orbit.apogee_nmi", f"{orbit.apogee_nmi:g}, below perigee_nmi {orbit.perigee_nmi:g}",
+                           "an apogee at or above the perigee")
+    return description

@@ -28,6 +28,11 @@ def body_geometry(description, stage_number):
                         nose_length_ft=description.aero.nose_length_ft)
 
 
+def gimbal_friction_ft_lbf(cluster, actuator, coefficient):
+    """Coulomb friction torque of a gimbal bearing carrying the engine's vacuum thrust: T_f = mu F r."""
+    return coefficient * cluster.vacuum_thrust_lbf * actuator.bearing_radius_ft
+
+
 def engine_positions(description, stage_number):
     """(name, (x, y, z), gimbals) of each engine: peripheral TVC engines on a circle, fixed ones on the axis.
 
@@ -88,7 +93,10 @@ def stage_base(description, stage_number):
                          "mount_stiffness_ft_lbf_rad": act.mount_stiffness_ft_lbf_rad,
                          "nozzle_stiffness_ft_lbf_rad": act.nozzle_stiffness_ft_lbf_rad,
                          "moment_arm_ft": act.moment_arm_ft, "rate_limit_deg_s": act.rate_limit_deg_s,
-                         "rocking_damping": act.rocking_damping},
+                         "rocking_damping": act.rocking_damping,
+                         "static_friction_ft_lbf": gimbal_friction_ft_lbf(cluster, act, act.bearing_friction_static),
+                         "dynamic_friction_ft_lbf": gimbal_friction_ft_lbf(cluster, act,
+                                                                           act.bearing_friction_dynamic)},
             "engines": engines}
     if stage.rcs is not None:
         base["rcs_jets"] = rcs_jets(description)

@@ -3,15 +3,18 @@
 ``python -m robustlv.casegen.tuning cases/classic_lv/vehicle_description.toml``
 prints the tuned values; they are pasted into the description by hand (the
 generator itself only simulates). Deterministic: fixed starting points,
-SciPy's ``least_squares`` (trust-region reflective) and ``brentq``.
+SciPy's ``least_squares`` (trust-region reflective).
 
 Knobs and targets:
 
 - stage-1 kick start and angle, vacuum Isp and nozzle exit area: Q-bar at the
-  stage-1 slices (log residuals divided by each figure's tolerance) and the
-  time of max-Q (80 s); the vacuum thrust follows from 22,803 lbf per engine at
-  T10 and the propellant load from a 170 s burn;
-- the stage-2 lofting angle: zero flight-path angle at stage-2 burnout;
+  stage-1 slices (log residuals divided by each figure's tolerance), the
+  time of max-Q (80 s) and the Q-bar at stage-2 ignition (0.5 psf, a factor of 2);
+  the vacuum thrust follows from 22,803 lbf per engine at T10 and the propellant
+  load from a 170 s burn (why the exit area is a knob and not chosen for a stage-1
+  thrust of about 210,000 lbf: the case README);
+- the stage-2 linear-tangent steering angles: at engine cutoff (the target's perigee speed) the altitude
+  is the target's perigee and the flight-path angle zero;
 - the normal-force scale: time to double 0.5 s at T80.
 """
 
@@ -20,18 +23,25 @@ import math
 import sys
 
 import numpy as np
-from scipy.optimize import brentq, least_squares
+from scipy.optimize import least_squares
 
 from robustlv.casegen.aero import derivatives_at, reference_area_ft2
 from robustlv.casegen.atmosphere import standard_atmosphere
 from robustlv.casegen.description import read_description
+from robustlv.casegen.orbit import FT_PER_NMI
 from robustlv.casegen.slices import body_geometry, slice_state
-from robustlv.casegen.trajectory import mass_flow_slug_s, point_at, simulate_ascent
+from robustlv.casegen.trajectory import (
+    cutoff_velocity_ft_s,
+    mass_flow_slug_s,
+    point_at,
+    simulate_ascent,
+)
 
 QBAR_TARGETS = {30.0: (90.0, 0.05), 60.0: (416.0, 0.05), 80.0: (530.0, 0.05), 100.0: (360.0, 0.05),
                 120.0: (155.0, 0.05), 140.0: (47.0, 0.10), 166.0: (6.0, 0.20)}
 TVC_THRUST_T10_LBF = 22803.0
 STAGE1_BURN_S = 170.0
+STAGE2_START_QBAR_PSF = (0.5, 2.0)   # the figure and the factor it may be off by
 MAX_Q_TIME_S = 80.0
 TIME_TO_DOUBLE_T80_S = 0.5
 # starting point of the stage-1 fit: kick angle (deg), kick start (s), vacuum Isp (s), exit area (ft^2)
@@ -51,11 +61,15 @@ def with_stage1_knobs(description, kick_angle_deg, kick_start_s, isp_vacuum_s, e
 
 
 def qbar_residuals(description):
-    """Tolerance-scaled log Q-bar errors at the stage-1 slices, and the max-Q time error over 5 s."""
-    points = [p for p in simulate_ascent(description) if p.stage == 1]
+    """Tolerance-scaled errors: log Q-bar at the stage-1 slices, the max-Q time over 5 s and log Q-bar at
+    stage-2 ignition."""
+    ascent = simulate_ascent(description)
+    points = [p for p in ascent if p.stage == 1]
     residuals = [math.log(point_at(points, t).qbar_psf / q) / tol for t, (q, tol) in QBAR_TARGETS.items()]
     peak = max(points, key=lambda p: p.qbar_psf)
-    return residuals + [(peak.time_s - MAX_Q_TIME_S) / 5.0]
+    ignition = next(p for p in ascent if p.stage == 2)
+    return residuals + [(peak.time_s - MAX_Q_TIME_S) / 5.0,
+                        math.log(ignition.qbar_psf / STAGE2_START_QBAR_PSF[0]) / math.log(STAGE2_START_QBAR_PSF[1])]
 
 
 def tune_stage1(description):
@@ -64,7 +78,7 @@ def tune_stage1(description):
     altitude = 400.0
     for _ in range(3):
         fit = least_squares(lambda k: qbar_residuals(with_stage1_knobs(description, *k, altitude)), x,
-                            bounds=([0.1, 3.0, 300.0, 0.5], [10.0, 30.0, 460.0, 8.0]), diff_step=1e-3,
+                            bounds=([0.1, 3.0, 300.0, 0.05], [10.0, 30.0, 460.0, 8.0]), diff_step=1e-3,
                             xtol=1e-10, ftol=1e-10, gtol=1e-10)
         x = fit.x
         tuned = with_stage1_knobs(description, *x, altitude)
@@ -72,15 +86,29 @@ def tune_stage1(description):
     return with_stage1_knobs(description, *x, altitude)
 
 
-def _burnout_gamma(description, pitch_up_deg):
-    launch = dataclasses.replace(description.launch, stage2_pitch_up_deg=pitch_up_deg)
-    return simulate_ascent(dataclasses.replace(description, launch=launch))[-1].gamma_deg
+STEERING_START = (20.0, -10.0)   # initial and final thrust angles above the horizon (deg)
 
 
-def tune_lofting(description):
-    """Stage-2 lofting angle giving a zero flight-path angle at stage-2 burnout."""
-    angle = brentq(lambda a: _burnout_gamma(description, a), 0.0, 30.0, xtol=1e-4)
-    return dataclasses.replace(description, launch=dataclasses.replace(description.launch, stage2_pitch_up_deg=angle))
+def insertion_residuals(description):
+    """Errors at the end of the ascent: altitude (per 1,000 ft), flight-path angle (deg), speed short of the
+    cutoff speed (per 100 ft/s, zero when guidance cut the engine off)."""
+    end = simulate_ascent(description)[-1]
+    target_ft = description.orbit.perigee_nmi * FT_PER_NMI
+    return [(end.altitude_ft - target_ft) / 1000.0, end.gamma_deg,
+            (end.velocity_ft_s - cutoff_velocity_ft_s(description)) / 100.0]
+
+
+def with_steering(description, initial_deg, final_deg):
+    """The description with the stage-2 steering angles set."""
+    return dataclasses.replace(description, launch=dataclasses.replace(
+        description.launch, stage2_pitch_initial_deg=initial_deg, stage2_pitch_final_deg=final_deg))
+
+
+def tune_steering(description):
+    """Stage-2 steering angles that insert into the target orbit (least squares on insertion_residuals)."""
+    fit = least_squares(lambda k: insertion_residuals(with_steering(description, *k)), np.array(STEERING_START),
+                        bounds=([-60.0, -80.0], [80.0, 60.0]), diff_step=1e-4, xtol=1e-10, ftol=1e-10, gtol=1e-10)
+    return with_steering(description, *fit.x)
 
 
 def tune_normal_force(description):
@@ -96,8 +124,8 @@ def tune_normal_force(description):
 
 
 def tune(description):
-    """All tuned knobs, in order: stage 1, stage-2 lofting, normal-force scale."""
-    return tune_normal_force(tune_lofting(tune_stage1(description)))
+    """All tuned knobs, in order: stage 1, stage-2 steering, normal-force scale."""
+    return tune_normal_force(tune_steering(tune_stage1(description)))
 
 
 def main(argv=None):
@@ -106,14 +134,16 @@ def main(argv=None):
     s1 = tuned.stage1
     print(f"launch.kick_start_s = {tuned.launch.kick_start_s:.4f}")
     print(f"launch.kick_angle_deg = {tuned.launch.kick_angle_deg:.4f}")
-    print(f"launch.stage2_pitch_up_deg = {tuned.launch.stage2_pitch_up_deg:.4f}")
+    print(f"launch.stage2_pitch_initial_deg = {tuned.launch.stage2_pitch_initial_deg:.4f}")
+    print(f"launch.stage2_pitch_final_deg = {tuned.launch.stage2_pitch_final_deg:.4f}")
     print(f"stage1.engines.isp_vacuum_s = {s1.engines.isp_vacuum_s:.3f}")
     print(f"stage1.engines.exit_area_ft2 = {s1.engines.exit_area_ft2:.4f}")
     print(f"stage1.engines.vacuum_thrust_lbf = {s1.engines.vacuum_thrust_lbf:.1f}")
     print(f"stage1.propellant_mass_slug = {s1.propellant_mass_slug:.1f}")
     print(f"aero.normal_force_scale = {tuned.aero.normal_force_scale:.4f}")
-    for name, value in zip(QBAR_TARGETS, qbar_residuals(tuned)):
-        print(f"  Q-bar residual at {name:g} s: {value:+.3f} tolerances")
+    names = [f"Q-bar at {t:g} s" for t in QBAR_TARGETS] + ["max-Q time", "stage-2 ignition Q-bar"]
+    for name, value in zip(names, qbar_residuals(tuned)):
+        print(f"  {name} residual: {value:+.3f} tolerances")
     return 0
 
 

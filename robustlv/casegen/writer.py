@@ -57,7 +57,12 @@ def case_files(description_path):
     for spec in description.slices:
         files[f"slices/{spec.name}.toml"] = document(slice_dataset(description, points, spec, flex.get(spec.name)),
                                                      _header(f"Time slice {spec.name}.", source))
+    site, orbit = description.launch_site, description.orbit
     case = {"case": {"name": description_path.parent.name, "title": description.title},
+            "launch_site": {"latitude_deg": site.latitude_deg, "longitude_deg": site.longitude_deg,
+                            "altitude_ft": site.altitude_ft, "azimuth_deg": site.azimuth_deg},
+            "orbit": {"perigee_nmi": orbit.perigee_nmi, "apogee_nmi": orbit.apogee_nmi,
+                      "inclination_deg": orbit.inclination_deg},
             "stages": [{"number": n, "trajectory": f"stage{n}/trajectory.toml", "mass_table": f"stage{n}/mass.toml",
                         "slosh_table": f"stage{n}/slosh.toml", "aero_table": f"stage{n}/aero.toml"}
                        for n in (1, 2)],

@@ -3,13 +3,16 @@
 import argparse
 import json
 
+from robustlv.casegen.orbit import case_insertion
 from robustlv.data import load_case
 
 
 def add_parser(sub):
     parser = sub.add_parser(
         "summary", help="table of the case's slices",
-        description="Load every dataset of a case, validate it, and print one row per time slice.",
+        description=("Load every dataset of a case, validate it, and print one row per time slice; for a case "
+                     "with [launch_site] and [orbit], also the orbit the last stage's trajectory ends on "
+                     "(JSON key \"insertion\", with the intended orbit under \"target\")."),
         epilog="Example: robustlv summary cases/classic_lv --json",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("case", help="case folder (holding case.toml)")
@@ -32,6 +35,24 @@ def slice_row(dataset):
     }
 
 
+def insertion_object(case):
+    """The ``insertion`` object: the orbit at the end of the last trajectory table, its ``target``; or None."""
+    orbits = case_insertion(case)
+    if orbits is None:
+        return None
+    insertion, target = orbits
+    return {**insertion.as_dict(), "target": target.as_dict()}
+
+
+def format_insertion(insertion):
+    """One line per orbit of an ``insertion`` object."""
+    def line(what, o):
+        return (f"{what:<10}{o['altitude_ft']:>11.0f} ft {o['inertial_velocity_ft_s']:>9.1f} ft/s "
+                f"gamma {o['flight_path_deg']:>7.3f} deg  perigee {o['perigee_nmi']:>7.2f} nmi  "
+                f"apogee {o['apogee_nmi']:>7.2f} nmi  inclination {o['inclination_deg']:.2f} deg")
+    return "\n".join([line("insertion", insertion), line("target", insertion["target"])])
+
+
 def format_table(case_name, rows):
     """Fixed-width text table of ``{slice: row}``."""
     header = ("slice", "stage", "time s", "Mach", "V ft/s", "Qbar psf", "mass slug", "thrust lbf",
@@ -48,8 +69,14 @@ def format_table(case_name, rows):
 def run(args):
     case = load_case(args.case)
     rows = {name: slice_row(case.slice(name)) for name in case.slice_names}
+    insertion = insertion_object(case)
     if args.json:
-        print(json.dumps({"case": case.name, "slices": rows}, indent=2))
+        out = {"case": case.name, "slices": rows}
+        if insertion is not None:
+            out["insertion"] = insertion
+        print(json.dumps(out, indent=2))
     else:
         print(format_table(case.name, rows))
+        if insertion is not None:
+            print(format_insertion(insertion))
     return 0

@@ -90,9 +90,13 @@ class SloshDamping:
 def slosh_damping(closed_loop, dataset):
     """Closed-loop damping of each slosh mode, from the eigenvalues of ``closed_loop``.
 
-    The mode of tank ``t`` is the eigenvalue within 30 % of the tank's slosh
+    The mode of tank ``t`` is the eigenvalue within 50 % of the tank's slosh
     frequency whose eigenvector lies most in the states ``slosh_<t>_*``; of
-    the y and z modes the less damped is reported.
+    the y and z modes the less damped is reported. The band is wide because a
+    heavy sloshing mass moves its mode up on the free vehicle: a pendulum of
+    mass m_s on a body of mass M swings at about w_s sqrt(M / (M - m_s)) even
+    without rotation (classic_lv T350: 190 of 550 slug, the LOX mode 31 %
+    above the pendulum frequency).
     """
     values, vectors = np.linalg.eig(np.asarray(closed_loop.A))
     states = list(closed_loop.state_labels)
@@ -101,7 +105,7 @@ def slosh_damping(closed_loop, dataset):
         w = float(slosh_frequency_at(tank, dataset.flight))
         rows = [i for i, s in enumerate(states) if s.startswith(f"slosh_{tank.name}_")]
         share = np.linalg.norm(vectors[rows], axis=0) / np.linalg.norm(vectors, axis=0)
-        near = (np.abs(np.abs(values) - w) < 0.3 * w) & (values.imag > 0)
+        near = (np.abs(np.abs(values) - w) < 0.5 * w) & (values.imag > 0)
         if not near.any():
             continue
         candidates = np.flatnonzero(near)

@@ -123,6 +123,7 @@ class AeroTable:
     cz: tuple[tuple[float, ...], ...] = spec("-", "normal force coefficient along +z")
     cm: tuple[tuple[float, ...], ...] = spec("-", "pitch moment coefficient about the MRC")
     cmq_per_rad: tuple[float, ...] = spec("1/rad", "pitch damping per q L/(2V), per Mach", default=())
+    cl_beta_per_rad: tuple[float, ...] = spec("1/rad", "roll moment per sideslip, per Mach", default=())
 
     def _problems(self):
         for name in ("ca", "cz", "cm"):
@@ -130,8 +131,9 @@ class AeroTable:
             if len(grid) != len(self.mach) or any(len(row) != len(self.alpha_deg) for row in grid):
                 yield (name, f"a {len(grid)}-row grid", f"{len(self.mach)} rows (Mach) of "
                        f"{len(self.alpha_deg)} values (alpha)")
-        if self.cmq_per_rad and len(self.cmq_per_rad) != len(self.mach):
-            yield ("cmq_per_rad", f"{len(self.cmq_per_rad)} values", f"{len(self.mach)}, one per Mach")
+        for name in ("cmq_per_rad", "cl_beta_per_rad"):
+            if getattr(self, name) and len(getattr(self, name)) != len(self.mach):
+                yield (name, f"{len(getattr(self, name))} values", f"{len(self.mach)}, one per Mach")
         for name in ("mach", "alpha_deg"):
             if np.any(np.diff(getattr(self, name)) <= 0):
                 yield (name, "values that are not strictly increasing", "strictly increasing breakpoints")

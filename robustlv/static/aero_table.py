@@ -100,6 +100,13 @@ def cmq_at(table: AeroTable, mach):
     return float(np.interp(mach, table.mach, table.cmq_per_rad))
 
 
+def cl_beta_at(table: AeroTable, mach):
+    """Roll moment derivative Cl_beta (1/rad) at ``mach``, linear in Mach; 0 when the table has none."""
+    if not table.cl_beta_per_rad:
+        return 0.0
+    return float(np.interp(mach, table.mach, table.cl_beta_per_rad))
+
+
 def nearby_machs(table: AeroTable, mach, count=5):
     """The ``count`` Mach breakpoints of ``table`` closest to ``mach``, in increasing order."""
     breakpoints = np.asarray(table.mach, float)

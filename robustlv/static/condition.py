@@ -22,7 +22,7 @@ from robustlv.data.slice import SliceDataset
 from robustlv.data.tables import AeroTable, MassTable, Trajectory
 from robustlv.data.vehicle import Aerodynamics, FlightCondition, MassProperties
 from robustlv.errors import DatasetError, RobustlvError
-from robustlv.static.aero_table import aero_point, cmq_at
+from robustlv.static.aero_table import aero_point, cl_beta_at, cmq_at
 
 # Reference document section 1.1: the engine files allow "a little room for throttling" to
 # match the trajectory's axial acceleration in the trim; 5 % of thrust is that room here.
@@ -93,7 +93,8 @@ def aerodynamics_at(table: AeroTable, mach, alpha_rad, beta_rad=0.0):
     return Aerodynamics(ref_area_ft2=table.ref_area_ft2, ref_length_ft=table.ref_length_ft,
                         mrc_ft=tuple(table.mrc_ft), ca=pitch.ca, cz_alpha_per_rad=pitch.cz_alpha_per_rad,
                         cm_alpha_per_rad=pitch.cm_alpha_per_rad, cy_beta_per_rad=yaw.cz_alpha_per_rad,
-                        cn_beta_per_rad=-yaw.cm_alpha_per_rad, cmq_per_rad=cmq, cnr_per_rad=cmq,
+                        cn_beta_per_rad=-yaw.cm_alpha_per_rad, cl_beta_per_rad=cl_beta_at(table, mach),
+                        cmq_per_rad=cmq, cnr_per_rad=cmq,
                         cz0=pitch.cz, cm0=pitch.cm, cy0=yaw.cz, cn0=-yaw.cm)
 
 
