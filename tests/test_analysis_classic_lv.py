@@ -49,13 +49,10 @@ def test_max_q_set_is_the_detailed_set():
     assert names == MAX_Q_PARAMETERS
 
 
-# T350: the LOX mode is phase-unstable as the reference has it (section 5; robustlv.sim's T350 tests rely on
-# it) and, as the reference's, unstable at its 0.002 tank damping, so every end of every parameter leaves it
-# unstable; the reference clears that slice by the non-linear (pendulum) simulation, not by the linear analysis.
-PHASE_UNSTABLE_SLOSH = pytest.mark.xfail(strict=True, reason="T350 LOX slosh mode phase-unstable (reference 5)")
-
-
-@pytest.mark.parametrize("name", [pytest.param(n, marks=PHASE_UNSTABLE_SLOSH) if n == "T350" else n for n in SLICES])
+# T350: the LOX mode is phase-unstable as the reference has it (section 5; robustlv.sim's T350 tests rely on it)
+# and keeps 0.0175 of the slice's 0.02 (unstable at 0.002), which no single parameter end of its set removes; its
+# robust stability, with all parameters together, is what the design waives.
+@pytest.mark.parametrize("name", SLICES)
 def test_no_parameter_alone_destabilises(name):
     """Source: reference document 4.2, step 2, on the rebuilt (non-LFT) vehicle: each parameter of the slice's
     set alone at either end of its range, closed by the nominal FCS, keeps every pole in the left half-plane
@@ -135,15 +132,16 @@ def test_max_q_nominal_performance_matches_control_gust_sensitivity():
 
 @pytest.mark.parametrize("points", [REPORT_POINTS, 100])
 def test_interior_real_mu_peak_between_grid_points_is_found_in_both_axes(points):
-    """T180: the worst perturbation of robust stability is interior (no vertex of the box reaches it:
-    the best of all 256 vertex rays gives 0.226 at 2.27 rad/s) and lies between grid points, near
-    3.0 rad/s; a 60-start local search over the parameters at that frequency (run once, outside the
-    suite) gives 0.383. Both axes must find it (every lower bound is a verified perturbation), on the
-    report's grid and on a coarse one (whose zoom starts cold)."""
+    """T180: the worst perturbation of robust stability is interior and lies between grid points, near
+    3.2 rad/s. For the vehicle with the deep stage-2 LOX tank, the best of all 256 vertex rays gave 0.226
+    at 2.27 rad/s and a 60-start local search over the parameters near 3.0 rad/s (run once, outside the
+    suite) 0.383; with the short, wide tank both axes find 0.363 at 3.24 rad/s on both grids (the vertex
+    and local-search figures were not re-run for it). Both axes must find it (every lower bound is a
+    verified perturbation), on the report's grid and on a coarse one (whose zoom starts cold)."""
     dataset = load_case(CLASSIC_CASE).slice("T180")
     result = analyse_slice(dataset, samples=0, omega=frequency_grid(dataset, points=points))
     for axis in ("pitch", "lateral"):
         robustness = result.axes[axis]
-        assert robustness.rs_peak.lower >= 0.375, axis
+        assert robustness.rs_peak.lower >= 0.355, axis
         assert robustness.rs_peak.upper >= robustness.rs_peak.lower
         assert robustness.rp_peak.lower >= robustness.rs_peak.lower - 1e-9

@@ -9,8 +9,8 @@ between two critical points) and the LOX slosh mode phase-unstable at T30
 (LOX between the centre of rotation and the CG) yet stable through its damping.
 The LOX phase pattern is measured through the loop: closed-loop against
 open-loop damping of the LOX mode (robustlv.control.modes.slosh_damping) in the
-analysis loop of each slice. T350 is the one slice the reference leaves
-unstable in the linear model (its LOX mode, at the case's zeta 0.002).
+analysis loop of each slice (T350 at the case's zeta 0.02; at 0.002 its LOX
+mode is unstable, tests/test_sim_t350_slosh.py).
 """
 
 import pytest
@@ -32,18 +32,9 @@ def analyses():
     return {name: analyze_slice(case.slice(name)) for name in SLICES}
 
 
-@pytest.mark.parametrize("name", [n for n in SLICES if n != "T350"])
+@pytest.mark.parametrize("name", SLICES)
 def test_closed_loop_stable_with_slosh_and_flex(analyses, name):
     assert analyses[name].max_real_pole < NEUTRAL_POLE
-
-
-def test_t350_is_unstable_through_its_lox_mode_alone(analyses):
-    """Reference "Non-linear slosh (T350)": the linear LOX mode is unstable at zeta 0.002 (waived in the design file
-    on the pendulum simulation); every other closed-loop pole is stable."""
-    a = analyses["T350"]
-    lox = {s.tank: s for s in a.slosh}["LOX"]
-    assert lox.closed_loop_damping < 0
-    assert a.max_real_pole == pytest.approx(-lox.closed_loop_damping * lox.closed_loop_frequency_rad_s, rel=1e-3)
 
 
 @pytest.mark.parametrize("name", ["T30", "T280", "T350", "T420"])
