@@ -36,7 +36,8 @@ def test_report_is_deterministic_and_escapes_dataset_text(mini_case, tmp_path, c
                                              'title = "<script>alert(1)</script> & co"'))
     first, second = tmp_path / "a", tmp_path / "b"
     for out in (first, second):
-        assert main(["report", str(mini_case), "--slices", "T10", "--out", str(out), "--jobs", "1"]) == 0
+        assert main(["report", str(mini_case), "--slices", "T10", "--out", str(out), "--jobs", "1",
+                     "--no-cache"]) == 0
     page = (first / "T10.html").read_text()
     assert "<script>" not in page and "&lt;script&gt;alert(1)&lt;/script&gt; &amp; co" in page
     for name in ("T10.html", "index.html", "summary.json"):
@@ -59,9 +60,9 @@ def test_check_fails_a_slice_that_cannot_be_analysed(mini_case, tmp_path, capsys
     junit = tmp_path / "mu.xml"
     assert main(["check", str(mini_case), "--slices", "T10", "--junit", str(junit), "--jobs", "1"]) == 1
     out = capsys.readouterr().out
-    assert "T10    not analysed" in out and "0 passed, 0 waived, 6 failed (T10 lateral, T10 pitch)" in out
+    assert "T10    not analysed" in out and "0 passed, 0 waived, 10 failed (T10 lateral, T10 pitch)" in out
     xml = junit.read_text()
-    assert 'tests="6" failures="6"' in xml and 'name="T10.pitch.rp"' in xml
+    assert 'tests="10" failures="10"' in xml and 'name="T10.pitch.rp"' in xml
 
 
 def test_check_names_a_variation_scaled_past_the_valid_range(mini_case, capsys):

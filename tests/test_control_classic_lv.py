@@ -15,7 +15,7 @@ mode is unstable, tests/test_sim_t350_slosh.py).
 
 import pytest
 
-from robustlv.control.slice_analysis import analyze_slice
+from robustlv.control.slice_analysis import analyse_loops
 from robustlv.data import load_case
 
 from conftest import CLASSIC_CASE
@@ -29,7 +29,7 @@ NEUTRAL_POLE = 1e-7
 @pytest.fixture(scope="module")
 def analyses():
     case = load_case(CLASSIC_CASE)
-    return {name: analyze_slice(case.slice(name)) for name in SLICES}
+    return {name: analyse_loops(case.slice(name)) for name in SLICES}
 
 
 @pytest.mark.parametrize("name", SLICES)

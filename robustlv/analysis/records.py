@@ -1,12 +1,15 @@
 """Frozen result records of the robustness analysis, as the report layer reads them.
 
-Every frequency is in rad/s, every mu value dimensionless. A verdict is
-"robust" when the certified upper bound is below 1 at every frequency.
+Every frequency is in rad/s, every mu value dimensionless. The records hold
+figures, not verdicts: pass and fail are decided once, by
+:mod:`robustlv.report.verdict`.
 """
 
 import dataclasses
 
 import numpy as np
+
+from robustlv.analysis.region_check import RegionCheck
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
@@ -75,9 +78,16 @@ class WorstCase:
         ``1 / mu`` is missed when it reaches ``mu_lower``.
     verified : bool
         The rebuilt vehicle confirms the bound: unstable from a scale within
-        the axis non-linearity of 1 (stability), or a performance gain at least
-        ``mu_lower`` within it or a loss of stability at ``Delta`` scaled by 1 + that
-        tolerance (performance).
+        0.5 % of 1 (stability), or a performance gain at least ``mu_lower``
+        within 0.5 % or a loss of stability at ``Delta`` scaled by 1.005
+        (performance).
+    vehicle_size : float or None
+        Robust stability: the size (largest ``|delta|``) of the rebuilt
+        vehicle's own worst case, searched on the rebuilt model from this one;
+        ``1 / vehicle_size`` is the attained lower bound of mu for the vehicle.
+        None for performance or when the rebuilt loop did not lose stability.
+    vehicle_parameters : tuple of WorstCaseParameter
+        That combination in physical units.
     """
 
     kind: str
@@ -89,6 +99,8 @@ class WorstCase:
     destabilising_scale: float | None
     performance_gain: float | None
     verified: bool
+    vehicle_size: float | None = None
+    vehicle_parameters: tuple = ()
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -134,7 +146,13 @@ class AxisRobustness:
     response (``gust`` times the design gust speed in, ``alpha`` or ``beta``
     divided by the allowed incidence out); ``robust_stability`` is mu of the
     uncertainty channels with one real scalar block per parameter;
-    ``robust_performance`` adds a full complex block on the performance channel.
+    ``robust_performance`` adds a full complex block on the performance channel;
+    ``margins`` the classical and disk margins of the axis's full loops
+    (:class:`robustlv.analysis.margins.AxisMargins`) when they were asked for;
+    ``region_check`` is the certified region sampled on the rebuilt vehicle
+    (:mod:`robustlv.analysis.region_check`; None when not run).
+    Whether the axis passes is the verdict's (:mod:`robustlv.report.verdict`),
+    against the design's limits and waivers.
     """
 
     axis: str
@@ -148,12 +166,8 @@ class AxisRobustness:
     rp_peak: Peak
     rs_worst_case: WorstCase | None
     rp_worst_case: WorstCase | None
-    margins: dict = dataclasses.field(default_factory=dict)
-
-    @property
-    def robust(self):
-        """Nominal performance, robust stability and robust performance all certified (< 1)."""
-        return self.np_peak.upper < 1.0 and self.rs_peak.upper < 1.0 and self.rp_peak.upper < 1.0
+    margins: object = None
+    region_check: RegionCheck | None = None
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)
@@ -176,9 +190,3 @@ class SliceRobustness:
     axes: dict
     sampling: SamplingCheck | None
     one_at_a_time: OneAtATimeCheck | None = None
-
-    @property
-    def robust(self):
-        """Every axis certified and no single parameter end destabilising the rebuilt vehicle."""
-        alone = self.one_at_a_time is None or not self.one_at_a_time.destabilising
-        return alone and all(axis.robust for axis in self.axes.values())
