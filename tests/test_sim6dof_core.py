@@ -162,7 +162,7 @@ def test_thrust_is_the_vacuum_thrust_formula_and_the_case_generator_agrees():
     engines = EngineSet(np.zeros((9, 3)), -np.ones(9, int), -np.ones(9, int), 28456.9, 2.7084, 409.984)
     assert engines.thrust_lbf(2116.2166) == pytest.approx(28456.9 - 2116.2166 * 2.7084, rel=1e-12)
     p80 = standard_atmosphere(t80.flight.altitude_ft).pressure_psf
-    assert engines.thrust_lbf(p80) == pytest.approx(t80.engines[0].thrust_lbf, rel=1e-6)
+    assert engines.thrust_lbf(p80) == pytest.approx(t80.engines[0].thrust_lbf, rel=2e-5)   # 6 written digits
     assert engines.mass_flow_slug_s == pytest.approx(9 * 28456.9 / (409.984 * 32.174049), rel=1e-6)
 
 

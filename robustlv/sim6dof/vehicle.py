@@ -108,7 +108,7 @@ def description_of(case):
 
 
 def nominal_parameters(case):
-    """The :class:`FlightParameters` of the case's description."""
+    """The :class:`FlightParameters` of the case's description (engines, propellant, payload, the coast to ignition)."""
     description = description_of(case)
 
     def performance(stage):
@@ -117,7 +117,8 @@ def nominal_parameters(case):
                                 exit_area_ft2=engines.exit_area_ft2, propellant_mass_slug=stage.propellant_mass_slug)
 
     return FlightParameters(stage1=performance(description.stage1), stage2=performance(description.stage2),
-                            payload_mass_slug=description.payload.mass_slug)
+                            payload_mass_slug=description.payload.mass_slug,
+                            coast_s=description.launch.stage2_ignition_delay_s)
 
 
 def _described(description, parameters):
