@@ -24,8 +24,8 @@ from robustlv.data.slice import SliceDataset
 from robustlv.data.tables import AeroTable, MassTable, Trajectory
 from robustlv.data.vehicle import Aerodynamics, FlightCondition, MassProperties
 from robustlv.errors import DatasetError, RobustlvError
-from robustlv.static.aero_table import aero_point, cmq_at
 from robustlv.data.case import Case
+from robustlv.static.aero_table import aero_point, cl_beta_at, cmq_at
 
 # Reference document section 1.1: the engine files allow "a little room for throttling" to
 # match the trajectory's axial acceleration in the trim; 5 % of thrust is that room here.
@@ -96,7 +96,8 @@ def aerodynamics_at(table: AeroTable, mach: float, alpha_rad: float, beta_rad: f
     return Aerodynamics(ref_area_ft2=table.ref_area_ft2, ref_length_ft=table.ref_length_ft,
                         mrc_ft=tuple(table.mrc_ft), ca=pitch.ca, cz_alpha_per_rad=pitch.cz_alpha_per_rad,
                         cm_alpha_per_rad=pitch.cm_alpha_per_rad, cy_beta_per_rad=yaw.cz_alpha_per_rad,
-                        cn_beta_per_rad=-yaw.cm_alpha_per_rad, cmq_per_rad=cmq, cnr_per_rad=cmq,
+                        cn_beta_per_rad=-yaw.cm_alpha_per_rad, cl_beta_per_rad=cl_beta_at(table, mach),
+                        cmq_per_rad=cmq, cnr_per_rad=cmq,
                         cz0=pitch.cz, cm0=pitch.cm, cy0=yaw.cz, cn0=-yaw.cm)
 
 
