@@ -11,6 +11,7 @@ about 55 s of CPU and runs once for the module.
 
 import numpy as np
 import pytest
+from conftest import CLASSIC_CASE, MINI_CASE
 
 from robustlv.analysis import analyse_slice, largest_pole_real, rebuilt_closed_loop
 from robustlv.analysis.loop import control_layer_close
@@ -20,8 +21,6 @@ from robustlv.data import load_case
 from robustlv.errors import RobustlvError
 from robustlv.report.evaluate import REPORT_POINTS
 from robustlv.uncertainty import dataset_at, extract_ifl
-
-from conftest import CLASSIC_CASE, MINI_CASE
 
 OMEGA = np.logspace(-1, np.log10(200), 60)
 SLICES = ["T10", "T30", "T60", "T80", "T100", "T120", "T140", "T166", "T180", "T280", "T350", "T420", "T490"]

@@ -14,6 +14,8 @@ import dataclasses
 
 import numpy as np
 import pytest
+from conftest import CLASSIC_CASE
+from test_uncertainty_rational import ROUTH_DELTA, toy_setup
 
 from robustlv.analysis import largest_pole_real, rebuilt_closed_loop, region_check
 from robustlv.analysis.loop import control_layer_close
@@ -28,10 +30,6 @@ from robustlv.mu import RealScalar
 from robustlv.uncertainty import PITCH, augmented_plant, dataset_at, extract_ifl, lower_lft, stacked, subsystem
 from robustlv.uncertainty.ifl import _check_in_range
 from robustlv.uncertainty.rational import realise
-
-from conftest import CLASSIC_CASE
-from test_uncertainty_rational import ROUTH_DELTA, toy_setup
-
 
 MEASURED_SET = ("mass", "cg_x", "iyy", "izz", "cm_alpha", "cz_alpha", "thrust", "lox_mass", "lox_frequency")
 """T30's uncertain parameters at the measurement of the first-order LFT's false certificate (every vertex of a

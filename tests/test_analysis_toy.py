@@ -8,13 +8,12 @@ robust stability, and the rebuilt toy vehicle for the worst cases.
 import control
 import numpy as np
 import pytest
+from test_uncertainty_ifl import STATES, mini_t10, toy_build
 
 from robustlv.analysis import PerformanceScaling, analyse_slice, largest_pole_real
-from robustlv.report.verdict import checks_of, robust
 from robustlv.errors import RobustlvError
-from robustlv.uncertainty import (PITCH, dataset_at, extract_ifl, lower_lft, named_ss, subsystem,
-                                  upper_lft)
-from test_uncertainty_ifl import STATES, mini_t10, toy_build
+from robustlv.report.verdict import checks_of, robust
+from robustlv.uncertainty import PITCH, dataset_at, extract_ifl, lower_lft, named_ss, subsystem, upper_lft
 
 OMEGA = np.logspace(-1, 2, 60)
 
@@ -153,9 +152,10 @@ def test_robust_performance_worst_case_misses_the_scaled_requirement(nominal_res
 
 def test_analyse_case_refuses_scalings_of_unknown_slices():
     """Source: robustlv error contract (a scaling for a slice the case does not have is a typo)."""
+    from conftest import MINI_CASE
+
     from robustlv.analysis import analyse_case
     from robustlv.data import load_case
-    from conftest import MINI_CASE
 
     with pytest.raises(RobustlvError, match="T99"):
         analyse_case(load_case(MINI_CASE), slices=[], scalings={"T99": PerformanceScaling()})

@@ -10,8 +10,8 @@ import shutil
 import subprocess
 
 import pytest
-
 from conftest import CLASSIC_CASE
+
 from robustlv.cli.main import main
 
 

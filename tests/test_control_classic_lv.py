@@ -14,11 +14,10 @@ mode is unstable, tests/test_sim_t350_slosh.py).
 """
 
 import pytest
+from conftest import CLASSIC_CASE
 
 from robustlv.control.slice_analysis import analyse_loops
 from robustlv.data import load_case
-
-from conftest import CLASSIC_CASE
 
 SLICES = ["T10", "T30", "T60", "T80", "T100", "T120", "T140", "T166", "T180", "T280", "T350", "T420", "T490"]
 BANDWIDTH_RAD_S = {"T10": 2.5, "T166": 3.0, "T280": 1.3, "T420": 1.35, "T490": 1.4}

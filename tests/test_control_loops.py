@@ -10,13 +10,12 @@ alpha integral), and the reference figure that pitch and yaw are identical
 import control
 import numpy as np
 import pytest
+from conftest import CLASSIC_CASE
 
 from robustlv.control.loops import close_loop, open_loop
 from robustlv.control.margins import loop_margins
 from robustlv.control.plant import analysis_vehicle
 from robustlv.data import load_case
-
-from conftest import CLASSIC_CASE
 
 
 @pytest.fixture(scope="module")

@@ -12,6 +12,7 @@ import control
 import numpy as np
 import pytest
 import scipy.linalg
+from conftest import CLASSIC_CASE
 
 from robustlv.control.design_model import augment_with_integrals, design_model
 from robustlv.control.errors import ControlError
@@ -19,8 +20,6 @@ from robustlv.control.iteration import iterate_weights
 from robustlv.control.lqr import design_axis, design_control, lqr_gains, weight_matrices, with_weights, write_design
 from robustlv.control.plant import demand_model
 from robustlv.data import load_case
-
-from conftest import CLASSIC_CASE, MINI_CASE
 
 
 def scipy_gains(model, axis_design):

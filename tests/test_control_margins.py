@@ -9,13 +9,12 @@ L = k / (s (s + 1)^2), and the broken loop closed by python-control's
 import control
 import numpy as np
 import pytest
+from conftest import CLASSIC_CASE
 
 from robustlv.control.loops import join
 from robustlv.control.margins import exclusion_zone_violations, loop_margins
 from robustlv.control.slice_analysis import COMMANDS, slice_loops
 from robustlv.data import load_case
-
-from conftest import CLASSIC_CASE
 
 
 @pytest.fixture(scope="module")

@@ -1,12 +1,11 @@
 """Plots are written as PNG files with content (checked by signature, size and pixel variety)."""
 
 import numpy as np
+from conftest import CLASSIC_CASE
 from matplotlib.image import imread
 
 from robustlv.control.slice_analysis import write_slice_plots
 from robustlv.data import load_case
-
-from conftest import CLASSIC_CASE
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 

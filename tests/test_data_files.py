@@ -6,8 +6,18 @@ import os
 import pytest
 import tomlkit
 
-from robustlv.data import (SliceDataset, UncertaintySet, edit_file, from_toml, get_values, load_case,
-                           load_record, replace_values, save_record, write_atomic)
+from robustlv.data import (
+    SliceDataset,
+    UncertaintySet,
+    edit_file,
+    from_toml,
+    get_values,
+    load_case,
+    load_record,
+    replace_values,
+    save_record,
+    write_atomic,
+)
 from robustlv.data.paths import PathError
 from robustlv.data.toml_io import merge
 from robustlv.errors import DatasetError

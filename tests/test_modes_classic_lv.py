@@ -22,13 +22,21 @@ import shutil
 
 import numpy as np
 import pytest
+from conftest import CLASSIC_CASE, ROOT
 
 import robustlv.cli.main as cli
 from robustlv.data import load_case
-from robustlv.modes import (ModalPoint, above_threshold, flex_mode_set, load_selection_map, mode_strength,
-                            read_modal_data, scale_modes, strongest, vehicle_locations)
-
-from conftest import CLASSIC_CASE, ROOT
+from robustlv.modes import (
+    ModalPoint,
+    above_threshold,
+    flex_mode_set,
+    load_selection_map,
+    mode_strength,
+    read_modal_data,
+    scale_modes,
+    strongest,
+    vehicle_locations,
+)
 
 STRUCTURE = CLASSIC_CASE / "structure"
 MOD, NOD = STRUCTURE / "stage2_T180_fill100.mod", STRUCTURE / "stage2_T180_fill100.nod"

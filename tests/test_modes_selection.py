@@ -12,8 +12,16 @@ import pytest
 
 from robustlv.data.vehicle import FlexModeSet
 from robustlv.errors import DatasetError, RobustlvError
-from robustlv.modes import (above_threshold, by_number, flex_mode_set, load_selection_map, mode_strength,
-                            read_modal_data, scale_modes, strongest)
+from robustlv.modes import (
+    above_threshold,
+    by_number,
+    flex_mode_set,
+    load_selection_map,
+    mode_strength,
+    read_modal_data,
+    scale_modes,
+    strongest,
+)
 
 FIXTURES = pathlib.Path(__file__).parent / "fixtures" / "modal"
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from robustlv.errors import RobustlvError
-from robustlv.modes import ModalPoint, mode_strength, modal_gains, read_modal_data, resonance_peak, scale_modes
+from robustlv.modes import ModalPoint, modal_gains, mode_strength, read_modal_data, resonance_peak, scale_modes
 
 FIXTURES = pathlib.Path(__file__).parent / "fixtures" / "modal"
 GIMBAL_IN = [ModalPoint(node=3, kind="force", direction="+y"), ModalPoint(node=3, kind="force", direction="+z"),

@@ -11,8 +11,8 @@ import re
 
 import numpy as np
 import pytest
-
 from conftest import CLASSIC_CASE
+
 from robustlv.cli.main import main
 from robustlv.data import UncertainParameter, load_case
 from robustlv.errors import DatasetError

@@ -6,10 +6,10 @@ The exact value is the brute-force root scan of tests/test_mu_real.py:
 
 import numpy as np
 import pytest
+from test_mu_real import _brute_force_two_complex
 
 from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, mu
 from robustlv.mu.upper_box import BOX_REACH, box_certificate, box_tightened, partition_certified
-from test_mu_real import _brute_force_two_complex
 
 TWO_REAL = BlockStructure.from_blocks([RealScalar(1), RealScalar(1)])
 

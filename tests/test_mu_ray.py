@@ -13,8 +13,17 @@ import control
 import numpy as np
 import pytest
 
-from robustlv.mu import ComplexFull, ComplexScalar, MuError, MuOptions, RealScalar, frequency_response, mu
-from robustlv.mu import mu_sweep, ray_lower_bound
+from robustlv.mu import (
+    ComplexFull,
+    ComplexScalar,
+    MuError,
+    MuOptions,
+    RealScalar,
+    frequency_response,
+    mu,
+    mu_sweep,
+    ray_lower_bound,
+)
 from robustlv.mu.blocks import BlockStructure
 
 
@@ -219,13 +228,13 @@ def test_bad_input_is_refused():
 @pytest.fixture(scope="module")
 def early_flight():
     """T30 of the bundled case: the pitch RS system, its blocks, and what the worst-case check needs."""
+    from conftest import CLASSIC_CASE
+
     from robustlv.analysis import control_layer_close, performance_scaling
     from robustlv.analysis.robustness import performance_system
     from robustlv.control.plant import analysis_vehicle
     from robustlv.data import load_case
     from robustlv.uncertainty import dataset_at, extract_ifl, subsystem
-
-    from conftest import CLASSIC_CASE
 
     dataset = load_case(CLASSIC_CASE).slice("T30")
     ifl = extract_ifl(dataset, dataset.uncertainty_set, build=analysis_vehicle)

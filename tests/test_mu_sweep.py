@@ -4,8 +4,7 @@ import control
 import numpy as np
 import pytest
 
-from robustlv.mu import (ComplexFull, ComplexScalar, MuError, MuOptions, RealScalar,
-                         frequency_response, mu, mu_sweep)
+from robustlv.mu import ComplexFull, ComplexScalar, MuError, MuOptions, RealScalar, frequency_response, mu, mu_sweep
 from robustlv.mu.sweep import BETWEEN_SPAN
 
 
@@ -80,6 +79,7 @@ def test_known_lower_bound_is_verified_before_it_is_kept():
     the bound.
     """
     import control
+
     from robustlv.mu import RealScalar
     w, zeta, k = 5.0, 0.002, 0.5
     system = control.ss([[0, 1], [-w**2, -2 * zeta * w]], [[0], [1]], [[0, -2 * zeta * w * k]], [[0]])

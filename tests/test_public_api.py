@@ -13,9 +13,9 @@ import inspect
 import typing
 
 import pytest
+from conftest import ROOT
 
 import robustlv
-from conftest import ROOT
 
 
 def public_packages():

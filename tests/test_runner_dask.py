@@ -16,8 +16,8 @@ import threading
 import time
 
 import pytest
-
 from conftest import CLASSIC_CASE, ROOT
+
 from robustlv.cli.main import main
 from robustlv.data import load_case
 from robustlv.report.run import run_slices

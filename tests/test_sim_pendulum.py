@@ -7,8 +7,13 @@ import pytest
 
 from robustlv.data import load_case
 from robustlv.sim import simulate, simulation_loop
-from robustlv.sim.pendulum import SphericalPendulum, pendulum_angles, pendulum_dynamics, pendulum_position, \
-    spherical_pendulums
+from robustlv.sim.pendulum import (
+    SphericalPendulum,
+    pendulum_angles,
+    pendulum_dynamics,
+    pendulum_position,
+    spherical_pendulums,
+)
 
 AX, LENGTH, MASS = 43.6, 3.0, 49.0
 

@@ -4,11 +4,10 @@ import csv
 import json
 
 import pytest
+from conftest import CLASSIC_CASE
 
 from robustlv import load_case
 from robustlv.cli import main as cli
-
-from conftest import CLASSIC_CASE
 
 
 @pytest.fixture(autouse=True)

@@ -6,15 +6,24 @@ import math
 
 import numpy as np
 import pytest
+from conftest import CLASSIC_CASE, MINI_CASE
 
 from robustlv import load_case
 from robustlv.data.tables import AeroTable, MassTable
 from robustlv.data.vehicle import Engine
-from robustlv.static import (Dispersions, StageData, aero_point, cn_beta_dynamic, incidence_partials,
-                             performance_at, stage_data, static_performance, time_to_double, vector_diagrams)
+from robustlv.static import (
+    Dispersions,
+    StageData,
+    aero_point,
+    cn_beta_dynamic,
+    incidence_partials,
+    performance_at,
+    stage_data,
+    static_performance,
+    time_to_double,
+    vector_diagrams,
+)
 from robustlv.vehicle import build_model
-
-from conftest import CLASSIC_CASE, MINI_CASE
 
 
 @pytest.fixture(scope="module")

@@ -6,14 +6,13 @@ import json
 import cvxpy as cp
 import numpy as np
 import pytest
+from conftest import CLASSIC_CASE, MINI_CASE
 
 from robustlv import load_case
 from robustlv.data.vehicle import Aerodynamics, Engine, FlightCondition, MassProperties
 from robustlv.errors import DatasetError
 from robustlv.static import load_trim, slice_at, stage_data, static_effectors, trim_along, trim_slice
 from robustlv.static.trim import REGULARISATION, disturbance_accelerations, trim_history_from_json
-
-from conftest import CLASSIC_CASE, MINI_CASE
 
 T, L_ARM, ROLL_ARM = 50000.0, 33.0, 2.5    # thrust per TVC engine, CG to gimbal plane, engine offset (ft)
 QS = 450.0 * 78.54

@@ -9,12 +9,11 @@ model is affine in the parameter.
 """
 
 import numpy as np
+from conftest import CLASSIC_CASE, MINI_CASE
 
 from robustlv.control.plant import analysis_vehicle
 from robustlv.data import load_case
 from robustlv.uncertainty import dataset_at, extract_ifl, perturbed_model, stacked
-
-from conftest import CLASSIC_CASE, MINI_CASE
 
 AFFINE = 1e-10
 OMEGA = np.logspace(-1, np.log10(200), 40)

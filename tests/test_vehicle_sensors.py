@@ -3,7 +3,6 @@
 import dataclasses
 import pathlib
 
-import numpy as np
 import pytest
 
 import robustlv

@@ -9,15 +9,37 @@ disk (:mod:`robustlv.analysis.disk`) margins the report states.
 
 from robustlv.analysis.disk import DiskMargin, disk_margin
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
-from robustlv.analysis.margins import (AxisMargins, FullLoopMargins, ModeMargin, NicholsEntry, axis_margins,
-                                       broken_loop, full_loop_margins)
+from robustlv.analysis.margins import (
+                                       AxisMargins,
+                                       FullLoopMargins,
+                                       ModeMargin,
+                                       NicholsEntry,
+                                       axis_margins,
+                                       broken_loop,
+                                       full_loop_margins,
+)
 from robustlv.analysis.performance import LOAD_OUTPUT, PerformanceScaling, performance_scaling
 from robustlv.analysis.rebuilt import Rebuilder, rebuilt_closed_loop
-from robustlv.analysis.records import (AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck,
-                                       SliceRobustness, WorstCase, WorstCaseParameter)
+from robustlv.analysis.records import (
+                                       AxisRobustness,
+                                       Curve,
+                                       OneAtATimeCheck,
+                                       Peak,
+                                       SamplingCheck,
+                                       SliceRobustness,
+                                       WorstCase,
+                                       WorstCaseParameter,
+)
 from robustlv.analysis.region_check import RegionCheck, RegionSample, region_check
-from robustlv.analysis.robustness import (analyse_axis, analyse_case, analyse_slice, frequency_grid,
-                                          nominal_performance, one_at_a_time_check, sampling_check)
+from robustlv.analysis.robustness import (
+                                       analyse_axis,
+                                       analyse_case,
+                                       analyse_slice,
+                                       frequency_grid,
+                                       nominal_performance,
+                                       one_at_a_time_check,
+                                       sampling_check,
+)
 from robustlv.analysis.worst_case import worst_case
 
 __all__ = [

@@ -7,10 +7,11 @@ flown by the nominal flight software.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import control
 import numpy as np
 
-from collections.abc import Callable
 from robustlv.analysis.performance import LOAD_OUTPUT
 from robustlv.control.slice_analysis import SliceLoops, slice_loops
 from robustlv.data.slice import SliceDataset

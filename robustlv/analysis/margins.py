@@ -52,9 +52,9 @@ from robustlv.control.margins import (
 )
 from robustlv.control.modes import mode_frequencies
 from robustlv.control.slice_analysis import SliceLoops, slice_loops
-from robustlv.errors import RobustlvError
 from robustlv.data.design import MarginRequirements
 from robustlv.data.slice import SliceDataset
+from robustlv.errors import RobustlvError
 
 AXIS_DEMANDS = {"pitch": ("pitch",), "lateral": ("roll", "yaw")}
 """The acceleration demands at which each analysis axis's loop is broken."""

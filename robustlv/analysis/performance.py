@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import dataclasses
 
+from robustlv.data.slice import SliceDataset
 from robustlv.errors import RobustlvError
 from robustlv.uncertainty import LATERAL, PITCH
-from robustlv.data.slice import SliceDataset
 
 LOAD_OUTPUT = {PITCH: "qalpha", LATERAL: "qbeta"}
 """Performance output of each axis (psf rad)."""

@@ -18,15 +18,16 @@ as the analysis names them.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
+
 import control
 import numpy as np
 
-from collections.abc import Callable, Mapping, Sequence
 from robustlv.analysis.loop import control_layer_close
 from robustlv.control.plant import analysis_vehicle
+from robustlv.data.slice import SliceDataset
 from robustlv.errors import RobustlvError
 from robustlv.uncertainty import ParameterUncertainty, dataset_at, named_ss, parameter_ranges, stacked, upper_lft
-from robustlv.data.slice import SliceDataset
 
 
 def _with_channel(nominal):

@@ -42,20 +42,20 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
+from robustlv.analysis.margins import axis_margins
 from robustlv.analysis.nested_peaks import nested_sweeps, padded_delta, ray_seeded_sweep
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, PerformanceScaling, performance_scaling
 from robustlv.analysis.rebuilt import Rebuilder
 from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck, SliceRobustness
 from robustlv.analysis.region_check import with_region_checks
 from robustlv.analysis.worst_case import performance_gain, worst_case
-from robustlv.analysis.margins import axis_margins
 from robustlv.control.plant import analysis_vehicle
 from robustlv.control.slice_analysis import SliceLoops, slice_loops
+from robustlv.data.case import Case
+from robustlv.data.slice import SliceDataset
 from robustlv.errors import RobustlvError
 from robustlv.mu import BlockStructure, ComplexFull, MuOptions, MuSweep, RealScalar, mu_sweep
 from robustlv.uncertainty import AXES, REPEATED, IflModel, extract_ifl, scaled_channels, subsystem
-from robustlv.data.case import Case
-from robustlv.data.slice import SliceDataset
 
 GRID_POINTS = 400
 GRID_LOW_RAD_S = 0.1

@@ -11,7 +11,6 @@ a case needs (the reference's figures have three or four).
 
 import math
 
-
 SIGNIFICANT_DIGITS = 6
 
 

@@ -10,8 +10,14 @@ import sys
 import tomllib
 
 from robustlv.data import load_case
-from robustlv.data.uncertainty_edit import (EDITABLE, add_parameter, parameter_rows, remove_parameter,
-                                            set_fields, uncertainty_file)
+from robustlv.data.uncertainty_edit import (
+    EDITABLE,
+    add_parameter,
+    parameter_rows,
+    remove_parameter,
+    set_fields,
+    uncertainty_file,
+)
 from robustlv.errors import RobustlvError
 
 EXAMPLES = """Examples:

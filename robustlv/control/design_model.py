@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import control
 import numpy as np
 
-from collections.abc import Sequence
 from robustlv.control.errors import ControlError
 from robustlv.control.plant import demand_model
 from robustlv.control.signals import indices

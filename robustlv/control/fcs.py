@@ -17,12 +17,13 @@ and the gimbal angles. Outputs: ``roll``, ``pitch``, ``yaw`` (rad/s^2).
 
 from __future__ import annotations
 
-import control
 import dataclasses
+
+import control
 
 from robustlv.control.design_model import integrand
 from robustlv.control.errors import ControlError
-from robustlv.control.estimators import IncidenceEstimator, estimator_system
+from robustlv.control.estimators import estimator_system
 from robustlv.control.filters import gain_block, integrator, low_pass
 from robustlv.control.signals import connect
 
@@ -65,7 +66,7 @@ class FlightControlLaw:
         for law in self.loops:
             if law.demand == demand:
                 return law
-        raise ControlError("flight control law", f"no {demand} loop", f"one of {[l.demand for l in self.loops]}")
+        raise ControlError("flight control law", f"no {demand} loop", f"one of {[loop.demand for loop in self.loops]}")
 
 
 def _signal(name):

@@ -9,8 +9,10 @@ closed loop back; margins are those of L.
 
 from __future__ import annotations
 
-import control
 from collections.abc import Mapping, Sequence
+
+import control
+
 from robustlv.control.analysis_law import analysis_law
 from robustlv.control.errors import ControlError
 from robustlv.control.fcs import DEMANDS, FlightControlLaw, flight_control_system

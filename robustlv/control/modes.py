@@ -17,8 +17,8 @@ import control
 import numpy as np
 
 from robustlv.control.margins import loop_response
-from robustlv.vehicle import slosh_frequency_at
 from robustlv.data.slice import SliceDataset
+from robustlv.vehicle import slosh_frequency_at
 
 
 @dataclasses.dataclass(frozen=True)

@@ -9,12 +9,13 @@ RCS and throttle commands go to the vehicle directly.
 from __future__ import annotations
 
 import control
+
 from robustlv import vehicle as vehicle_models
 from robustlv.control.errors import ControlError
 from robustlv.control.signals import connect, renamed
+from robustlv.data.slice import SliceDataset
 from robustlv.vehicle.actuator import actuator_bank
 from robustlv.vehicle.mixing import mixing_matrix
-from robustlv.data.slice import SliceDataset
 
 DEMANDS = ("roll", "pitch", "yaw")
 

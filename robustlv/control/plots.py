@@ -5,7 +5,13 @@ import pathlib
 import numpy as np
 from matplotlib.figure import Figure
 
-from robustlv.control.margins import NICHOLS_ZONE_DB, NICHOLS_ZONE_DEG, frequency_grid, loop_response, nichols_coordinates
+from robustlv.control.margins import (
+    NICHOLS_ZONE_DB,
+    NICHOLS_ZONE_DEG,
+    frequency_grid,
+    loop_response,
+    nichols_coordinates,
+)
 
 
 def _save(figure, path):

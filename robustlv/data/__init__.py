@@ -14,9 +14,22 @@ from robustlv.data.slice import SliceDataset
 from robustlv.data.tables import AeroTable, MassTable, SloshTable, SloshTableTank, Trajectory
 from robustlv.data.toml_io import edit_toml, write_atomic
 from robustlv.data.uncertainty import UncertainParameter, UncertaintySet
-from robustlv.data.vehicle import (Actuator, Aerodynamics, Engine, FlexMode, FlexModeSet, FlexSettings,
-                                   FlightCondition, Geometry, Gust, MassProperties, ModePoint, RcsJet, Sensors,
-                                   SloshMass)
+from robustlv.data.vehicle import (
+                                   Actuator,
+                                   Aerodynamics,
+                                   Engine,
+                                   FlexMode,
+                                   FlexModeSet,
+                                   FlexSettings,
+                                   FlightCondition,
+                                   Geometry,
+                                   Gust,
+                                   MassProperties,
+                                   ModePoint,
+                                   RcsJet,
+                                   Sensors,
+                                   SloshMass,
+)
 
 __all__ = [
     "Actuator", "Aerodynamics", "AeroTable", "AxisDesign", "Case", "ControlDesign", "Engine", "FcsSettings",

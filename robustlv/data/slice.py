@@ -9,8 +9,21 @@ import numpy as np
 from robustlv.data.design import ControlDesign
 from robustlv.data.schema import spec
 from robustlv.data.uncertainty import UncertaintySet
-from robustlv.data.vehicle import (Actuator, Aerodynamics, Engine, FlexMode, FlexSettings, FlightCondition,
-                                   Geometry, Gust, MassProperties, RcsJet, Sensors, SloshMass, _outside)
+from robustlv.data.vehicle import (
+    Actuator,
+    Aerodynamics,
+    Engine,
+    FlexMode,
+    FlexSettings,
+    FlightCondition,
+    Geometry,
+    Gust,
+    MassProperties,
+    RcsJet,
+    Sensors,
+    SloshMass,
+    _outside,
+)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -91,7 +104,7 @@ def check_flex_modes(dataset):
     for mode in dataset.used_flex_modes:
         missing = [n for n in needed if n not in mode.points]
         if missing:
-            yield (f"flex.modes_file", f"mode {mode.number} without points {missing}",
+            yield ("flex.modes_file", f"mode {mode.number} without points {missing}",
                    f"a shape and slope at every location the dataset needs ({', '.join(needed)})")
 
 

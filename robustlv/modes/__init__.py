@@ -12,8 +12,13 @@ from robustlv.modes.modal_data import FeMode, ModalData, Node
 from robustlv.modes.nastran_files import read_modal_data, read_modes, read_node_map
 from robustlv.modes.scaling import ModalScaling, scale_modes
 from robustlv.modes.selection import above_threshold, by_number, flex_mode_set, strongest
-from robustlv.modes.selection_map import (SelectionMap, check_nodes, load_selection_map, vehicle_locations,
-                                          with_locations)
+from robustlv.modes.selection_map import (
+                                          SelectionMap,
+                                          check_nodes,
+                                          load_selection_map,
+                                          vehicle_locations,
+                                          with_locations,
+)
 from robustlv.modes.strength import ModalPoint, axis_direction, modal_gains, mode_strength, resonance_peak
 from robustlv.modes.write_selection import default_target, write_selection
 

@@ -11,6 +11,7 @@ slug, rad/ft), see :mod:`robustlv.modes.scaling`.
 from __future__ import annotations
 
 import dataclasses
+
 import numpy as np
 
 from robustlv.errors import DatasetError

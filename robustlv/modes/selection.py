@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Collection, Mapping, Sequence
+
 import numpy as np
 
-from collections.abc import Collection, Mapping, Sequence
 from robustlv.data.vehicle import FlexMode, FlexModeSet, ModePoint
 from robustlv.errors import RobustlvError
-from robustlv.modes.scaling import VEHICLE
 from robustlv.modes.modal_data import ModalData
+from robustlv.modes.scaling import VEHICLE
 
 
 def _by_strength(numbers, strengths):

@@ -36,12 +36,12 @@ import os
 from collections.abc import Mapping
 
 from robustlv.data.schema import from_toml, spec
+from robustlv.data.slice import SliceDataset
 from robustlv.data.toml_io import read_toml
 from robustlv.errors import DatasetError
+from robustlv.modes.modal_data import ModalData
 from robustlv.modes.scaling import ModalScaling
 from robustlv.modes.strength import EXCITATION_KINDS, MEASURES, SENSING_KINDS, ModalPoint
-from robustlv.data.slice import SliceDataset
-from robustlv.modes.modal_data import ModalData
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)

@@ -14,8 +14,8 @@ import numpy as np
 
 from robustlv.data.schema import spec
 from robustlv.errors import RobustlvError
-from robustlv.modes.scaling import VEHICLE
 from robustlv.modes.modal_data import FeMode, ModalData
+from robustlv.modes.scaling import VEHICLE
 
 AXES = {"x": 0, "y": 1, "z": 2, "roll": 0, "pitch": 1, "yaw": 2}
 EXCITATION_KINDS = ("force", "torque")

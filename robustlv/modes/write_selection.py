@@ -21,8 +21,8 @@ import tomlkit
 from robustlv.data.case import Case, load_case
 from robustlv.data.save import dumps_record, edit_file
 from robustlv.data.toml_io import inside, write_atomic
-from robustlv.errors import DatasetError
 from robustlv.data.vehicle import FlexModeSet
+from robustlv.errors import DatasetError
 
 MARK = "Written by robustlv modes select."
 

@@ -25,10 +25,9 @@ from robustlv.montecarlo.sample import sample_batch
 from robustlv.montecarlo.statistics import certificate_check
 from robustlv.montecarlo.summary import axis_entry, run_header
 from robustlv.report.evaluate import REPORT_POINTS
-from robustlv.runner import ResultCache
 from robustlv.report.run import slice_runs
 from robustlv.report.write import prepare_folder, select_slices
-from robustlv.runner import Task, content_key, run_tasks
+from robustlv.runner import ResultCache, Task, content_key, run_tasks
 from robustlv.uncertainty import parameter_ranges
 
 BATCH_SAMPLES = 20

@@ -18,8 +18,13 @@ Non-finite numbers are written as null; numbers keep 6 significant digits.
 """
 
 from robustlv.montecarlo.sample import FIGURES
-from robustlv.montecarlo.statistics import (PERCENTILE_METHOD, REPORTED_BUGS, certificate_check, margin_percentiles,
-                                            worst_sample)
+from robustlv.montecarlo.statistics import (
+    PERCENTILE_METHOD,
+    REPORTED_BUGS,
+    certificate_check,
+    margin_percentiles,
+    worst_sample,
+)
 from robustlv.report.summary import number
 
 

@@ -36,15 +36,15 @@ import control
 import numpy as np
 from numpy.typing import ArrayLike
 
+from robustlv.mu.axis_intervals import Realisation
 from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealScalar
 from robustlv.mu.bounds import as_structure, exact_upper, fast_upper, search_starts, stack_bounds
-from robustlv.mu.axis_intervals import Realisation
 from robustlv.mu.certificate import certify
 from robustlv.mu.covering import ScaledPoint, cover_axis
-from robustlv.mu.lower import lower_bound, verified_lower
-from robustlv.mu.lower_search import local_search
 from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response, response_function
+from robustlv.mu.lower import lower_bound, verified_lower
+from robustlv.mu.lower_search import local_search
 from robustlv.mu.options import MuOptions
 from robustlv.mu.upper_box import certificate_near, partition_certified, within_reach
 from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of

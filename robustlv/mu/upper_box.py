@@ -26,9 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robustlv.mu.blocks import RealScalar
+from robustlv.mu.blocks import BlockStructure, RealScalar
 from robustlv.mu.bounds import fast_upper
-from robustlv.mu.blocks import BlockStructure
 
 BOX_CANDIDATES = 5
 """Real blocks tried for each split (ranked by self-coupling)."""

@@ -20,8 +20,8 @@ import threading
 from collections.abc import Callable, Sequence
 
 from robustlv.errors import RobustlvError
-from robustlv.runner.progress import Progress
 from robustlv.runner.cache import ResultCache
+from robustlv.runner.progress import Progress
 
 CONNECT_TIMEOUT_S = 5
 """How long to wait for a scheduler given with ``--scheduler`` before saying it is unreachable."""

@@ -27,10 +27,10 @@ import dataclasses
 
 import numpy as np
 
+from robustlv.data.slice import SliceDataset
 from robustlv.errors import DatasetError
 from robustlv.sim.errors import SimulationError
 from robustlv.vehicle.effectors import gimbal_planes
-from robustlv.data.slice import SliceDataset
 
 
 @dataclasses.dataclass(frozen=True)

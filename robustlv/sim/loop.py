@@ -21,14 +21,15 @@ replaces is left open by name:
 from __future__ import annotations
 
 import control
+
 from robustlv.control.analysis_law import analysis_law
 from robustlv.control.fcs import FlightControlLaw, flight_control_system
 from robustlv.control.plant import actuator_system, mixing_system, rigid_vehicle
 from robustlv.control.signals import connect, renamed, subsystem
+from robustlv.data.slice import SliceDataset
 from robustlv.sim.errors import SimulationError
 from robustlv.vehicle import build_model
 from robustlv.vehicle.effectors import gimbal_loads
-from robustlv.data.slice import SliceDataset
 
 COMMANDS = ("phi_cmd", "theta_cmd", "psi_cmd")
 CHOICES = {"slosh": ("internal", "external", "none"), "actuators": ("linear", "external"), "roll": ("fcs", "rcs")}

@@ -38,10 +38,10 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from robustlv.data.slice import SliceDataset
 from robustlv.sim.errors import SimulationError
 from robustlv.sim.slosh import slosh_inputs, slosh_outputs
 from robustlv.vehicle import slosh_frequency_at
-from robustlv.data.slice import SliceDataset
 
 
 def pendulum_position(length_ft, theta_rad, phi_rad, theta_dot_rad_s=0.0, phi_dot_rad_s=0.0):

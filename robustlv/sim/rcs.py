@@ -23,8 +23,8 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
-from robustlv.sim.errors import SimulationError
 from robustlv.data.slice import SliceDataset
+from robustlv.sim.errors import SimulationError
 
 AXES = {"roll": ("phi", "p"), "pitch": ("theta", "q"), "yaw": ("psi", "r")}
 SELECTION_FRACTION = 0.72

@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 
+from robustlv.data.slice import SliceDataset
 from robustlv.sim.errors import SimulationError
 from robustlv.sim.gimbal import gimbal_actuators
 from robustlv.sim.gusts import dryden_gust, gust_pulse
@@ -13,10 +14,9 @@ from robustlv.sim.history import TimeHistory
 from robustlv.sim.loop import simulation_loop
 from robustlv.sim.pendulum import pendulum_angles, spherical_pendulums
 from robustlv.sim.rcs import reaction_control
+from robustlv.sim.scenario import Scenario
 from robustlv.sim.simulator import simulate
 from robustlv.sim.slosh import spring_mass_slosh
-from robustlv.data.slice import SliceDataset
-from robustlv.sim.scenario import Scenario
 
 ATTITUDES = ("phi", "theta", "psi")
 RTOL, ATOL = 1e-6, 1e-9

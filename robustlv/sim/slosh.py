@@ -16,8 +16,8 @@ import dataclasses
 
 import numpy as np
 
-from robustlv.vehicle import slosh_frequency_at
 from robustlv.data.slice import SliceDataset
+from robustlv.vehicle import slosh_frequency_at
 
 
 def slosh_inputs(tank):

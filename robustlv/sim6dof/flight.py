@@ -67,8 +67,8 @@ from robustlv.sim6dof.rigid_body import (
     body_derivative,
 )
 from robustlv.sim6dof.vectors import cross
-from robustlv.sim6dof.winds import gust_samples, wind_east_north
 from robustlv.sim6dof.vehicle import FlightVehicle
+from robustlv.sim6dof.winds import gust_samples, wind_east_north
 
 EVENTS = ("lift_off", "fairing_jettison", "separation", "ignition", "cut_off")
 PLANES_PER_VECTOR = 9
@@ -521,7 +521,8 @@ def _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_t
     act = signals["act"]
     gimbal = np.zeros((2, PLANES_PER_VECTOR))
     shaft = np.zeros((2, PLANES_PER_VECTOR))
-    engine_slot = (lambda e: e if stage.number == 1 else PLANES_PER_VECTOR - 1)
+    def engine_slot(e):
+        return e if stage.number == 1 else PLANES_PER_VECTOR - 1
     for kp, name in enumerate(stage.actuators.gimbals):
         axis = 0 if name[1] == "y" else 1
         slot = engine_slot(int(name.split("_")[1]) - 1)

@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from robustlv.casegen.description import read_description
+from robustlv.data.case import Case
 from robustlv.errors import DatasetError
 from robustlv.sim.gimbal import gimbal_actuators
 from robustlv.sim.rcs import reaction_control
@@ -28,7 +29,6 @@ from robustlv.sim6dof.guidance import Guidance, steering_start_s, target_plane_n
 from robustlv.sim6dof.mass_model import mass_schedule
 from robustlv.sim6dof.parameters import FlightParameters, StagePerformance
 from robustlv.sim6dof.propulsion import EngineSet
-from robustlv.data.case import Case
 
 DESCRIPTION_FILE = "vehicle_description.toml"
 RCS_HOLD_DEADBAND_DEG = 0.5

@@ -13,12 +13,16 @@ from robustlv.static.aero_table import AeroPoint, aero_point, nearby_machs
 from robustlv.static.condition import StageData, aerodynamics_at, at_incidence, mass_at, slice_at, stage_data
 from robustlv.static.effectors import DEMANDS, StaticEffectors, static_effectors, with_trim_throttles
 from robustlv.static.mixing import ControlAuthority, control_authority, static_mixing
-from robustlv.static.performance import COLUMNS, Dispersions, StaticPerformance, performance_at, static_performance
-from robustlv.static.stability import (cn_beta_about_cg, cn_beta_dynamic, incidence_partials,
-                                       lateral_control_departure, time_to_double)
 from robustlv.static.output import StaticAnalysis, max_q_time, write_static_analysis
-from robustlv.static.trim import (TrimHistory, TrimSolution, disturbance_accelerations, load_trim, trim_along,
-                                  trim_slice)
+from robustlv.static.performance import COLUMNS, Dispersions, StaticPerformance, performance_at, static_performance
+from robustlv.static.stability import (
+                                       cn_beta_about_cg,
+                                       cn_beta_dynamic,
+                                       incidence_partials,
+                                       lateral_control_departure,
+                                       time_to_double,
+)
+from robustlv.static.trim import TrimHistory, TrimSolution, disturbance_accelerations, load_trim, trim_along, trim_slice
 from robustlv.static.vectors import Vector, VectorDiagram, vector_diagrams
 
 __all__ = [

@@ -20,11 +20,11 @@ import dataclasses
 
 import numpy as np
 
+from robustlv.data.case import Case
 from robustlv.data.slice import SliceDataset
 from robustlv.data.tables import AeroTable, MassTable, Trajectory
 from robustlv.data.vehicle import Aerodynamics, FlightCondition, MassProperties
 from robustlv.errors import DatasetError, RobustlvError
-from robustlv.data.case import Case
 from robustlv.static.aero_table import aero_point, cl_beta_at, cmq_at
 
 # Reference document section 1.1: the engine files allow "a little room for throttling" to

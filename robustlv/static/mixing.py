@@ -6,9 +6,9 @@ import dataclasses
 
 import numpy as np
 
+from robustlv.data.slice import SliceDataset
 from robustlv.static.effectors import DEMANDS, StaticEffectors, with_trim_throttles
 from robustlv.vehicle.mixing import mixing_matrix
-from robustlv.data.slice import SliceDataset
 
 
 def static_mixing(dataset: SliceDataset, effectors: StaticEffectors) -> np.ndarray:

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from robustlv.data.slice import SliceDataset
 
 

@@ -33,11 +33,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import lsq_linear
 
+from robustlv.data.slice import SliceDataset
 from robustlv.errors import DatasetError
 from robustlv.static.condition import StageData, slice_at
 from robustlv.static.effectors import static_effectors
 from robustlv.vehicle.effectors import throttle_loads
-from robustlv.data.slice import SliceDataset
 
 REGULARISATION = 1e-6
 TRIM_TOLERANCE = 1e-6

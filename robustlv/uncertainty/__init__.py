@@ -9,9 +9,19 @@ wires or loops with names kept.
 """
 
 from robustlv.uncertainty.axes import AXES, COUPLED, LATERAL, PITCH, entry_axes, signal_axes
-from robustlv.uncertainty.ifl import (INDEPENDENT, REPEATED, DeltaBlock, IflModel, ParameterUncertainty,
-                                      augmented_plant, dataset_at, extract_ifl, field_unit, parameter_ranges,
-                                      perturbed_model)
+from robustlv.uncertainty.ifl import (
+                                      INDEPENDENT,
+                                      REPEATED,
+                                      DeltaBlock,
+                                      IflModel,
+                                      ParameterUncertainty,
+                                      augmented_plant,
+                                      dataset_at,
+                                      extract_ifl,
+                                      field_unit,
+                                      parameter_ranges,
+                                      perturbed_model,
+)
 from robustlv.uncertainty.lft import lower_lft, upper_lft
 from robustlv.uncertainty.named import named_ss, scaled_channels, stacked, subsystem
 

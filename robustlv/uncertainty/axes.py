@@ -21,9 +21,10 @@ lateral) or both make it a coupled entry, which both analyses include.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import control
 import numpy as np
-from collections.abc import Sequence
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import shortest_path
 

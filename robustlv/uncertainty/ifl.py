@@ -54,13 +54,13 @@ from numpy.typing import ArrayLike
 
 from robustlv.data.paths import get_values, parse, replace_values, value_ranges
 from robustlv.data.schema import out_of_range
+from robustlv.data.slice import SliceDataset
+from robustlv.data.uncertainty import UncertaintySet
 from robustlv.errors import RobustlvError
 from robustlv.uncertainty.axes import COUPLED, LATERAL, PITCH, entry_axes, signal_axes
 from robustlv.uncertainty.lft import upper_lft
 from robustlv.uncertainty.named import named_ss, same_signals, stacked
 from robustlv.uncertainty.rational import fit_rational, realise
-from robustlv.data.slice import SliceDataset
-from robustlv.data.uncertainty import UncertaintySet
 
 REPEATED = "repeated"
 INDEPENDENT = "independent"

@@ -8,11 +8,12 @@ matrices but regenerates every name.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import control
 import numpy as np
 from numpy.typing import ArrayLike
 
-from collections.abc import Sequence
 from robustlv.errors import RobustlvError
 from robustlv.uncertainty.named import indices, named_ss
 

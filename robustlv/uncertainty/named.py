@@ -7,11 +7,12 @@ boundaries, so every system they return is built here with explicit names.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+
 import control
 import numpy as np
 from numpy.typing import ArrayLike
 
-from collections.abc import Mapping, Sequence
 from robustlv.errors import RobustlvError
 
 

@@ -12,10 +12,10 @@ from __future__ import annotations
 import control
 import numpy as np
 
+from robustlv.data.slice import SliceDataset
 from robustlv.errors import RobustlvError
 from robustlv.vehicle.actuator import actuator_bank
 from robustlv.vehicle.model import build_model
-from robustlv.data.slice import SliceDataset
 
 
 def join_by_name(first: control.StateSpace, second: control.StateSpace, *, name: str = "joined") -> control.StateSpace:

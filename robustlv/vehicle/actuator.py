@@ -23,14 +23,15 @@ Signals: input ``d<a>_<i>_cmd`` (rad) and ``torque_<a>_<i>`` (ft lbf); states
 
 from __future__ import annotations
 
+from typing import Literal
+
 import control
 import numpy as np
 
-from robustlv.errors import DatasetError
-from robustlv.vehicle.effectors import gimbal_planes
 from robustlv.data.slice import SliceDataset
 from robustlv.data.vehicle import Actuator, Engine
-from typing import Literal
+from robustlv.errors import DatasetError
+from robustlv.vehicle.effectors import gimbal_planes
 
 
 def actuator_matrices(actuator, engine, rocking_damping=None):

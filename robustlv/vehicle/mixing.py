@@ -20,9 +20,9 @@ from typing import Literal
 import control
 import numpy as np
 
+from robustlv.data.slice import SliceDataset
 from robustlv.errors import DatasetError
 from robustlv.vehicle.effectors import effector_partials
-from robustlv.data.slice import SliceDataset
 
 
 @dataclasses.dataclass(frozen=True)

@@ -66,15 +66,25 @@ Equations (all in body axes, linear):
 
 from __future__ import annotations
 
-import numpy as np
 import control
+import numpy as np
 
 from robustlv.data.slice import SliceDataset, mode_point
-from robustlv.errors import DatasetError
-from robustlv.vehicle.effectors import (E_X, E_Y, E_Z, cross3, gimbal_loads, gimbal_planes, nozzle_axis,
-                                        rcs_loads, tail_wags_dog_loads, throttle_loads)
-from robustlv.vehicle.errors import check_model_inputs
 from robustlv.data.vehicle import FlexMode, FlightCondition, SloshMass
+from robustlv.errors import DatasetError
+from robustlv.vehicle.effectors import (
+    E_X,
+    E_Y,
+    E_Z,
+    cross3,
+    gimbal_loads,
+    gimbal_planes,
+    nozzle_axis,
+    rcs_loads,
+    tail_wags_dog_loads,
+    throttle_loads,
+)
+from robustlv.vehicle.errors import check_model_inputs
 
 RIGID_STATES = ("phi", "p", "theta", "q", "alpha", "psi", "r", "beta")
 

@@ -31,12 +31,12 @@ import slycot  # noqa: E402
 from robustlv.analysis import analyse_slice, control_layer_close, performance_scaling
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT
 from robustlv.analysis.robustness import frequency_grid, with_zero
+from robustlv.control.plant import analysis_vehicle
 from robustlv.data import load_case
 from robustlv.errors import RobustlvError
-from robustlv.report.run import longest_first
 from robustlv.mu import frequency_response
+from robustlv.report.run import longest_first
 from robustlv.uncertainty import AXES, extract_ifl, scaled_channels, subsystem
-from robustlv.control.plant import analysis_vehicle
 
 CASE = "cases/classic_lv"
 STRIDE = 100

@@ -26,8 +26,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from robustlv.data import load_case
-from robustlv.sim6dof import flight_vehicle, fly
-from robustlv.sim6dof import kernel
+from robustlv.sim6dof import flight_vehicle, fly, kernel
 from robustlv.sim6dof.flight import Held, Phase, _kernel_args, kernel_inputs
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]

@@ -20,7 +20,7 @@ import control
 import numpy as np
 
 import robustlv
-from robustlv.vehicle import build_model, slosh_frequency_at
+from robustlv.vehicle import build_model
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests"))
