@@ -103,7 +103,8 @@ def test_crossings_are_the_sign_changes_of_the_certificate():
         g = np.diag([rng.normal(), 0.0, rng.normal()]).astype(complex)
         omega = np.linspace(0, 20, 40001)
         a, b, c = (np.asarray(x) for x in (system.A, system.B, system.C))
-        resolvent = np.linalg.solve(1j * omega[:, None, None] * np.eye(a.shape[0]) - a, np.broadcast_to(b, (omega.size,) + b.shape))
+        resolvent = np.linalg.solve(1j * omega[:, None, None] * np.eye(a.shape[0]) - a,
+                                    np.broadcast_to(b, (omega.size,) + b.shape))
         m = c @ resolvent + np.asarray(system.D)
         lam = np.linalg.eigvalsh(lmi_matrix(m, np.broadcast_to(d, m.shape), np.broadcast_to(g, m.shape),
                                             np.ones(omega.size)))

@@ -119,8 +119,8 @@ def test_tail_wags_dog_zero(t10):
     g = _response(sys, ["q"], ["dy_1", "ddy_1"], omega)[:, 0, :]
     total = g[:, 0] - omega ** 2 * g[:, 1]
     assert abs(total[1]) < 1e-9 * abs(g[1, 0])
-    expected = -(e.thrust_lbf * lever - (e.nozzle_mass_slug * e.nozzle_cg_to_gimbal_ft * lever
-                                          + e.nozzle_inertia_slug_ft2) * omega ** 2) / (d.mass.iyy_slug_ft2 * 1j * omega)
+    nozzle = e.nozzle_mass_slug * e.nozzle_cg_to_gimbal_ft * lever + e.nozzle_inertia_slug_ft2
+    expected = -(e.thrust_lbf * lever - nozzle * omega ** 2) / (d.mass.iyy_slug_ft2 * 1j * omega)
     np.testing.assert_allclose(total, expected, rtol=1e-9, atol=1e-12)
 
 

@@ -44,6 +44,7 @@ def test_external_spring_mass_reproduces_internal_slosh(flex):
                                 inplist=inputs, outlist=outputs, inputs=inputs, outputs=outputs)
     omega = np.logspace(-1, 2, 30)
     for w in omega:
-        np.testing.assert_allclose(loop(1j * w), internal(1j * w), rtol=1e-9, atol=1e-9 * np.abs(internal(1j * w)).max())
+        np.testing.assert_allclose(loop(1j * w), internal(1j * w), rtol=1e-9,
+                                   atol=1e-9 * np.abs(internal(1j * w)).max())
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(loop.A)),
                                np.sort_complex(np.linalg.eigvals(internal.A)), rtol=1e-8, atol=1e-10)

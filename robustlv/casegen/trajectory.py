@@ -148,8 +148,8 @@ def _rates(description, stage_number, phase):
 def _coast_rates(time_s, state):
     velocity, gamma, altitude, _ = state
     g = gravity_ft_s2(altitude)
-    return [-g * math.sin(gamma), -(g / velocity - velocity / (EARTH_EQUATORIAL_RADIUS_FT + altitude)) * math.cos(gamma),
-            velocity * math.sin(gamma), 0.0]
+    gamma_rate = -(g / velocity - velocity / (EARTH_EQUATORIAL_RADIUS_FT + altitude)) * math.cos(gamma)
+    return [-g * math.sin(gamma), gamma_rate, velocity * math.sin(gamma), 0.0]
 
 
 def cutoff_velocity_ft_s(description):

@@ -20,8 +20,8 @@ def gust_sensitivity(closed_loop: control.StateSpace, dataset: SliceDataset,
     (ft/s) to the aerodynamic incidences ``qalpha / Q``, ``qbeta / Q`` (rad,
     the incidences of the air flow, wind included, which make the loads),
     ``W_in = gust_velocity_ft_s`` and ``W_out = 1 / gust_dispersion_rad``
-    (``Q / qalpha_max_psf_rad`` under a load requirement) from the slice's FCS settings: below 1 at every frequency, a gust of
-    that size keeps both incidences within the dispersion.
+    (``Q / qalpha_max_psf_rad`` under a load requirement) from the slice's FCS settings: below 1 at every
+    frequency, a gust of that size keeps both incidences within the dispersion.
 
     Parameters
     ----------

@@ -114,7 +114,8 @@ def design_control(dataset: SliceDataset, *, rigid: control.StateSpace | None = 
 def design_file(dataset: SliceDataset) -> pathlib.Path:
     """Path of the design file that the slice dataset names."""
     if not dataset.design or not dataset.source:
-        raise ControlError(f"slice {dataset.name}", "no design file", 'a dataset loaded from a file with design = "<file>"')
+        raise ControlError(f"slice {dataset.name}", "no design file",
+                           'a dataset loaded from a file with design = "<file>"')
     return (pathlib.Path(dataset.source).parent / dataset.design).resolve()
 
 

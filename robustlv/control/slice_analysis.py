@@ -1,4 +1,5 @@
-"""Loop analysis of one slice: rigid margins, closed-loop stability with slosh and flex, mode peaks, gust sensitivity."""
+"""Loop analysis of one slice: rigid margins, closed-loop stability with slosh and flex, mode peaks, gust
+sensitivity."""
 
 from __future__ import annotations
 
@@ -71,8 +72,8 @@ class SliceLoops:
         plant = self.rigid_plant if rigid else self.plant
         if outputs is None:
             gimbals = [y for y in plant.output_labels if y.startswith(("dy_", "dz_"))]
-            outputs = ["phi", "theta", "psi", "p", "q", "r", "alpha", "beta", "qalpha", "qbeta", *gimbals, "roll", "pitch",
-                       "yaw"]
+            outputs = ["phi", "theta", "psi", "p", "q", "r", "alpha", "beta", "qalpha", "qbeta", *gimbals,
+                       "roll", "pitch", "yaw"]
         inputs = [c for c in COMMANDS if c in self.fcs.input_labels] + ["gust"]
         return join(plant, self.fcs, inputs=inputs, outputs=outputs)
 

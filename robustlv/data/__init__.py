@@ -36,6 +36,7 @@ __all__ = [
     "FlexMode", "FlexModeSet", "FlexSettings", "FlightCondition", "Geometry", "Gust", "MassProperties",
     "MassTable", "ModePoint", "PathError", "RcsJet", "Sensors", "SliceDataset", "SloshMass", "SloshTable",
     "SloshTableTank", "StageTables", "Trajectory", "UncertainParameter", "UncertaintySet", "dumps_record",
-    "edit_file", "edit_toml", "from_toml", "get_values", "load_case", "load_record", "load_slice", "replace_values", "save_record", "to_toml",
+    "edit_file", "edit_toml", "from_toml", "get_values", "load_case", "load_record", "load_slice", "replace_values",
+    "save_record", "to_toml",
     "write_atomic",
 ]

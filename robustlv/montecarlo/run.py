@@ -4,7 +4,8 @@ and the figures.
 The robust-stability certificates and each axis's parameters come from a report's ``summary.json`` when one
 is given (``mu_summary``), else from the slices' analyses, run as the ``check`` command runs them
 (``robustlv.report.run.slice_runs`` without pages, on the same scheduler and cache: a slice
-``robustlv check`` has analysed is read from the cache); see :mod:`robustlv.montecarlo.certificates`. The samples then run in batches of
+``robustlv check`` has analysed is read from the cache); see :mod:`robustlv.montecarlo.certificates`. The
+samples then run in batches of
 ``BATCH_SAMPLES``, one :class:`robustlv.runner.Task` each, keyed by the slice's dataset as loaded, the axis, its
 parameters, the seed, the scale factor and the sample numbers; every sample draws from its own generator
 (:func:`robustlv.montecarlo.draws.sample_generator`), so the results do not depend on the batches nor on the

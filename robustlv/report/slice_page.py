@@ -166,8 +166,9 @@ def _full_margins_section(outcome):
                 modes.append((f"{loop.loop}: {mode.name.replace('_', ' ')}", mode.kind, f"{mode.stabilised}-stabilised",
                               margin, _figure(mode.freq_rad_s, 4)))
         for d in (*m.loop_at_a_time, *((m.multiloop,) if len(m.loop_at_a_time) > 1 else ())):
-            disks.append((f"{axis}: {d.loop}", _figure(d.alpha, 3), f"{_figure(d.gain_db[0])} / {_figure(d.gain_db[1])}",
-                          _figure(d.phase_deg), _figure(d.freq_rad_s, 4), _figure(d.skew, 2)))
+            gains = f"{_figure(d.gain_db[0])} / {_figure(d.gain_db[1])}"
+            disks.append((f"{axis}: {d.loop}", _figure(d.alpha, 3), gains, _figure(d.phase_deg),
+                          _figure(d.freq_rad_s, 4), _figure(d.skew, 2)))
     for c in outcome.checks:
         if c.criterion in ("margins", "disk") and c.status != PASS:
             checks.append((c.axis, c.criterion, c.loop, c.figure, _figure(c.value, 4), _figure(c.required, 3),

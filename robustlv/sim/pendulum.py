@@ -49,10 +49,10 @@ def pendulum_position(length_ft, theta_rad, phi_rad, theta_dot_rad_s=0.0, phi_do
 
     ``Y_s = l sin theta cos phi``, ``Z_s = -l sin theta sin phi`` and their derivatives.
     """
-    l, th, ph = length_ft, theta_rad, phi_rad
-    return np.array([l * np.sin(th) * np.cos(ph), -l * np.sin(th) * np.sin(ph),
-                     l * theta_dot_rad_s * np.cos(th) * np.cos(ph) - l * phi_dot_rad_s * np.sin(th) * np.sin(ph),
-                     -l * theta_dot_rad_s * np.cos(th) * np.sin(ph) - l * phi_dot_rad_s * np.sin(th) * np.cos(ph)])
+    r, th, ph = length_ft, theta_rad, phi_rad
+    return np.array([r * np.sin(th) * np.cos(ph), -r * np.sin(th) * np.sin(ph),
+                     r * theta_dot_rad_s * np.cos(th) * np.cos(ph) - r * phi_dot_rad_s * np.sin(th) * np.sin(ph),
+                     -r * theta_dot_rad_s * np.cos(th) * np.sin(ph) - r * phi_dot_rad_s * np.sin(th) * np.cos(ph)])
 
 
 def pendulum_angles(length_ft, y, z, ydot, zdot):

@@ -24,8 +24,8 @@ per tank and the actuators' ``(x, delta, delta')`` per gimbal plane:
    held load torques ``T = -I_e e . w' + m_e l_e e . (d x f_g)`` (the linear model's tail-wags-dog
    torque: ``e`` the gimbal axis, ``d`` the thrust axis, ``f_g`` the specific force at the gimbal).
 
-Between steps (sample period = step; the guidance every ``GUIDANCE_PERIOD_S``): guidance and FCS from the IMU (attitude and rates of the
-state, accelerometer of the last step), the RCS phase plane, the friction logic, then events:
+Between steps (sample period = step; the guidance every ``GUIDANCE_PERIOD_S``): guidance and FCS from the IMU
+(attitude and rates of the state, accelerometer of the last step), the RCS phase plane, the friction logic, then events:
 fairing jettison at its time, stage-1 cut-off and separation when its usable propellant is out,
 stage-2 ignition after the coast, and cut-off when the osculating orbit's semi-major axis reaches
 the target's (or the propellant is out). At separation and jettison the state keeps ``r, v, q, w``
@@ -514,15 +514,18 @@ def _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_t
            "qbar_psf": air.qbar_psf, "mach": air.mach, "qalpha_psf_deg": air.qalpha_psf_deg,
            "qbeta_psf_deg": air.qbeta_psf_deg, "mass_slug": x[MASS], "thrust_lbf": signals["thrust"] *
            stage.engines.count,
-           "p_deg_s": math.degrees(x[RATE][0]), "q_deg_s": math.degrees(x[RATE][1]), "r_deg_s": math.degrees(x[RATE][2]),
+           "p_deg_s": math.degrees(x[RATE][0]), "q_deg_s": math.degrees(x[RATE][1]),
+           "r_deg_s": math.degrees(x[RATE][2]),
            "phi_error_deg": math.degrees(errors[0]), "theta_error_deg": math.degrees(errors[1]),
            "psi_error_deg": math.degrees(errors[2]), "roll_demand": demands[0], "pitch_demand": demands[1],
            "yaw_demand": demands[2], "acc_y_ft_s2": signals["acc_y"], "acc_z_ft_s2": signals["acc_z"]}
     act = signals["act"]
     gimbal = np.zeros((2, PLANES_PER_VECTOR))
     shaft = np.zeros((2, PLANES_PER_VECTOR))
+
     def engine_slot(e):
         return e if stage.number == 1 else PLANES_PER_VECTOR - 1
+
     for kp, name in enumerate(stage.actuators.gimbals):
         axis = 0 if name[1] == "y" else 1
         slot = engine_slot(int(name.split("_")[1]) - 1)

@@ -7,8 +7,8 @@
   it to the launch azimuth between ``ROLL_START_S`` and ``ROLL_END_S`` (a smooth-step in time), and
   stage 1 holds that azimuth.
 * Lateral, from ``steering_start_s`` (the first time after max-Q that the stage-1 reference
-  trajectory's Q-bar is below ``STEERING_QBAR_PSF``) on: inclination control. The target plane's normal ``n_ref`` (ECI) contains the
-  pad at lift-off and has the target inclination on the ascending pass:
+  trajectory's Q-bar is below ``STEERING_QBAR_PSF``) on: inclination control. The target plane's normal
+  ``n_ref`` (ECI) contains the pad at lift-off and has the target inclination on the ascending pass:
   ``n_ref = sin(az_i) N - cos(az_i) E`` at the pad with ``sin(az_i) = cos(i) / cos(lat_c)``. The
   cross-product error ``e = (h x n_ref) . r_hat`` (``h`` the unit angular momentum) is the
   rotation of the orbit plane about the local vertical still needed; the heading command is

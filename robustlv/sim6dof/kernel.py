@@ -285,8 +285,8 @@ def rk4_step(t, x, dt, earth, atmosphere, wind, gust, mass, engines, aero, jets,
 @njit(cache=True)
 def load_torques(x, aux, n_tanks, positions, pitch_plane, yaw_plane, plane_engine, plane_axis, cg_x, nozzle_mass,
                  nozzle_arm, nozzle_inertia):
-    """Load torque per gimbal plane, ``-I_e e . w' + m_e l_e e . (d x f_g)`` (:func:`robustlv.sim6dof.flight.load_torques`)
-    from the AUX's angular acceleration and specific force."""
+    """Load torque per gimbal plane, ``-I_e e . w' + m_e l_e e . (d x f_g)``
+    (:func:`robustlv.sim6dof.flight.load_torques`) from the AUX's angular acceleration and specific force."""
     wdot = aux[2:5]
     specific = aux[5:8]
     base = 14 + 4 * n_tanks

@@ -57,8 +57,10 @@ class MassSchedule:
         k = min(max(int(np.searchsorted(m, mass_slug)) - 1, 0), len(m) - 2)
         w = (mass_slug - m[k]) / (m[k + 1] - m[k])
         dm = m[k + 1] - m[k]
+
         def lerp(c):
             return c[k] + w * (c[k + 1] - c[k])
+
         return (lerp(self.cg_x_ft), lerp(self.ixx_slug_ft2), lerp(self.iyy_slug_ft2),
                 (self.iyy_slug_ft2[k + 1] - self.iyy_slug_ft2[k]) / dm,
                 (self.ixx_slug_ft2[k + 1] - self.ixx_slug_ft2[k]) / dm)
@@ -76,11 +78,13 @@ def mass_schedule(description, stage_number, fairing_on):
     """The :class:`MassSchedule` of ``description`` flying stage ``stage_number``."""
     states = [mass_state(vehicle_items(description, stage_number, f, fairing_on)) for f in FILL_LEVELS]
     modes = [stage_slosh_modes(description, stage_number, f) for f in FILL_LEVELS]
+
     def column(name):
         return np.array([getattr(s, name) for s in states])
 
     def tank_column(name):
         return np.array([[getattr(m[i], name) for m in modes] for i in range(len(modes[0]))])
+
     return MassSchedule(column("mass_slug"), column("cg_x_ft"), column("ixx_slug_ft2"), column("iyy_slug_ft2"),
                         tuple(m.name for m in modes[0]), tank_column("mass_slug"), tank_column("position_x_ft"),
                         tank_column("pendulum_length_ft"), tank_column("hinge_x_ft"))

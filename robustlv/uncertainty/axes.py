@@ -15,8 +15,8 @@ input belongs to the axes of the states it drives (a gimbal of an engine off
 both planes drives pitch and roll: both), an output to those of the states
 it reads (or, reading no state, of the inputs it passes through). An entry
 of a perturbation ``dP[i, j]`` (signal j acting on signal i) belongs to the
-axes both ends share, a signal of no axis sharing any: a single axis makes it a pitch or lateral entry, none (pitch acting on
-lateral) or both make it a coupled entry, which both analyses include.
+axes both ends share, a signal of no axis sharing any: a single axis makes it a pitch or lateral entry, none
+(pitch acting on lateral) or both make it a coupled entry, which both analyses include.
 """
 
 from __future__ import annotations

@@ -193,7 +193,8 @@ def build_model(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True,
         return row
 
     def point_load(point, position, f, c, coeff):
-        """Add force f at ``position`` and couple c, times ``coeff``: a column index, or a row over states and inputs."""
+        """Add force f at ``position`` and couple c, times ``coeff``: a column index, or a row over states and
+        inputs."""
         m = cross3(np.asarray(position, float) - cg, f) + c
         q = points[point][0] @ f + points[point][1] @ c if nm else np.zeros(0)
         if isinstance(coeff, int):

@@ -184,7 +184,8 @@ def sample_cost(name):
               f"stability {1e3 * stability / PER_SAMPLE_REPEATS:.1f} ms, margins "
               f"{1e3 * margin_time / PER_SAMPLE_REPEATS:.1f} ms); python-control on the same loops "
               f"{1e3 * peer:.1f} ms (feedback + poles {1e3 * peer_stability / PER_SAMPLE_REPEATS:.1f} ms, "
-              f"frd + stability_margins + disk_margins {1e3 * peer_margin_time / PER_SAMPLE_REPEATS:.1f} ms; poles of the "
+              f"frd + stability_margins + disk_margins {1e3 * peer_margin_time / PER_SAMPLE_REPEATS:.1f} ms; "
+              "poles of the "
               f"whole closed loop {1e3 * peer_closed / PER_SAMPLE_REPEATS:.1f} ms): ratio {peer / ours:.2f}")
     verdict = "met" if total / 2 <= TARGET_SAMPLE_S else "missed"
     print(f"mean cost of a sample on {name}: {1e3 * total / 2:.1f} ms an axis (target < {1e3 * TARGET_SAMPLE_S:.0f} "
