@@ -25,6 +25,14 @@ whose D,G bound still exceeds the best lower bound by more than
 ``box_rtol`` are certified at that level by branch and bound over the
 real-parameter box (:mod:`robustlv.mu.upper_box`), which goes below the D,G
 bound where that is conservative.
+
+For a model, the certificates of every frequency evaluated then cover the
+whole axis ``[0, inf]`` (:mod:`robustlv.mu.covering`): each holds on an
+interval computed from the state-space realisation. Where the covering finds
+a bound above every one known (a peak the grid and the search missed) the
+peak is zoomed in on there and the covering runs again (at most
+``COVER_ROUNDS`` times). 0 rad/s is evaluated with the grid, as the covering
+starts there.
 """
 
 from dataclasses import dataclass, replace
@@ -85,9 +93,12 @@ class MuSweep:
         Perturbation attaining ``peak_lower``: ``det(I - M(j peak_omega)
         peak_delta) = 0``, ``||peak_delta|| = 1 / peak_lower``.
     peak_upper : float
-        Largest certified upper bound over every frequency evaluated.
+        For a model whose covering closed (``certified == "axis"``): the largest
+        ``upper`` of ``intervals``, a bound of mu at every frequency of
+        ``[0, inf]``. Otherwise the largest certified upper bound over every
+        frequency evaluated.
     peak_upper_omega : float
-        Frequency of ``peak_upper``, rad/s.
+        Frequency of the largest upper bound evaluated, rad/s.
     evaluated_omega, evaluated_upper, evaluated_lower : ndarray
         All frequencies evaluated (grid and refinements, sorted) and their bounds.
     box_partitions : tuple of (float, BoxCertificate)
