@@ -78,7 +78,12 @@ def test_rs_upper_bound_is_lowered_to_rp_where_both_evaluated():
             assert up <= max(rp_at[w], low)
     assert np.all(rs2.upper <= np.maximum(rp2.upper, rs2.lower))
     assert rs2.peak_upper < loose.peak_upper
-    assert rs2.peak_upper == rs2.evaluated_upper.max() and rs2.peak_upper >= rs2.peak_lower
+    if rs2.certified == "axis" and rp2.certified == "axis":
+        # An RP covering bounds mu_RS at every frequency: the RS peak is the smaller of the two coverings' bounds.
+        assert rs2.peak_upper == min(loose.peak_upper, rp2.peak_upper)
+    else:
+        assert rs2.peak_upper == rs2.evaluated_upper.max()
+    assert rs2.peak_upper >= rs2.peak_lower
 
 
 def test_rs_sweep_that_missed_the_spike_is_searched_from_the_rp_worst_case():
