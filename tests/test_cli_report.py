@@ -121,8 +121,12 @@ def test_check_on_the_bundled_case_passes(classic_case, tmp_path, capsys):
 
 
 def test_check_strict_ignores_the_waivers(classic_case, capsys):
+    """T350's mu checks (rs, rp of both axes) fail without the LOX-slosh waiver; its margin and disk checks pass."""
     assert main(["check", str(classic_case), "--slices", "T350", "--strict"]) == 1
-    assert capsys.readouterr().out.strip().splitlines()[-1] == "2 passed, 0 waived, 4 failed (T350 lateral, T350 pitch)"
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out[-1] == "30 passed, 0 waived, 4 failed (T350 lateral, T350 pitch)"
+    failed = sorted(line.split()[2] for line in out[:-1] if " FAIL" in line)
+    assert failed == ["RP", "RP", "RS", "RS"]
 
 
 def test_check_fails_when_the_max_q_uncertainty_is_scaled_up(classic_case, capsys):
