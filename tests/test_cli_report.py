@@ -6,6 +6,7 @@ is reported as such (report: a page saying why; check: FAIL, exit 1).
 """
 
 import json
+import re
 import shutil
 import subprocess
 
@@ -108,16 +109,27 @@ def classic_case(tmp_path):
     return target
 
 
-def test_check_on_the_bundled_case_passes(classic_case, tmp_path, capsys):
-    """Every slice and axis passes on its certified upper bound except T350's RS and RP, which its design waives
-    (as in the reference's T350 analysis, cleared by non-linear slosh simulation)."""
+def test_check_on_the_bundled_case_names_every_axis_that_misses_the_gate(classic_case, tmp_path, capsys):
+    """The gate as a design review reads it (mu with whole-axis certificates, full-model and disk margins, the
+    rebuilt vehicle): on the orbital classic_lv every axis but T350's fails a check, each on a figure it names.
+    T350 passes its margins and disk margins, and its design waives rs and rp (the LOX slosh, cleared by the
+    non-linear pendulum simulation). T80, at max-Q, fails only on its aerodynamic gain margin inside the 8 dB
+    Nichols zone. The retuning of the other designs is open work; this test makes any change of the verdict
+    show."""
     junit = tmp_path / "mu.xml"
-    assert main(["check", str(classic_case), "--junit", str(junit)]) == 0
+    assert main(["check", str(classic_case), "--junit", str(junit)]) == 1
     out = capsys.readouterr().out.strip().splitlines()
-    assert out[-1] == "74 passed, 4 waived, 0 failed"
-    waived = [line for line in out if "WAIVED" in line]
-    assert len(waived) == 4 and all(line.startswith("T350") for line in waived)
-    assert 'failures="0"' in junit.read_text() and 'skipped="4"' in junit.read_text()
+    passed, waived, failed = (int(word) for word in re.findall(r"(\d+) (?:passed|waived|failed)", out[-1]))
+    failing_axes = out[-1].split(" failed (")[1].rstrip(")").split(", ")
+    assert failing_axes == [f"{s} {a}" for s in ("T10", "T100", "T120", "T140", "T166", "T180", "T280", "T30",
+                                                 "T420", "T490", "T60", "T80") for a in ("lateral", "pitch")]
+    waived_lines = [line for line in out if "WAIVED" in line]
+    assert waived == 4 and sorted(line.split()[:3] for line in waived_lines) == [
+        ["T350", "lateral", "RP"], ["T350", "lateral", "RS"], ["T350", "pitch", "RP"], ["T350", "pitch", "RS"]]
+    assert not [line for line in out if line.startswith("T350") and " FAIL" in line]
+    assert {line.split()[2] for line in out if line.startswith("T80") and " FAIL" in line} == {"MARGINS"}
+    assert f'failures="{failed}"' in junit.read_text() and 'skipped="4"' in junit.read_text()
+    assert passed > 0 and failed > 0
 
 
 def test_check_strict_ignores_the_waivers(classic_case, capsys):
