@@ -27,8 +27,8 @@ from robustlv.runner import Task, run_tasks
 from robustlv.uncertainty import parameter_ranges
 
 SLICE = "T350"
-PITCH = ("mass", "cg_x", "iyy", "cm_alpha", "cz_alpha", "thrust", "lox_mass")
-"""Part of T350's pitch parameters: enough to make samples of the stated ranges unstable."""
+PITCH = ("mass", "cg_x", "iyy", "cm_alpha", "cz_alpha", "thrust", "lox_mass", "lox_damping")
+"""Part of T350's pitch parameters: with the LOX damping, enough to make samples of ranges scaled by 3 unstable."""
 
 
 @pytest.fixture(scope="module")
@@ -55,7 +55,8 @@ def test_uniform_draws_are_uniform_in_physical_units(t350):
         delta = draw_delta(spec, parameter, u)
         assert -1.0 <= delta <= 1.0
         assert parameter.values_at(delta)[0] == pytest.approx(nominal - down + u * (up + down), rel=1e-12)
-    assert delta_of_offset(up, up, down) == pytest.approx(1.0) and delta_of_offset(-down, up, down) == -1.0
+    assert delta_of_offset(up, up, down) == pytest.approx(1.0)
+    assert delta_of_offset(-down, up, down) == pytest.approx(-1.0)
 
 
 def test_normal_draws_have_their_sigma(t350):
@@ -184,16 +185,17 @@ def test_montecarlo_json_percentiles_against_numpy_on_the_drawn_samples(tmp_path
 
 
 def test_a_deliberately_wrong_certificate_is_reported_as_a_bug(tmp_path, capsys):
-    """mu_u = 0.5 claims every sample of the range stable; T350's pitch (mu 18.9) has unstable ones."""
+    """mu_u = 0.5 of the ranges scaled by 3 claims every sample stable; T350's pitch (mu 0.93 at the stated ranges,
+    so unstable beyond about 1.1 of them) has unstable ones there."""
     code = main(["montecarlo", str(CLASSIC_CASE), "--slices", SLICE, "--samples", "6", "--seed", "0",
-                 "--workers", "1", "--no-cache", "--out", str(tmp_path / "mc"),
-                 "--mu", str(mu_summary(tmp_path / "summary.json", 0.5))])
+                 "--scale-uncertainty", "3", "--workers", "1", "--no-cache", "--out", str(tmp_path / "mc"),
+                 "--mu", str(mu_summary(tmp_path / "summary.json", 0.5, scale=3.0))])
     err = capsys.readouterr().err
     certificate = json.loads((tmp_path / "mc" / "montecarlo.json").read_text())["slices"][SLICE]["axes"]["pitch"][
         "certificate"]
     assert code == 1 and certificate["bug"] and certificate["inside"] == 6 and certificate["inside_unstable"] >= 1
     assert re.search(r"BUG: T350 pitch: \d+ of 6 samples inside the region \|delta\| <= 2 ", err)
-    page = montecarlo_section(load_montecarlo(tmp_path / "mc" / "montecarlo.json", 1.0)[SLICE], {"pitch": 18.9})
+    page = montecarlo_section(load_montecarlo(tmp_path / "mc" / "montecarlo.json", 3.0)[SLICE], {"pitch": 18.9})
     assert "Monte Carlo dispersions beside mu" in page and "18.9" in page
     assert re.search(r'<td class="fail">BUG: \d+ of 6 inside unstable</td>', page)
 
