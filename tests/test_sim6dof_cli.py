@@ -1,37 +1,18 @@
 """``robustlv simulate6dof``: the outputs and summary keys, and bad dispersion files refused before anything runs."""
 
 import json
-import pathlib
-import shutil
 
 import pytest
+from conftest import CLASSIC_CASE
 
 from robustlv.cli.main import main
 from robustlv.sim6dof.summary import INSERTION_KEYS
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-SITE = """
-[launch_site]
-latitude_deg = 28.5
-longitude_deg = -80.6
-azimuth_deg = 86.8
-
-[orbit]
-perigee_nmi = 100.0
-apogee_nmi = 100.0
-inclination_deg = 28.5
-"""
-
 
 @pytest.fixture(scope="module")
-def case_with_orbit(tmp_path_factory):
-    """classic_lv with a launch site and a target orbit (until the bundled case carries its own)."""
-    folder = tmp_path_factory.mktemp("case") / "classic_lv"
-    shutil.copytree(ROOT / "cases" / "classic_lv", folder)
-    text = (folder / "case.toml").read_text()
-    if "[launch_site]" not in text:
-        (folder / "case.toml").write_text(text + SITE)
-    return folder
+def case_with_orbit():
+    """classic_lv, which carries its launch site and target orbit."""
+    return CLASSIC_CASE
 
 
 def test_short_flight_writes_history_plots_and_the_summary_keys(case_with_orbit, tmp_path):

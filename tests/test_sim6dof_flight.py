@@ -2,11 +2,10 @@
 repeats, and the whole flight from the pad to cut-off (events, inclination, loads, insertion)."""
 
 import dataclasses
-import pathlib
-import shutil
 
 import numpy as np
 import pytest
+from conftest import CLASSIC_CASE
 
 from robustlv.data import load_case
 from robustlv.sim.pendulum import pendulum_dynamics
@@ -15,30 +14,11 @@ from robustlv.sim6dof.flight import Held, Phase, initial_state, kernel_rates, ra
 from robustlv.sim6dof.parameters import WindProfile
 from robustlv.static.performance import Dispersions
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-SITE = """
-[launch_site]
-latitude_deg = 28.5
-longitude_deg = -80.6
-azimuth_deg = 86.8
-
-[orbit]
-perigee_nmi = 100.0
-apogee_nmi = 100.0
-inclination_deg = 28.5
-"""
-
 
 @pytest.fixture(scope="module")
-def case(tmp_path_factory):
-    """classic_lv, with a launch site and target orbit added to a copy while the bundled case has none."""
-    bundled = load_case(ROOT / "cases" / "classic_lv")
-    if bundled.launch_site is not None and bundled.orbit is not None:
-        return bundled
-    folder = tmp_path_factory.mktemp("case") / "classic_lv"
-    shutil.copytree(ROOT / "cases" / "classic_lv", folder)
-    (folder / "case.toml").write_text((folder / "case.toml").read_text() + SITE)
-    return load_case(folder)
+def case():
+    """classic_lv, which carries its launch site and target orbit."""
+    return load_case(CLASSIC_CASE)
 
 
 @pytest.fixture(scope="module")

@@ -1,27 +1,18 @@
 """The 6-DOF linearised about the flown trajectory (finite differences, loop open) against
 robustlv.vehicle.build_model of the slice: rigid-body and slosh poles at a stage-1 and a stage-2 slice."""
 
-import pathlib
-import shutil
 
 import pytest
+from conftest import CLASSIC_CASE
 
 from robustlv.data import load_case
 from robustlv.sim6dof import flight_vehicle, fly
 from robustlv.sim6dof.linearisation import compare_poles
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-SITE = "\n[launch_site]\nlatitude_deg = 28.5\nlongitude_deg = -80.6\nazimuth_deg = 86.8\n"
-
 
 @pytest.fixture(scope="module")
-def flown(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("case") / "classic_lv"
-    shutil.copytree(ROOT / "cases" / "classic_lv", folder)
-    text = (folder / "case.toml").read_text()
-    if "[launch_site]" not in text:
-        (folder / "case.toml").write_text(text + SITE)
-    case = load_case(folder)
+def flown():
+    case = load_case(CLASSIC_CASE)
     vehicle = flight_vehicle(case)
     flight = fly(vehicle, until_s=351.0, snapshot_times_s=(80.0, 350.0), record_period_s=50.0)
     return case, vehicle, flight
