@@ -6,7 +6,7 @@ pitch and lateral, with the detailed max-Q parameter set), and the rebuilt
 (non-LFT) vehicle for the worst cases, the sampling and region checks and the
 one-at-a-time check of every slice. The T80 analysis (ray search, sweeps on 60
 points, worst cases, sampling, region check of 6,000 rebuilt samples) takes
-about 55 s of CPU and runs once for the module.
+about 90 s of CPU and runs once for the module.
 """
 
 import numpy as np
@@ -15,6 +15,7 @@ from conftest import CLASSIC_CASE, MINI_CASE
 
 from robustlv.analysis import analyse_slice, largest_pole_real, rebuilt_closed_loop
 from robustlv.analysis.loop import control_layer_close
+from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, performance_scaling
 from robustlv.analysis.robustness import frequency_grid, one_at_a_time_check
 from robustlv.control.plant import analysis_vehicle
 from robustlv.data import load_case
@@ -91,20 +92,36 @@ def test_max_q_peak_gap_is_under_five_percent(max_q, axis):
 @pytest.mark.parametrize("axis", ["pitch", "lateral"])
 def test_max_q_worst_cases_on_the_rebuilt_vehicle(max_q, axis):
     """Source: the rebuilt vehicle along the lower bounds' worst cases (scaled to 1 / mu). The LFT is exact in
-    each parameter alone but not in their products (mass and slosh mass, CG and thrust: 1-3 % of the change
-    each), so at max-Q the rebuilt vehicle loses stability 3 % further out along the RS worst case: not
-    confirmed within 0.5 %, and said so; its own worst case, searched from there, destabilises it. The RP worst
-    case misses the scaled requirement on the rebuilt vehicle."""
+    each parameter alone but not in their products (mass and slosh mass, CG and thrust), so the rebuilt vehicle
+    may lose stability a little further out than the LFT's worst case; the verdict confirms a worst case only
+    within 0.5 %. On the orbital classic_lv at max-Q, measured: robust stability crosses at 1.003x (confirmed),
+    and its own worst case, searched from there, destabilises it. The robust-performance worst case lies next to
+    a stability crossing (a mode at 4.34 rad/s with damping 3.4e-4 on the rebuilt vehicle): the rebuilt
+    vehicle's scaled peak gain there is 0.76 against mu_lower 0.91, and it loses stability 1.6 % further out
+    along the ray; not confirmed within 0.5 %, and said so. The peak gain is checked against a dense grid
+    around the mode (independent of ab13dd)."""
     result = max_q.axes[axis]
     rs, rp = result.rs_worst_case, result.rp_worst_case
+    dataset = load_case(CLASSIC_CASE).slice("T80")
     assert rs is not None and rs.destabilising_scale is not None
     assert abs(rs.destabilising_scale - 1.0) < 0.05
     assert rs.verified == (abs(rs.destabilising_scale - 1.0) <= 0.005)
     vehicle = {p.name: p.delta for p in rs.vehicle_parameters}
     assert rs.vehicle_size == pytest.approx(max(abs(d) for d in vehicle.values()), rel=1e-12)
     assert rs.vehicle_size <= rs.size * rs.destabilising_scale * (1 + 1e-6)
-    assert largest_pole_real(rebuilt_closed_loop(load_case(CLASSIC_CASE).slice("T80"), vehicle)) >= 0.0
-    assert rp is not None and rp.verified, rp
+    assert largest_pole_real(rebuilt_closed_loop(dataset, vehicle)) >= 0.0
+
+    assert rp is not None and rp.rebuilt_pole_real < 0.0
+    assert rp.destabilising_scale is not None and abs(rp.destabilising_scale - 1.0) < 0.05
+    assert rp.verified == (rp.performance_gain >= result.rp_peak.lower * (1 - 0.005)
+                           or rp.destabilising_scale <= 1.005)
+    rebuilt = rebuilt_closed_loop(dataset, {p.name: p.delta for p in rp.parameters})
+    channel = rebuilt[LOAD_OUTPUT[axis], GUST_INPUT]
+    scaling = performance_scaling(dataset)
+    omega = np.concatenate([np.logspace(-2, 3, 4000), np.linspace(0.98, 1.02, 40001) * rp.frequency_rad_s])
+    dense = np.abs(channel.frequency_response(omega).magnitude).max() * scaling.gust_ft_s * scaling.output_factor
+    assert dense <= rp.performance_gain * (1 + 1e-6)
+    assert dense == pytest.approx(rp.performance_gain, rel=0.01)
 
 
 @pytest.mark.parametrize("axis", ["pitch", "lateral"])

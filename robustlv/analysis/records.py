@@ -79,12 +79,14 @@ class WorstCase:
         ``Delta`` for performance.
     destabilising_scale : float or None
         Smallest factor on ``Delta`` (bisection, 1 = the lower bound's size) that
-        makes the rebuilt closed loop unstable; None for a performance case or
-        when no factor up to ``1.5`` does.
+        makes the rebuilt closed loop unstable (for a performance case: how
+        close its worst case lies to a loss of stability); None when no factor
+        up to ``1.5`` does.
     performance_gain : float or None
-        Scaled gust-to-incidence gain of the rebuilt closed loop at
-        ``frequency_rad_s`` (robust performance); the requirement scaled by
-        ``1 / mu`` is missed when it reaches ``mu_lower``.
+        Scaled gust-to-incidence gain of the rebuilt closed loop at its peak
+        over frequency (robust performance; infinite when the rebuilt loop is
+        unstable at ``Delta``); the requirement scaled by ``1 / mu`` is missed
+        when it reaches ``mu_lower``.
     verified : bool
         The rebuilt vehicle confirms the bound: unstable from a scale within
         0.5 % of 1 (stability), or a performance gain at least ``mu_lower``

@@ -167,8 +167,8 @@ def analyse_axis(axis: str, loop: control.StateSpace, ifl: IflModel, scaling: Pe
     rp_sweep, _ = ray_seeded_sweep(system, rp_structure, omega, options, starts=[rs_start], stability=rs_ray)
     rs_sweep, rp_sweep = nested_sweeps(rs_sweep, rp_sweep, rs_system, system, structure, rp_structure, options)
 
-    def gain(rebuilt, frequency):
-        return performance_gain(rebuilt, frequency, output, scaling)
+    def gain(rebuilt):
+        return performance_gain(rebuilt, output, scaling)
 
     return AxisRobustness(
         axis=axis, parameters=tuple(dict.fromkeys(b.parameter for b in blocks)),

@@ -12,9 +12,13 @@ system around it:
   stability at a scale ``s`` within ``CONFIRM_TOLERANCE`` (0.5 %) of 1: the
   vehicle, not only its LFT, is destabilised at ``1 / mu_lower``;
 * robust performance: the rebuilt loop at ``Delta`` must have a scaled
-  gust-to-incidence gain at ``w*`` of at least ``mu_lower`` (within the same
-  tolerance), i.e. miss the requirement scaled by ``1 / mu``, or lose
-  stability at ``Delta`` scaled by ``1 + tolerance``.
+  gust-to-incidence gain of at least ``mu_lower`` (within the same
+  tolerance) at its peak over frequency, i.e. miss the requirement scaled by
+  ``1 / mu`` (an H-infinity requirement, ``sup_w |T22(j w)| < 1``), or lose
+  stability at ``Delta`` scaled by ``1 + tolerance``. The peak, not the gain
+  at ``w*``: a lightly damped mode that the LFT puts at ``w*`` sits a
+  fraction of a percent away on the rebuilt vehicle, and the gain at ``w*``
+  alone then falls far below the peak it still has.
 
 The LFT is exact (:mod:`robustlv.uncertainty.ifl`), so the tolerance covers
 the bisection and rounding only, not a model error. Then, for robust
@@ -33,7 +37,7 @@ import numpy as np
 
 from robustlv.analysis.loop import largest_pole_real
 from robustlv.analysis.records import WorstCase, WorstCaseParameter
-from robustlv.mu import MuSweep, frequency_response
+from robustlv.mu import MuSweep
 from robustlv.uncertainty import REPEATED, DeltaBlock, IflModel, upper_lft
 
 SCALE_GRID = np.linspace(0.1, 1.5, 15)
@@ -120,8 +124,8 @@ def worst_case(kind: str, sweep: MuSweep, ifl: IflModel, blocks: Sequence[DeltaB
         the stability searches when it has one
         (:class:`robustlv.analysis.rebuilt.Rebuilder`).
     performance : callable, optional
-        ``performance(loop, omega) -> float``: scaled performance gain of a
-        rebuilt loop (robust performance only).
+        ``performance(loop) -> float``: scaled performance gain of a stable
+        rebuilt loop at its peak over frequency (robust performance only).
 
     Returns
     -------
@@ -149,11 +153,11 @@ def worst_case(kind: str, sweep: MuSweep, ifl: IflModel, blocks: Sequence[DeltaB
     else:
         rebuilt = rebuild(deltas)
         pole = largest_pole_real(rebuilt)
-        scale = None
-        gain = performance(rebuilt, sweep.peak_omega) if pole < 0 else np.inf
+        gain = performance(rebuilt) if pole < 0 else np.inf
         # A worst case next to the stability crossing (its gain grows without bound there) may cross on the
         # rebuilt vehicle only a little further out: losing stability within the tolerance also breaks it.
-        verified = gain >= sweep.peak_lower * (1.0 - tol) or pole_at(1.0 + tol) >= 0.0
+        scale = destabilising_scale(pole_at)
+        verified = gain >= sweep.peak_lower * (1.0 - tol) or (scale is not None and scale <= 1.0 + tol)
     return WorstCase(kind=kind, frequency_rad_s=float(sweep.peak_omega), size=1.0 / sweep.peak_lower,
                      parameters=physical(ifl, deltas), lft_pole_real=float(lft_pole), rebuilt_pole_real=pole,
                      destabilising_scale=scale, performance_gain=gain, verified=bool(verified),
@@ -195,8 +199,14 @@ def vehicle_worst_case(largest_pole_real_at, start):
     return float(size), {n: float(size * d) for n, d in zip(names, u)}
 
 
-def performance_gain(loop, omega, output, scaling):
-    """``|qalpha or qbeta / gust|`` of ``loop`` at ``omega`` in the scaling of the performance channel."""
-    response = frequency_response(loop, [omega])[0]
-    g = response[list(loop.output_labels).index(output), list(loop.input_labels).index("gust")]
-    return float(abs(g) * scaling.gust_ft_s * scaling.output_factor)
+def performance_gain(loop, output, scaling):
+    """``sup_w |qalpha or qbeta / gust|`` of a stable ``loop``, in the scaling of the performance channel.
+
+    The peak over frequency is the H-infinity norm of the single channel,
+    computed by slycot ``ab13dd`` (python-control ``linfnorm``: the
+    Bruinsma-Steinbuch bisection on the imaginary-axis eigenvalues of the
+    Hamiltonian, so exact to its tolerance, not gridded).
+    """
+    channel = loop[list(loop.output_labels).index(output), list(loop.input_labels).index("gust")]
+    peak, _ = control.linfnorm(channel)
+    return float(peak * scaling.gust_ft_s * scaling.output_factor)
