@@ -115,7 +115,7 @@ def test_check_on_the_bundled_case_names_every_axis_that_misses_the_gate(classic
     T350 passes its margins and disk margins, and its design waives rs and rp (the LOX slosh, cleared by the
     non-linear pendulum simulation). T80, at max-Q, fails only on its aerodynamic gain margin inside the 8 dB
     Nichols zone. The retuning of the other designs is open work; this test makes any change of the verdict
-    show."""
+    show. Then the same T350 under --strict."""
     junit = tmp_path / "mu.xml"
     assert main(["check", str(classic_case), "--junit", str(junit)]) == 1
     out = capsys.readouterr().out.strip().splitlines()
@@ -131,14 +131,12 @@ def test_check_on_the_bundled_case_names_every_axis_that_misses_the_gate(classic
     assert f'failures="{failed}"' in junit.read_text() and 'skipped="4"' in junit.read_text()
     assert passed > 0 and failed > 0
 
-
-def test_check_strict_ignores_the_waivers(classic_case, capsys):
-    """T350's mu checks (rs, rp of both axes) fail without the LOX-slosh waiver; its margin and disk checks pass."""
+    # --strict ignores the waivers: T350's mu checks (rs, rp of both axes) fail without the LOX-slosh waiver, its
+    # margin and disk checks pass. The gate is applied to the analysis the run above left in the cache.
     assert main(["check", str(classic_case), "--slices", "T350", "--strict"]) == 1
     out = capsys.readouterr().out.strip().splitlines()
-    assert out[-1] == "30 passed, 0 waived, 4 failed (T350 lateral, T350 pitch)"
-    failed = sorted(line.split()[2] for line in out[:-1] if " FAIL" in line)
-    assert failed == ["RP", "RP", "RS", "RS"]
+    assert out[-1] == "30 passed, 0 waived, 4 failed (T350 lateral, T350 pitch); T350 from the cache"
+    assert sorted(line.split()[2] for line in out[:-1] if " FAIL" in line) == ["RP", "RP", "RS", "RS"]
 
 
 def test_check_fails_when_the_max_q_uncertainty_is_scaled_up(classic_case, capsys):
