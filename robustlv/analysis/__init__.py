@@ -40,13 +40,15 @@ from robustlv.analysis.robustness import (
                                        one_at_a_time_check,
                                        sampling_check,
 )
+from robustlv.analysis.sensitivity import ParameterSensitivity, peak_sensitivity
 from robustlv.analysis.worst_case import worst_case
 
 __all__ = [
     "AxisMargins", "AxisRobustness", "Curve", "DiskMargin", "FullLoopMargins", "LOAD_OUTPUT", "ModeMargin",
-    "NicholsEntry", "OneAtATimeCheck", "Peak", "PerformanceScaling", "Rebuilder", "RegionCheck", "RegionSample",
-    "SamplingCheck", "SliceRobustness", "WorstCase", "WorstCaseParameter", "analyse_axis", "analyse_case",
-    "analyse_slice", "axis_margins", "broken_loop", "control_layer_close", "disk_margin", "frequency_grid",
-    "full_loop_margins", "largest_pole_real", "nominal_performance", "one_at_a_time_check", "performance_scaling",
-    "rebuilt_closed_loop", "region_check", "sampling_check", "worst_case",
+    "NicholsEntry", "OneAtATimeCheck", "ParameterSensitivity", "Peak", "PerformanceScaling", "Rebuilder",
+    "RegionCheck", "RegionSample", "SamplingCheck", "SliceRobustness", "WorstCase", "WorstCaseParameter",
+    "analyse_axis", "analyse_case", "analyse_slice", "axis_margins", "broken_loop", "control_layer_close",
+    "disk_margin", "frequency_grid", "full_loop_margins", "largest_pole_real", "nominal_performance",
+    "one_at_a_time_check", "peak_sensitivity", "performance_scaling", "rebuilt_closed_loop", "region_check",
+    "sampling_check", "worst_case",
 ]

@@ -161,7 +161,10 @@ class AxisRobustness:
     ``margins`` the classical and disk margins of the axis's full loops
     (:class:`robustlv.analysis.margins.AxisMargins`) when they were asked for;
     ``region_check`` is the certified region sampled on the rebuilt vehicle
-    (:mod:`robustlv.analysis.region_check`; None when not run).
+    (:mod:`robustlv.analysis.region_check`; None when not run);
+    ``rs_sensitivity`` and ``rp_sensitivity`` rank the parameters by how much
+    each drives the RS and RP peaks
+    (:class:`robustlv.analysis.ParameterSensitivity`, largest first).
     Whether the axis passes is the verdict's (``robustlv.report.verdict``),
     against the design's limits and waivers.
     """
@@ -179,6 +182,8 @@ class AxisRobustness:
     rp_worst_case: WorstCase | None
     margins: object = None
     region_check: RegionCheck | None = None
+    rs_sensitivity: tuple = ()
+    rp_sensitivity: tuple = ()
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)

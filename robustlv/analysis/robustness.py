@@ -48,6 +48,7 @@ from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, PerformanceSc
 from robustlv.analysis.rebuilt import Rebuilder
 from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck, SliceRobustness
 from robustlv.analysis.region_check import with_region_checks
+from robustlv.analysis.sensitivity import peak_sensitivity
 from robustlv.analysis.worst_case import performance_gain, worst_case
 from robustlv.control.plant import analysis_vehicle
 from robustlv.control.slice_analysis import SliceLoops, slice_loops
@@ -170,13 +171,16 @@ def analyse_axis(axis: str, loop: control.StateSpace, ifl: IflModel, scaling: Pe
     def gain(rebuilt):
         return performance_gain(rebuilt, output, scaling)
 
+    rs_sensitivity = peak_sensitivity(rs_system, blocks, rs_sweep.peak_omega, performance=False, options=options)
+    rp_sensitivity = peak_sensitivity(system, blocks, rp_sweep.peak_omega, performance=True, options=options)
     return AxisRobustness(
         axis=axis, parameters=tuple(dict.fromkeys(b.parameter for b in blocks)),
         block_sizes=tuple(b.size for b in blocks), nominal_performance=_curve(np_sweep),
         robust_stability=_curve(rs_sweep), robust_performance=_curve(rp_sweep), np_peak=_peak(np_sweep),
         rs_peak=_peak(rs_sweep), rp_peak=_peak(rp_sweep),
         rs_worst_case=worst_case("stability", rs_sweep, ifl, blocks, loop, rebuild),
-        rp_worst_case=worst_case("performance", rp_sweep, ifl, blocks, loop, rebuild, gain))
+        rp_worst_case=worst_case("performance", rp_sweep, ifl, blocks, loop, rebuild, gain),
+        rs_sensitivity=rs_sensitivity, rp_sensitivity=rp_sensitivity)
 
 
 def sampling_check(ifl: IflModel, axes: Mapping[str, AxisRobustness],

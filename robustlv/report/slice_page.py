@@ -121,6 +121,20 @@ def _worst_case_section(outcome):
     return "\n".join(body)
 
 
+def _sensitivity_section(outcome):
+    body = [heading("What drives the robustness peaks"),
+            paragraph("The change of each peak's upper bound with one parameter's range 10 % wider, at the peak "
+                      "frequency (first order in the range, by the envelope theorem), largest first.")]
+    for axis, result in outcome.robustness.axes.items():
+        for label, peak, ranked in (("robust stability", result.rs_peak, result.rs_sensitivity),
+                                    ("robust performance", result.rp_peak, result.rp_sensitivity)):
+            if not ranked:
+                continue
+            body.append(heading(f"{axis}, {label}: peak {peak.upper:.4g} at {peak.frequency_rad_s:.4g} rad/s", 3))
+            body.append(table(("parameter", "change of the peak"), [(s.parameter, fmt(s.d_peak, 3)) for s in ranked]))
+    return "\n".join(body)
+
+
 def _uncertainty_section(outcome):
     rows = []
     notes = {p.name: p.note for p in outcome.dataset.uncertainty_set.parameters}
@@ -249,6 +263,7 @@ def slice_page(outcome, case_name, montecarlo=None):
     else:
         parts += [_robustness_section(outcome),
                   montecarlo_section(montecarlo, {a: r.rs_peak.upper for a, r in outcome.robustness.axes.items()}),
-                  _worst_case_section(outcome), _uncertainty_section(outcome)]
+                  _worst_case_section(outcome), _sensitivity_section(outcome),
+                  _uncertainty_section(outcome)]
     parts += [_full_margins_section(outcome), _margins_section(outcome), _loop_plots_section(outcome)]
     return page(title, "\n".join(p for p in parts if p), nav=(("summary", "index.html"),))

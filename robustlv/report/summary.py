@@ -4,8 +4,9 @@ Shape::
 
     {"case": ..., "robustlv_version": ..., "slices": {"T80": {"time_s": ..., "qbar_psf": ..., "axes": {
         "pitch": {"np": {"peak", "freq_rad_s", "certified", "intervals"},
-                  "rs": {"upper", "lower", "freq_rad_s", "certified", "intervals"},
-                  "rp": {"upper", "lower", "freq_rad_s", "certified", "intervals"},
+                  "rs": {"upper", "lower", "freq_rad_s", "certified", "intervals",
+                         "sensitivity": [{"parameter", "d_peak"}]},
+                  "rp": {...the same},
                   "margins": {"loop", "gain_low_db", "gain_high_db", "phase_deg", "delay_s", "crossover_rad_s",
                               "modes": [{"name", "kind", "stabilised", "margin_db" | "margin_deg", "freq_rad_s"}],
                               "nichols_entries": [{"freq_rad_s", "gain_db", "phase_deg", "depth"}],
@@ -138,16 +139,22 @@ def disk_summary(result, checks):
             "worst_case": None}
 
 
-def _peak_bounds(peak):
+def _peak_bounds(peak, sensitivity):
     return {"upper": number(peak.upper), "lower": number(peak.lower), "freq_rad_s": number(peak.frequency_rad_s),
-            **certified_summary(peak)}
+            **certified_summary(peak), "sensitivity": sensitivity_summary(sensitivity)}
+
+
+def sensitivity_summary(sensitivity):
+    """``[{"parameter", "d_peak"}]``, largest first: the change of the peak's upper bound with that parameter's
+    range 10 % wider (:mod:`robustlv.analysis.sensitivity`)."""
+    return [{"parameter": s.parameter, "d_peak": number(s.d_peak)} for s in sensitivity]
 
 
 AXIS_FIELDS = (
     ("np", lambda r, c: {"peak": number(r.np_peak.upper), "freq_rad_s": number(r.np_peak.frequency_rad_s),
                          **certified_summary(r.np_peak)}),
-    ("rs", lambda r, c: _peak_bounds(r.rs_peak)),
-    ("rp", lambda r, c: _peak_bounds(r.rp_peak)),
+    ("rs", lambda r, c: _peak_bounds(r.rs_peak, r.rs_sensitivity)),
+    ("rp", lambda r, c: _peak_bounds(r.rp_peak, r.rp_sensitivity)),
     ("margins", margins_summary),
     ("disk", disk_summary),
     ("rigid_margins", lambda r, c: rigid_margins_summary(r.margins)),
