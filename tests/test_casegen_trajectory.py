@@ -6,9 +6,9 @@ import pathlib
 import numpy as np
 import pytest
 
-from robustlv.casegen.atmosphere import standard_atmosphere
+from robustlv.casegen.atmosphere import G0_FT_S2, standard_atmosphere
 from robustlv.casegen.description import read_description
-from robustlv.casegen.trajectory import mass_flow_slug_s, simulate_ascent
+from robustlv.casegen.trajectory import simulate_ascent
 
 DESCRIPTION = pathlib.Path(__file__).parent.parent / "cases" / "classic_lv" / "vehicle_description.toml"
 
@@ -45,8 +45,9 @@ def test_mass_decreases_with_the_propellant_flow(ascent, stage):
     pts = _stage(points, stage)
     t = np.array([p.time_s for p in pts])
     m = np.array([p.mass_slug for p in pts])
-    np.testing.assert_allclose(np.diff(m) / np.diff(t), -mass_flow_slug_s(description.stage(stage).engines),
-                               rtol=1e-8)
+    cluster = description.stage(stage).engines
+    flow = cluster.count * cluster.vacuum_thrust_lbf / (cluster.isp_vacuum_s * G0_FT_S2)   # n F_vac / (Isp g0)
+    np.testing.assert_allclose(np.diff(m) / np.diff(t), -flow, rtol=1e-8)
 
 
 @pytest.mark.parametrize("stage", [1, 2])

@@ -5,11 +5,19 @@ geometry, dry and propellant masses, tank stations, engine layout and
 performance, aerodynamic shape, trajectory knobs and the time slices. The
 records reuse :func:`robustlv.data.schema.from_toml`, so a bad description is
 reported like a bad dataset.
+
+A stage burns liquid propellants (``tanks`` with an oxidizer and a fuel role, a
+``mixture_ratio``, the engines' ``vacuum_thrust_lbf`` and ``isp_vacuum_s``) or is a
+solid motor (a ``motor`` table: grain and burn-rate law, one engine, no tanks; its
+propellant mass, thrust and Isp follow from the grain: :mod:`robustlv.casegen.solid_motor`).
+The README's "Vehicle description" section lists every field with its unit.
 """
 
 import dataclasses
 
 from robustlv.casegen.orbit import inclination_deg
+from robustlv.casegen.propulsion import stage_propulsion
+from robustlv.casegen.solid_motor import grain_mass_slug
 from robustlv.data.orbit import LaunchSite, OrbitTarget
 from robustlv.data.schema import Vec3, from_toml, spec
 from robustlv.data.toml_io import read_toml
@@ -73,11 +81,41 @@ class GustDirection:
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Tank:
-    name: str = spec("-", "propellant (LOX, LH2)")
+    name: str = spec("-", "tank name, unique in the stage (slices give its slosh damping by this name)")
+    role: str = spec("-", "oxidizer or fuel: the usable load drains at the stage's mixture ratio")
     forward_x_ft: float = spec("ft", "forward end of the cylindrical tank")
     aft_x_ft: float = spec("ft", "aft end (bulkhead) of the tank")
     radius_ft: float = spec("ft", "inner radius of the cylindrical tank", low=0, low_open=True)
     density_slug_ft3: float = spec("slug/ft^3", "propellant density", low=0, low_open=True)
+
+    def _problems(self):
+        if self.role not in TANK_ROLES:
+            yield ("role", f'"{self.role}"', f"one of {', '.join(TANK_ROLES)}")
+
+
+TANK_ROLES = ("oxidizer", "fuel")
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class SolidMotor:
+    """Grain and burn-rate law of a solid motor (:mod:`robustlv.casegen.solid_motor`)."""
+
+    grain_forward_x_ft: float = spec("ft", "station of the grain's forward end")
+    grain_length_ft: float = spec("ft", "grain length", low=0, low_open=True)
+    grain_outer_radius_ft: float = spec("ft", "grain outer radius (bonded to the case)", low=0, low_open=True)
+    grain_port_radius_ft: float = spec("ft", "initial radius of the central port", low=0, low_open=True)
+    density_slug_ft3: float = spec("slug/ft^3", "propellant density", low=0, low_open=True)
+    burn_rate_ref_in_s: float = spec("in/s", "burn rate at the reference pressure", low=0, low_open=True)
+    burn_rate_ref_pressure_psi: float = spec("psi", "reference pressure of the burn rate", low=0, low_open=True)
+    pressure_exponent: float = spec("-", "n of the burn-rate law r = a p^n", low=0, high=1, high_open=True)
+    characteristic_velocity_ft_s: float = spec("ft/s", "characteristic velocity c*", low=0, low_open=True)
+    throat_area_ft2: float = spec("ft^2", "nozzle throat area", low=0, low_open=True)
+    thrust_coefficient_vacuum: float = spec("-", "vacuum thrust coefficient C_F", low=1, high=2.5)
+
+    def _problems(self):
+        if self.grain_port_radius_ft >= self.grain_outer_radius_ft:
+            yield ("grain_port_radius_ft", f"{self.grain_port_radius_ft:g}",
+                   f"a port inside the grain's outer radius {self.grain_outer_radius_ft:g} ft")
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -86,8 +124,10 @@ class EngineCluster:
     tvc_count: int = spec("-", "gimballing engines (the rest are fixed, on the axis)", low=0)
     gimbal_x_ft: float = spec("ft", "gimbal plane")
     ring_radius_ft: float = spec("ft", "radius of the circle of peripheral engines", low=0)
-    vacuum_thrust_lbf: float = spec("lbf", "vacuum thrust per engine", low=0, low_open=True)
-    isp_vacuum_s: float = spec("s", "vacuum specific impulse", low=0, low_open=True)
+    vacuum_thrust_lbf: float | None = spec("lbf", "vacuum thrust per engine (liquid; a solid motor's follows from "
+                                           "its grain)", default=None, low=0, low_open=True)
+    isp_vacuum_s: float | None = spec("s", "vacuum specific impulse (liquid; a solid motor's is C_F c* / g0)",
+                                      default=None, low=0, low_open=True)
     exit_area_ft2: float = spec("ft^2", "nozzle exit area (thrust = F_vac - p_atm A_e)", low=0)
     engine_mass_slug: float = spec("slug", "mass of one engine", low=0, low_open=True)
     gimballed_mass_slug: float = spec("slug", "gimballing mass of one engine", low=0, low_open=True)
@@ -126,24 +166,63 @@ class Stage:
     structure_mass_slug: float = spec("slug", "dry structure, spread evenly over the stage", low=0, low_open=True)
     aft_structure_mass_slug: float = spec("slug", "thrust structure, spread from the gimbal plane to the base",
                                           low=0)
-    propellant_mass_slug: float = spec("slug", "loaded propellant (both tanks)", low=0, low_open=True)
+    propellant_mass_slug: float | None = spec("slug", "loaded propellant (all tanks; a solid motor's follows from "
+                                              "its grain)", default=None, low=0, low_open=True)
     residual_fraction: float = spec("-", "unusable fraction at burnout", low=0, high=0.2)
-    slosh_frequency_1g_rad_s: float = spec("rad/s", "first slosh frequency of the tanks at 1 g", low=0,
-                                           low_open=True)
+    mixture_ratio: float | None = spec("-", "oxidizer / fuel mass ratio of a liquid stage", default=None, low=0,
+                                       low_open=True)
+    slosh_frequency_1g_rad_s: float | None = spec("rad/s", "first slosh frequency of the tanks at 1 g",
+                                                  default=None, low=0, low_open=True)
     bending_stiffness_lbf_ft2: float = spec("lbf ft^2", "barrel EI", low=0, low_open=True)
     interstage_stiffness_lbf_ft2: float = spec("lbf ft^2", "interstage EI", default=0.0, low=0)
     interstage_aft_x_ft: float = spec("ft", "aft end of the interstage", default=0.0)
-    tanks: tuple[Tank, ...] = spec("-", "propellant tanks, forward first")
+    tanks: tuple[Tank, ...] = spec("-", "liquid propellant tanks, forward first", default=())
+    motor: SolidMotor | None = spec("-", "solid motor (instead of tanks)", default=None)
     engines: EngineCluster = spec("-", "engine cluster")
     actuator: ActuatorData = spec("-", "gimbal actuator")
     rcs: RcsRing | None = spec("-", "roll thrusters", default=None)
+
+    def _problems(self):
+        yield from (_solid_problems(self) if self.motor is not None else _liquid_problems(self))
+
+
+def _solid_problems(stage):
+    if stage.tanks:
+        yield ("tanks", f"{len(stage.tanks)} tanks beside a motor", "no tanks in a solid stage")
+    if stage.engines.count != 1 or stage.engines.tvc_count != 1:
+        yield ("engines.count", f"{stage.engines.count} engines, {stage.engines.tvc_count} gimballed",
+               "one gimballed nozzle on a solid motor (count = 1, tvc_count = 1)")
+    for name in ("vacuum_thrust_lbf", "isp_vacuum_s"):
+        if getattr(stage.engines, name) is not None:
+            yield (f"engines.{name}", "a value", "none: a solid motor's follows from its grain and burn-rate law")
+    if stage.propellant_mass_slug is not None:
+        yield ("propellant_mass_slug", "a value", "none: a solid motor's is its grain's rho_p pi (R^2 - r_0^2) L")
+    if stage.residual_fraction != 0.0:
+        yield ("residual_fraction", f"{stage.residual_fraction:g}",
+               "0: the tubular grain burns to the case wall")
+
+
+def _liquid_problems(stage):
+    for name in ("propellant_mass_slug", "mixture_ratio", "slosh_frequency_1g_rad_s"):
+        if getattr(stage, name) is None:
+            yield (name, "nothing", "a positive number for a liquid stage (or a motor table for a solid one)")
+    for name in ("vacuum_thrust_lbf", "isp_vacuum_s"):
+        if getattr(stage.engines, name) is None:
+            yield (f"engines.{name}", "nothing", "a positive number for a liquid stage's engines")
+    roles = sorted(t.role for t in stage.tanks)
+    if roles != sorted(TANK_ROLES):
+        yield ("tanks", f"tank roles {roles}", "one oxidizer and one fuel tank")
+    names = [t.name for t in stage.tanks]
+    if len(set(names)) != len(names):
+        yield ("tanks", f"the tank names {names}", "a different name for each tank")
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class SliceSpec:
     name: str = spec("-", "slice name")
     time_s: float = spec("s", "flight time", low=0)
-    damping: dict[str, float] = spec("-", "slosh damping ratio per tank", low=0, high=1)
+    damping: dict[str, float] | None = spec("-", "slosh damping ratio per tank of the flying stage (none for a "
+                                            "solid stage)", default=None, low=0, high=1)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -152,7 +231,6 @@ class VehicleDescription:
 
     title: str = spec("-", "vehicle")
     diameter_ft: float = spec("ft", "body diameter", low=0, low_open=True)
-    mixture_ratio: float = spec("-", "LOX / LH2 mass ratio", low=0, low_open=True)
     launch: Launch = spec("-", "trajectory knobs")
     launch_site: LaunchSite = spec("-", "launch site and azimuth")
     orbit: OrbitTarget = spec("-", "target orbit of stage 2")
@@ -187,4 +265,34 @@ def read_description(path):
     if orbit.apogee_nmi < orbit.perigee_nmi:
         raise DatasetError(path, "orbit.apogee_nmi", f"{orbit.apogee_nmi:g}, below perigee_nmi {orbit.perigee_nmi:g}",
                            "an apogee at or above the perigee")
+    description = with_grain_propellant(description)
+    _check_slices(path, description)
     return description
+
+
+def with_grain_propellant(description):
+    """The description with each solid stage's propellant mass set to its grain's (``propellant_mass_slug``)."""
+    stages = {f"stage{n}": dataclasses.replace(s, propellant_mass_slug=grain_mass_slug(s.motor))
+              for n, s in ((1, description.stage1), (2, description.stage2)) if s.motor is not None}
+    return dataclasses.replace(description, **stages)
+
+
+def _check_slices(path, description):
+    """Each slice flies a stage's burn (not the coast) and gives a slosh damping for each tank of that stage."""
+    burnout = stage_propulsion(description.stage1).burn_time_s
+    ignition = burnout + description.launch.stage2_ignition_delay_s
+    times = [s.time_s for s in description.slices]
+    if times != sorted(set(times)):
+        raise DatasetError(path, "slices", f"the slice times {times}", "strictly increasing slice times")
+    for k, item in enumerate(description.slices):
+        if burnout < item.time_s < ignition:
+            raise DatasetError(path, f"slices[{k}].time_s", f"{item.time_s:g} s, in the coast",
+                               f"a time in the stage-1 burn (0 to {burnout:.1f} s) or after stage-2 ignition "
+                               f"({ignition:.1f} s)")
+        number = 1 if item.time_s <= burnout else 2
+        tanks = [t.name for t in description.stage(number).tanks]
+        given = sorted(item.damping or {})
+        if given != sorted(tanks):
+            raise DatasetError(path, f"slices[{k}].damping", f"dampings for {given or 'no tank'}",
+                               f"one slosh damping ratio for each tank of stage {number}, the stage flying at "
+                               f"{item.time_s:g} s: {tanks or 'none (a solid stage has no tanks)'}")

@@ -2,8 +2,9 @@
 
 For each slice the beam model (:mod:`robustlv.casegen.structural_model`) is
 solved at the slice's fill level and written as ``structure/<stage>_<slice>_fill<pct>.mod``
-and ``.nod`` (12 modes at 8 nodes: 5 bending frequencies, each in pitch and in yaw,
-numbers 1-10, then 2 torsion modes, numbers 11-12);
+and ``.nod`` (12 modes at one node per named point: gimbal plane, RCS ring if the stage has
+one, each tank's slosh mass, IMU, accelerometer, gust point, forward end; 5 bending frequencies,
+each in pitch and in yaw, numbers 1-10, then 2 torsion modes, numbers 11-12);
 reference sets at full tanks (both stages) and half-full (stage 1) are written
 too. The selected set ``modes/<slice>.toml`` keeps, in vehicle units, the
 ``SELECTED_PAIRS`` strongest pitch/yaw bending pairs below ``MAX_SELECTED_RAD_S`` by the strength
@@ -33,7 +34,7 @@ MAX_SELECTED_RAD_S = 500.0
 
 
 def stage_nodes(description, stage_number, fill, fairing_on=True):
-    """The 8 nodes of a stage's modal files at a fill level."""
+    """The nodes of a stage's modal files at a fill level (module docstring)."""
     stage = description.stage(stage_number)
     slosh = stage_slosh_modes(description, stage_number, fill)
     forward_x = description.fairing.x_forward_ft if fairing_on else description.payload.x_forward_ft
@@ -56,11 +57,12 @@ def _point_nodes(description, stage_number):
     names = {name: 0 for name, _, _ in engine_positions(description, stage_number)}
     offset = 1
     if stage.rcs is not None:
-        names.update({jet["name"]: 1 for jet in rcs_jets(description)})
+        names.update({jet["name"]: 1 for jet in rcs_jets(description, stage_number)})
         offset = 2
     for k, tank in enumerate(stage.tanks):
         names[tank.name] = offset + k
-    names.update(imu=offset + 2, accelerometer=offset + 3, gust=offset + 4)
+    after_tanks = offset + len(stage.tanks)
+    names.update(imu=after_tanks, accelerometer=after_tanks + 1, gust=after_tanks + 2)
     return names
 
 

@@ -8,11 +8,14 @@ I_xx = sum I_x,i, where I_t is the item's transverse inertia from its radial
 extent. Liquid propellant sits at the aft end of its tank under thrust, as a
 solid cylinder of the tank radius (I_x = m R^2 / 2, I_t = m R^2 / 4); shells
 and rings of engines have I_x = m r^2, I_t = m r^2 / 2. Domes are ignored: each
-tank is a flat-bottomed cylinder.
+tank is a flat-bottomed cylinder. A solid stage's grain is a tube over its
+length whose port widens as it burns (:func:`grain_item`): its CG stays put.
 """
 
 import dataclasses
 import math
+
+from robustlv.casegen.solid_motor import port_radius_ft
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,17 +50,40 @@ def _shell(name, mass, x_forward, x_aft, radius):
     return MassItem(name, mass, x_forward, x_aft, mass * radius ** 2, 0.5 * mass * radius ** 2)
 
 
-def tank_loads(description, stage_number, remaining_fraction):
-    """Propellant mass (slug) in each tank of a stage with ``remaining_fraction`` of the usable load left.
+def propellant_load_slug(description, stage_number, remaining_fraction):
+    """Propellant (slug) on board a stage with ``remaining_fraction`` of its usable load left (residual kept)."""
+    stage = description.stage(stage_number)
+    return stage.propellant_mass_slug * (stage.residual_fraction
+                                         + (1.0 - stage.residual_fraction) * remaining_fraction)
 
-    The usable load drains at the mixture ratio, so LOX : LH2 stays r : 1; the
-    residual fraction stays in the tanks at burnout.
+
+def tank_loads(description, stage_number, remaining_fraction):
+    """Propellant mass (slug) in each tank of a liquid stage with ``remaining_fraction`` of the usable load left.
+
+    The usable load drains at the mixture ratio r, so oxidizer : fuel stays r : 1; the
+    residual fraction stays in the tanks at burnout. A solid stage has no tanks (an empty dict).
     """
     stage = description.stage(stage_number)
-    load = stage.propellant_mass_slug * (stage.residual_fraction
-                                         + (1.0 - stage.residual_fraction) * remaining_fraction)
-    r = description.mixture_ratio
-    return {"LOX": load * r / (1.0 + r), "LH2": load / (1.0 + r)}
+    if not stage.tanks:
+        return {}
+    load = propellant_load_slug(description, stage_number, remaining_fraction)
+    r = stage.mixture_ratio
+    share = {"oxidizer": r / (1.0 + r), "fuel": 1.0 / (1.0 + r)}
+    return {tank.name: load * share[tank.role] for tank in stage.tanks}
+
+
+def grain_item(description, stage_number, remaining_fraction):
+    """The solid grain of a stage as a thick tube of the grain length whose port widens as it burns.
+
+    Its inertias about its own CG are those of a hollow cylinder of outer radius R
+    and port r: I_x = m (R^2 + r^2) / 2, I_t = m (R^2 + r^2) / 4 (the length term is
+    added by :func:`mass_state`).
+    """
+    motor = description.stage(stage_number).motor
+    mass = propellant_load_slug(description, stage_number, remaining_fraction)
+    r2 = port_radius_ft(motor, mass) ** 2 + motor.grain_outer_radius_ft ** 2
+    return MassItem(f"stage{stage_number}_grain", mass, motor.grain_forward_x_ft,
+                    motor.grain_forward_x_ft - motor.grain_length_ft, 0.5 * mass * r2, 0.25 * mass * r2)
 
 
 def liquid_height_ft(description, tank, mass_slug):
@@ -73,6 +99,8 @@ def stage_items(description, stage_number, remaining_fraction):
                     stage.aft_x_ft, skin),
              _shell(f"stage{stage_number}_thrust_structure", stage.aft_structure_mass_slug,
                     stage.engines.gimbal_x_ft, stage.aft_x_ft, skin)]
+    if stage.motor is not None and remaining_fraction > 0.0:
+        items.append(grain_item(description, stage_number, remaining_fraction))
     loads = tank_loads(description, stage_number, remaining_fraction)
     for tank in stage.tanks:
         mass = loads[tank.name]

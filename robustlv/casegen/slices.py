@@ -5,7 +5,8 @@ time, its mass properties and slosh masses from the fill level the ascent
 has reached, its engine thrusts from F = F_vac - p_atm A_e, and its
 aerodynamic derivatives from :mod:`robustlv.casegen.aero` about the slice CG
 (so ``aero.mrc_ft`` is the CG and ``cm_alpha_per_rad`` is the derivative the
-time to double T2 = ln 2 / sqrt(qbar S L Cm_alpha / I_yy) uses).
+time to double T2 = ln 2 / sqrt(qbar S L Cm_alpha / I_yy) uses). A solid
+stage's slices carry no slosh and the motor's thrust at the slice time.
 """
 
 import math
@@ -13,8 +14,9 @@ import math
 from robustlv.casegen.aero import BodyGeometry, axial_coefficient, derivatives_at, reference_area_ft2
 from robustlv.casegen.atmosphere import standard_atmosphere
 from robustlv.casegen.mass_properties import mass_state, vehicle_items
+from robustlv.casegen.propulsion import stage_propulsion
 from robustlv.casegen.slosh import stage_slosh_modes
-from robustlv.casegen.trajectory import engine_thrust_lbf, point_at, remaining_fraction
+from robustlv.casegen.trajectory import ignition_time_s, point_at, remaining_fraction
 
 
 def stage_length_ft(description, stage_number):
@@ -28,9 +30,9 @@ def body_geometry(description, stage_number):
                         nose_length_ft=description.aero.nose_length_ft)
 
 
-def gimbal_friction_ft_lbf(cluster, actuator, coefficient):
-    """Coulomb friction torque of a gimbal bearing carrying the engine's vacuum thrust: T_f = mu F r."""
-    return coefficient * cluster.vacuum_thrust_lbf * actuator.bearing_radius_ft
+def gimbal_friction_ft_lbf(stage, coefficient):
+    """Coulomb friction torque of a gimbal bearing carrying the engine's largest vacuum thrust: T_f = mu F r."""
+    return coefficient * stage_propulsion(stage).max_vacuum_thrust_lbf * stage.actuator.bearing_radius_ft
 
 
 def engine_positions(description, stage_number):
@@ -53,13 +55,13 @@ def engine_positions(description, stage_number):
     return out
 
 
-def rcs_jets(description):
-    """The four bidirectional stage-2 roll thrusters on their ring (reference document section 3.1).
+def rcs_jets(description, stage_number):
+    """The four bidirectional roll thrusters of a stage on their ring (reference document section 3.1).
 
     The ``+`` nozzles of the left and right thrusters push along -z, those of
     the top and bottom thrusters along -y.
     """
-    rcs = description.stage2.rcs
+    rcs = description.stage(stage_number).rcs
     r = rcs.radius_ft
     layout = (("RCS_top", (0.0, -r), (0.0, -1.0, 0.0)), ("RCS_right", (r, 0.0), (0.0, 0.0, -1.0)),
               ("RCS_bottom", (0.0, r), (0.0, -1.0, 0.0)), ("RCS_left", (-r, 0.0), (0.0, 0.0, -1.0)))
@@ -71,9 +73,10 @@ def stage_base(description, stage_number):
     """The stage base file every slice of the stage includes: geometry, engines, sensors, gust, actuator."""
     stage = description.stage(stage_number)
     cluster, act = stage.engines, stage.actuator
+    propulsion = stage_propulsion(stage)
     engines = []
     for name, position, tvc in engine_positions(description, stage_number):
-        engine = {"name": name, "position_ft": list(position), "thrust_lbf": engine_thrust_lbf(cluster, 0.0)}
+        engine = {"name": name, "position_ft": list(position), "thrust_lbf": propulsion.vacuum_thrust_lbf(0.0)}
         if tvc:
             engine.update(gimbal_pitch=True, gimbal_yaw=True, max_deflection_deg=cluster.max_deflection_deg,
                           nozzle_mass_slug=cluster.gimballed_mass_slug,
@@ -94,12 +97,11 @@ def stage_base(description, stage_number):
                          "nozzle_stiffness_ft_lbf_rad": act.nozzle_stiffness_ft_lbf_rad,
                          "moment_arm_ft": act.moment_arm_ft, "rate_limit_deg_s": act.rate_limit_deg_s,
                          "rocking_damping": act.rocking_damping,
-                         "static_friction_ft_lbf": gimbal_friction_ft_lbf(cluster, act, act.bearing_friction_static),
-                         "dynamic_friction_ft_lbf": gimbal_friction_ft_lbf(cluster, act,
-                                                                           act.bearing_friction_dynamic)},
+                         "static_friction_ft_lbf": gimbal_friction_ft_lbf(stage, act.bearing_friction_static),
+                         "dynamic_friction_ft_lbf": gimbal_friction_ft_lbf(stage, act.bearing_friction_dynamic)},
             "engines": engines}
     if stage.rcs is not None:
-        base["rcs_jets"] = rcs_jets(description)
+        base["rcs_jets"] = rcs_jets(description, stage_number)
     return base
 
 
@@ -120,7 +122,9 @@ def slice_dataset(description, points, spec, flex=None):
     """
     point, mass, slosh, _ = slice_state(description, points, spec)
     stage_number = point.stage
-    cluster = description.stage(stage_number).engines
+    stage = description.stage(stage_number)
+    propulsion = stage_propulsion(stage)
+    burning_s = spec.time_s - ignition_time_s(description, stage_number)
     air = standard_atmosphere(point.altitude_ft)
     body = body_geometry(description, stage_number)
     cz_alpha, cm_alpha = derivatives_at(description.aero, body, point.mach, mass.cg_x_ft)
@@ -140,7 +144,7 @@ def slice_dataset(description, points, spec, flex=None):
         "aero": {"mrc_ft": cg, "ca": axial_coefficient(description.aero, point.mach),
                  "cz_alpha_per_rad": cz_alpha, "cm_alpha_per_rad": cm_alpha,
                  "cy_beta_per_rad": cz_alpha, "cn_beta_per_rad": -cm_alpha},
-        "engines": [{"name": name, "thrust_lbf": engine_thrust_lbf(cluster, air.pressure_psf)}
+        "engines": [{"name": name, "thrust_lbf": propulsion.engine_thrust_lbf(burning_s, air.pressure_psf)}
                     for name, _, _ in engine_positions(description, stage_number)],
         "slosh": [{"name": s.name, "mass_slug": s.mass_slug, "frequency_1g_rad_s": s.frequency_1g_rad_s,
                    "damping": spec.damping[s.name], "position_ft": [s.position_x_ft, 0.0, 0.0],

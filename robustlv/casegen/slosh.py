@@ -49,8 +49,11 @@ def slosh_mass_height_ft(height_ft, radius_ft):
 
 
 def stage_slosh_modes(description, stage_number, remaining_fraction):
-    """First slosh mode of each tank of a stage with ``remaining_fraction`` of its usable load left."""
+    """First slosh mode of each tank of a stage with ``remaining_fraction`` of its usable load left (none for a
+    solid stage)."""
     stage = description.stage(stage_number)
+    if not stage.tanks:
+        return ()
     loads = tank_loads(description, stage_number, remaining_fraction)
     omega = stage.slosh_frequency_1g_rad_s
     length = G0_FT_S2 / omega ** 2

@@ -57,10 +57,12 @@ def _beam_items(description, stage_number, fill, fairing_on):
     slosh = {f"stage{stage_number}_{m.name}": m.mass_slug for m in stage_slosh_modes(description, stage_number, fill)}
     cluster = gimballed_cluster(description, stage_number)
     out = []
+    # the item that holds the TVC engines: their ring, or the engines on the axis when the ring has no radius
+    engines = description.stage(stage_number).engines
+    tvc_item = f"stage{stage_number}_{'tvc' if engines.ring_radius_ft > 0 else 'fixed'}_engines"
     for item in items:
         mass = item.mass_slug - slosh.get(item.name, 0.0)
-        if item.name == f"stage{stage_number}_tvc_engines" or (item.name == f"stage{stage_number}_fixed_engines"
-                                                              and description.stage(stage_number).rcs is not None):
+        if item.name == tvc_item:
             mass -= cluster.mass_slug
         out.append(dataclasses.replace(item, mass_slug=mass))
     return [i for i in out if i.mass_slug > 0]

@@ -9,7 +9,8 @@ and altitude h:
     dgamma/dt = T sin(alpha) / (m V) - (g / V - V / (R_e + h)) cos(gamma)
     dh/dt     = V sin(gamma),      dm/dt = -mdot
 
-with T = n (F_vac - p(h) A_e), D = qbar S CA(Mach), qbar = rho V^2 / 2 of the
+with T = n (F_vac(t) - p(h) A_e) and mdot(t) of the stage's engines or solid motor
+(:mod:`robustlv.casegen.propulsion`), D = qbar S CA(Mach), qbar = rho V^2 / 2 of the
 1976 standard atmosphere and g = mu / (R_e + h)^2. Stage 1 rises vertically
 until the kick, turns gamma down at a constant rate for the kick duration, then
 flies a zero-alpha gravity turn to burnout. Stage 1 separates at burnout; stage 2
@@ -39,13 +40,14 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from robustlv.casegen.aero import axial_coefficient, reference_area_ft2
-from robustlv.casegen.atmosphere import G0_FT_S2, standard_atmosphere
+from robustlv.casegen.atmosphere import standard_atmosphere
 from robustlv.casegen.mass_properties import dry_mass_slug, mass_state, vehicle_items
 from robustlv.casegen.orbit import (
     EARTH_EQUATORIAL_RADIUS_FT,
     gravity_ft_s2,
     perigee_velocity_ft_s,
 )
+from robustlv.casegen.propulsion import stage_propulsion
 
 
 @dataclasses.dataclass(frozen=True)
@@ -70,25 +72,15 @@ class TrajectoryPoint:
     fairing_on: bool
 
 
-def engine_thrust_lbf(cluster, pressure_psf):
-    """Thrust of one engine at ambient pressure: F = F_vac - p A_e (lbf)."""
-    return cluster.vacuum_thrust_lbf - pressure_psf * cluster.exit_area_ft2
-
-
-def mass_flow_slug_s(cluster):
-    """Propellant flow of the whole cluster: n F_vac / (Isp_vac g0) (slug/s)."""
-    return cluster.count * cluster.vacuum_thrust_lbf / (cluster.isp_vacuum_s * G0_FT_S2)
-
-
 def burn_time_s(description, stage_number):
-    """Time to burn the usable propellant of a stage at full flow."""
-    stage = description.stage(stage_number)
-    usable = stage.propellant_mass_slug * (1.0 - stage.residual_fraction)
-    return usable / mass_flow_slug_s(stage.engines)
+    """Burn time of a stage at full flow (liquid) or to burnout of its grain (solid)."""
+    return stage_propulsion(description.stage(stage_number)).burn_time_s
 
 
-def ignition_time_s(description):
-    """Stage-2 ignition: stage-1 burnout plus the coast."""
+def ignition_time_s(description, stage_number=2):
+    """Ignition time of a stage: 0 for stage 1, stage-1 burnout plus the coast for stage 2."""
+    if stage_number == 1:
+        return 0.0
     return burn_time_s(description, 1) + description.launch.stage2_ignition_delay_s
 
 
@@ -110,8 +102,9 @@ def _alpha_rad(description, stage_number, time_s, gamma_rad):
 def _point(description, stage_number, fairing_on, time_s, state):
     velocity, gamma, altitude, mass = state
     air = standard_atmosphere(altitude)
-    cluster = description.stage(stage_number).engines
-    thrust = cluster.count * engine_thrust_lbf(cluster, air.pressure_psf)
+    propulsion = stage_propulsion(description.stage(stage_number))
+    thrust = propulsion.count * propulsion.engine_thrust_lbf(time_s - ignition_time_s(description, stage_number),
+                                                             air.pressure_psf)
     mach = velocity / air.speed_of_sound_ft_s
     qbar = 0.5 * air.density_slug_ft3 * velocity ** 2
     drag = qbar * reference_area_ft2(description) * axial_coefficient(description.aero, mach)
@@ -125,7 +118,8 @@ def _point(description, stage_number, fairing_on, time_s, state):
 
 def _rates(description, stage_number, phase):
     launch = description.launch
-    mdot = mass_flow_slug_s(description.stage(stage_number).engines)
+    propulsion = stage_propulsion(description.stage(stage_number))
+    ignition = ignition_time_s(description, stage_number)
 
     def rates(time_s, state):
         p = _point(description, stage_number, True, time_s, state)
@@ -140,7 +134,7 @@ def _rates(description, stage_number, phase):
         else:
             dgamma = (p.thrust_lbf * math.sin(alpha) / (p.mass_slug * velocity)
                       - (g / velocity - velocity / (EARTH_EQUATORIAL_RADIUS_FT + altitude)) * math.cos(gamma))
-        return [dv, dgamma, velocity * math.sin(gamma), -mdot]
+        return [dv, dgamma, velocity * math.sin(gamma), -propulsion.mass_flow_slug_s(time_s - ignition)]
 
     return rates
 

@@ -26,13 +26,12 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from robustlv.casegen.aero import derivatives_at, reference_area_ft2
-from robustlv.casegen.atmosphere import standard_atmosphere
+from robustlv.casegen.atmosphere import G0_FT_S2, standard_atmosphere
 from robustlv.casegen.description import read_description
 from robustlv.casegen.orbit import FT_PER_NMI
 from robustlv.casegen.slices import body_geometry, slice_state
 from robustlv.casegen.trajectory import (
     cutoff_velocity_ft_s,
-    mass_flow_slug_s,
     point_at,
     simulate_ascent,
 )
@@ -54,7 +53,8 @@ def with_stage1_knobs(description, kick_angle_deg, kick_start_s, isp_vacuum_s, e
     vacuum = TVC_THRUST_T10_LBF + standard_atmosphere(t10_altitude_ft).pressure_psf * exit_area_ft2
     engines = dataclasses.replace(s1.engines, isp_vacuum_s=isp_vacuum_s, exit_area_ft2=exit_area_ft2,
                                   vacuum_thrust_lbf=vacuum)
-    propellant = mass_flow_slug_s(engines) * STAGE1_BURN_S / (1.0 - s1.residual_fraction)
+    flow = engines.count * vacuum / (isp_vacuum_s * G0_FT_S2)
+    propellant = flow * STAGE1_BURN_S / (1.0 - s1.residual_fraction)
     launch = dataclasses.replace(description.launch, kick_angle_deg=kick_angle_deg, kick_start_s=kick_start_s)
     return dataclasses.replace(description, launch=launch,
                                stage1=dataclasses.replace(s1, engines=engines, propellant_mass_slug=propellant))
