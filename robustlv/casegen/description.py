@@ -14,10 +14,11 @@ The README's "Vehicle description" section lists every field with its unit.
 """
 
 import dataclasses
+import math
 
 from robustlv.casegen.orbit import inclination_deg
 from robustlv.casegen.propulsion import stage_propulsion
-from robustlv.casegen.solid_motor import grain_mass_slug
+from robustlv.casegen.solid_motor import grain_mass_slug, grain_volume_ft3
 from robustlv.data.orbit import LaunchSite, OrbitTarget
 from robustlv.data.schema import Vec3, from_toml, spec
 from robustlv.data.toml_io import read_toml
@@ -102,9 +103,10 @@ class SolidMotor:
 
     grain_forward_x_ft: float = spec("ft", "station of the grain's forward end")
     grain_length_ft: float = spec("ft", "grain length", low=0, low_open=True)
-    grain_outer_radius_ft: float = spec("ft", "grain outer radius (bonded to the case)", low=0, low_open=True)
-    grain_port_radius_ft: float = spec("ft", "initial radius of the central port", low=0, low_open=True)
+    grain_outer_radius_ft: float = spec("ft", "grain outer radius (the case's inner radius)", low=0, low_open=True)
     density_slug_ft3: float = spec("slug/ft^3", "propellant density", low=0, low_open=True)
+    web_ft: tuple[float, ...] = spec("ft", "web burnt, the rows of the burning-area table, from 0", low=0)
+    burning_area_ft2: tuple[float, ...] = spec("ft^2", "burning area at each web of web_ft", low=0, low_open=True)
     burn_rate_ref_in_s: float = spec("in/s", "burn rate at the reference pressure", low=0, low_open=True)
     burn_rate_ref_pressure_psi: float = spec("psi", "reference pressure of the burn rate", low=0, low_open=True)
     pressure_exponent: float = spec("-", "n of the burn-rate law r = a p^n", low=0, high=1, high_open=True)
@@ -113,9 +115,16 @@ class SolidMotor:
     thrust_coefficient_vacuum: float = spec("-", "vacuum thrust coefficient C_F", low=1, high=2.5)
 
     def _problems(self):
-        if self.grain_port_radius_ft >= self.grain_outer_radius_ft:
-            yield ("grain_port_radius_ft", f"{self.grain_port_radius_ft:g}",
-                   f"a port inside the grain's outer radius {self.grain_outer_radius_ft:g} ft")
+        if len(self.web_ft) < 2 or self.web_ft[0] != 0.0 or any(b <= a for a, b in zip(self.web_ft, self.web_ft[1:])):
+            yield ("web_ft", f"{list(self.web_ft)}", "at least two webs, from 0, strictly increasing")
+        elif len(self.burning_area_ft2) != len(self.web_ft):
+            yield ("burning_area_ft2", f"{len(self.burning_area_ft2)} areas", f"{len(self.web_ft)}, one per web_ft")
+        else:
+            volume = grain_volume_ft3(self)
+            case = math.pi * self.grain_outer_radius_ft ** 2 * self.grain_length_ft
+            if volume >= case:
+                yield ("burning_area_ft2", f"a propellant volume integral A_b dy = {volume:.1f} ft^3",
+                       f"less than the case volume pi R^2 L = {case:.1f} ft^3")
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -196,10 +205,10 @@ def _solid_problems(stage):
         if getattr(stage.engines, name) is not None:
             yield (f"engines.{name}", "a value", "none: a solid motor's follows from its grain and burn-rate law")
     if stage.propellant_mass_slug is not None:
-        yield ("propellant_mass_slug", "a value", "none: a solid motor's is its grain's rho_p pi (R^2 - r_0^2) L")
+        yield ("propellant_mass_slug", "a value", "none: a solid motor's is its grain's rho_p integral A_b dy")
     if stage.residual_fraction != 0.0:
         yield ("residual_fraction", f"{stage.residual_fraction:g}",
-               "0: the tubular grain burns to the case wall")
+               "0: the grain burns its whole web (the burning-area table ends at burnout)")
 
 
 def _liquid_problems(stage):
@@ -277,10 +286,21 @@ def with_grain_propellant(description):
     return dataclasses.replace(description, **stages)
 
 
+def flying_stage(description, time_s):
+    """The stage that flies at ``time_s``: 1 up to its burnout, 2 after it."""
+    return 1 if time_s <= stage_propulsion(description.stage1).burn_time_s else 2
+
+
 def _check_slices(path, description):
-    """Each slice flies a stage's burn (not the coast) and gives a slosh damping for each tank of that stage."""
+    """The stage-2 phases come in order, and each slice flies a stage's burn (not the coast) and gives a slosh
+    damping for each tank of that stage."""
     burnout = stage_propulsion(description.stage1).burn_time_s
     ignition = burnout + description.launch.stage2_ignition_delay_s
+    steering, fairing = description.launch.stage2_steering_start_s, description.fairing.separation_s
+    if not ignition < steering < fairing:
+        raise DatasetError(path, "launch.stage2_steering_start_s", f"{steering:g} s",
+                           f"a time between the stage-2 ignition ({ignition:.1f} s: stage-1 burnout {burnout:.1f} s "
+                           f"plus the coast) and the fairing jettison (fairing.separation_s = {fairing:g} s)")
     times = [s.time_s for s in description.slices]
     if times != sorted(set(times)):
         raise DatasetError(path, "slices", f"the slice times {times}", "strictly increasing slice times")
@@ -289,7 +309,7 @@ def _check_slices(path, description):
             raise DatasetError(path, f"slices[{k}].time_s", f"{item.time_s:g} s, in the coast",
                                f"a time in the stage-1 burn (0 to {burnout:.1f} s) or after stage-2 ignition "
                                f"({ignition:.1f} s)")
-        number = 1 if item.time_s <= burnout else 2
+        number = flying_stage(description, item.time_s)
         tanks = [t.name for t in description.stage(number).tanks]
         given = sorted(item.damping or {})
         if given != sorted(tanks):

@@ -15,20 +15,27 @@ c* the characteristic velocity. The thrust is F = C_F p A_t - p_atm A_e (C_F the
 vacuum thrust coefficient, A_e the exit area), the mass flow mdot = p A_t / c*,
 so the vacuum specific impulse is Isp = C_F c* / g0 at every instant.
 
-The grain is a tube of outer radius R, length L and initial port radius r_0,
-bonded to the case (outer surface inhibited) with inhibited ends: it burns
-outward from the port, A_b(y) = 2 pi (r_0 + y) L after a web y has burnt, until
-the port reaches the case (y = R - r_0) and the burn ends: a progressive thrust.
-The web follows dy/dt = r(p(y)), integrated here by SciPy (DOP853); for this
-grain it also has a closed form (used by the tests as the independent check),
-s = r_0 + y, ds/dt = C s^m with m = n / (1 - n):
+The grain's burning area is a table A_b(y) of the web y burnt (the output of a
+grain-design tool, piecewise linear between its rows; a star or finocyl grain's
+shape is what sets it): the burn ends when the last web is reached, and the
+propellant is rho_p times the volume integral_0^y_end A_b dy. The web follows
+dy/dt = r(p(A_b(y))), integrated by SciPy (DOP853, dense output).
 
-    s(t)^(1 - m) = r_0^(1 - m) + (1 - m) C t.
+Two closed forms check it (tests/test_casegen_solid_motor.py): a constant area
+burns at constant pressure for y_end / r(p); a tube of length L burning outward
+from its port, A_b = 2 pi (r_0 + y) L, has s = r_0 + y with ds/dt = C s^m,
+m = n / (1 - n), so s(t)^(1 - m) = r_0^(1 - m) + (1 - m) C t; and for any table the
+total impulse in vacuum is integral F_vac dt = C_F c* m_p = Isp g0 m_p.
+
+For the mass properties the grain is the tube of the case's inner radius R and
+the grain length whose port r holds the propellant left,
+r^2 = R^2 - m / (rho_p pi L) (:func:`port_radius_ft`).
 """
 
 import dataclasses
 import math
 
+import numpy as np
 from scipy.integrate import solve_ivp
 
 from robustlv.casegen.atmosphere import G0_FT_S2
@@ -51,7 +58,7 @@ class MotorBurn:
         if time_s <= 0.0:
             return 0.0
         if time_s >= self.burn_time_s:
-            return m.grain_outer_radius_ft - m.grain_port_radius_ft
+            return m.web_ft[-1]
         return float(self.web(time_s)[0])
 
     def chamber_pressure_psf(self, time_s):
@@ -77,8 +84,9 @@ class MotorBurn:
 
     @property
     def max_vacuum_thrust_lbf(self):
-        """Largest vacuum thrust of the burn (at burnout: the tubular grain is progressive)."""
-        return self.vacuum_thrust_lbf(self.burn_time_s)
+        """Largest vacuum thrust of the burn (at the largest burning area of the table)."""
+        m = self.motor
+        return m.thrust_coefficient_vacuum * chamber_pressure_psf(m, max(m.burning_area_ft2)) * m.throat_area_ft2
 
 
 def burn_rate_ft_s(motor, pressure_psf):
@@ -88,8 +96,8 @@ def burn_rate_ft_s(motor, pressure_psf):
 
 
 def burning_area_ft2(motor, web_ft):
-    """Burning area of the tubular grain after a web ``web_ft`` has burnt: A_b = 2 pi (r_0 + y) L."""
-    return 2.0 * math.pi * (motor.grain_port_radius_ft + web_ft) * motor.grain_length_ft
+    """Burning area after a web ``web_ft`` has burnt: the grain's table, linear between rows."""
+    return float(np.interp(web_ft, motor.web_ft, motor.burning_area_ft2))
 
 
 def chamber_pressure_psf(motor, area_ft2):
@@ -101,10 +109,15 @@ def chamber_pressure_psf(motor, area_ft2):
             / motor.throat_area_ft2) ** (1.0 / (1.0 - n))
 
 
+def grain_volume_ft3(motor):
+    """Propellant volume integral A_b dy over the web (exact for the piecewise-linear table: trapezoids)."""
+    y, area = np.asarray(motor.web_ft), np.asarray(motor.burning_area_ft2)
+    return float(np.sum(0.5 * (area[1:] + area[:-1]) * np.diff(y)))
+
+
 def grain_mass_slug(motor):
-    """Propellant of the grain: rho_p pi (R^2 - r_0^2) L."""
-    return motor.density_slug_ft3 * math.pi * (motor.grain_outer_radius_ft ** 2 - motor.grain_port_radius_ft ** 2) \
-        * motor.grain_length_ft
+    """Propellant of the grain: rho_p integral A_b dy."""
+    return motor.density_slug_ft3 * grain_volume_ft3(motor)
 
 
 def port_radius_ft(motor, mass_slug):
@@ -115,7 +128,7 @@ def port_radius_ft(motor, mass_slug):
 
 def motor_burn(motor):
     """Integrate the web regression dy/dt = r(p(A_b(y))) from ignition to burnout (module docstring)."""
-    web_total = motor.grain_outer_radius_ft - motor.grain_port_radius_ft
+    web_total = motor.web_ft[-1]
 
     def rate(_, y):
         return [burn_rate_ft_s(motor, chamber_pressure_psf(motor, burning_area_ft2(motor, min(y[0], web_total))))]

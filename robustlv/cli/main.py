@@ -24,7 +24,7 @@ EXIT_OK, EXIT_CHECK_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 # Subcommand name -> module under robustlv.cli with add_parser(subparsers) and run(args) -> int.
 SUBCOMMANDS = ("summary", "report", "check", "design", "uncertainty", "static", "modes", "simulate", "simulate6dof",
-               "casegen", "export", "montecarlo")
+               "casegen", "new", "export", "montecarlo")
 
 
 def build_parser():
