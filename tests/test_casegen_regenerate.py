@@ -1,4 +1,5 @@
-"""Regenerating classic_lv from its description reproduces the committed files, on any machine.
+"""Regenerating a bundled case (classic_lv, solid_lv) from its description reproduces the committed files,
+on any machine.
 
 The generator writes every float rounded to 6 significant digits (``robustlv.casegen.toml_text``), so a
 regeneration on another CPU may differ from the committed text only where a value lies within a few ulps
@@ -19,7 +20,7 @@ import robustlv
 from robustlv.casegen.toml_text import SIGNIFICANT_DIGITS, number
 from robustlv.casegen.writer import write_case
 
-CASE = pathlib.Path(__file__).parent.parent / "cases" / "classic_lv"
+CASES = pathlib.Path(__file__).parent.parent / "cases"
 
 # A number standing alone: not part of a name (T80, stage1, fill053) or a dotted version (0.1.0).
 NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?(?![\w.])")
@@ -58,18 +59,19 @@ def _agree(committed, regenerated, descriptive):
     return abs(a - b) <= 1.0001 * unit
 
 
-@pytest.fixture(scope="module")
-def regenerated(tmp_path_factory):
-    out = tmp_path_factory.mktemp("classic_lv")
-    return out, write_case(CASE, out)
+@pytest.fixture(scope="module", params=["classic_lv", "solid_lv"])
+def regenerated(request, tmp_path_factory):
+    case = CASES / request.param
+    out = tmp_path_factory.mktemp(request.param)
+    return case, out, write_case(case, out)
 
 
 def test_regeneration_reproduces_the_committed_case(regenerated):
-    out, written = regenerated
+    case, out, written = regenerated
     assert len(written) > 40
     for path in written:
         relative = path.relative_to(out)
-        committed_text, committed_numbers = _tokens((CASE / relative).read_text(encoding="utf-8"))
+        committed_text, committed_numbers = _tokens((case / relative).read_text(encoding="utf-8"))
         new_text, new_numbers = _tokens(path.read_text(encoding="utf-8"))
         assert committed_text == new_text, f"{relative}: the text around the numbers differs from the committed file"
         for (old, descriptive), (new, _) in zip(committed_numbers, new_numbers):
@@ -93,7 +95,7 @@ def test_agreement_is_one_unit_in_the_written_precision():
 
 
 def test_every_generated_file_names_its_source_and_version(regenerated):
-    _, written = regenerated
+    _, _, written = regenerated
     for path in written:
         head = path.read_text(encoding="utf-8").splitlines()[:3]
         assert any(f"robustlv {robustlv.__version__}" in line and "vehicle_description.toml" in line
@@ -102,8 +104,8 @@ def test_every_generated_file_names_its_source_and_version(regenerated):
 
 def test_no_stale_generated_files(regenerated):
     # Files in the generated folders that the generator no longer writes would be read by nobody and mislead.
-    out, written = regenerated
+    case, out, written = regenerated
     made = {p.relative_to(out) for p in written}
     for folder in ("slices", "stage1", "stage2", "structure", "modes"):
-        for path in (CASE / folder).iterdir():
-            assert path.relative_to(CASE) in made, f"{path.relative_to(CASE)} is not generated any more"
+        for path in (case / folder).iterdir():
+            assert path.relative_to(case) in made, f"{path.relative_to(case)} is not generated any more"
