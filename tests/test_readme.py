@@ -1,8 +1,13 @@
 """The README's quick start is exactly two commands, and .ci/run runs both verbatim in a fresh venv."""
 
+import dataclasses
 import re
+import typing
 
 from conftest import ROOT
+
+from robustlv.casegen.description import VehicleDescription
+from robustlv.data.schema import _optional_inner
 
 
 def quick_start_commands():
@@ -38,3 +43,24 @@ def test_ci_builds_the_api_reference_as_the_readme_says_after_the_tests():
     step = next(i for i, line in enumerate(lines) if "sphinx-build" in line)
     assert lines[step] == 'python -m pip install ".[docs]" && ' + build.replace(" -n ", " -n -q ")
     assert step > lines.index(quick_start_commands()[1])
+
+
+def _description_keys(cls, prefix=""):
+    """Every key a vehicle description may hold (``stage1`` and ``stage2`` written once as ``stage<N>``)."""
+    hints = typing.get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        tp = _optional_inner(hints[f.name]) or hints[f.name]
+        args = typing.get_args(tp)
+        key = prefix + ("stage<N>" if f.name in ("stage1", "stage2") else f.name)
+        yield key
+        if dataclasses.is_dataclass(tp):
+            yield from _description_keys(tp, key + ".")
+        elif typing.get_origin(tp) is tuple and args and dataclasses.is_dataclass(args[0]):
+            yield from _description_keys(args[0], key + "[].")
+
+
+def test_readme_documents_every_field_of_the_vehicle_description():
+    text = (ROOT / "README.md").read_text()
+    section = re.search(r"^## A new vehicle from its description$(.*?)(?=^## )", text, re.S | re.M).group(1)
+    documented = set(re.findall(r"^\| `([^`]+)` \| [^|]+ \| [^|]+ \|$", section, re.M))
+    assert documented == set(_description_keys(VehicleDescription))

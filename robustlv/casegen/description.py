@@ -129,7 +129,7 @@ class SolidMotor:
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class EngineCluster:
-    count: int = spec("-", "engines", low=1)
+    count: int = spec("-", "engines of the stage (a solid motor: 1)", low=1)
     tvc_count: int = spec("-", "gimballing engines (the rest are fixed, on the axis)", low=0)
     gimbal_x_ft: float = spec("ft", "gimbal plane")
     ring_radius_ft: float = spec("ft", "radius of the circle of peripheral engines", low=0)
@@ -165,7 +165,7 @@ class RcsRing:
     thrust_lbf: float = spec("lbf", "thrust of each bidirectional thruster", low=0, low_open=True)
     x_ft: float = spec("ft", "station of the thruster ring")
     radius_ft: float = spec("ft", "radius of the thruster ring", low=0, low_open=True)
-    disturbance_torque_ft_lbf: Vec3 = spec("ft lbf", "stage-2 disturbance torques (roll, pitch, yaw)")
+    disturbance_torque_ft_lbf: Vec3 = spec("ft lbf", "disturbance torques on the stage (roll, pitch, yaw)")
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -238,7 +238,7 @@ class SliceSpec:
 class VehicleDescription:
     """The whole physical description of a two-stage vehicle."""
 
-    title: str = spec("-", "vehicle")
+    title: str = spec("-", "one line naming the vehicle")
     diameter_ft: float = spec("ft", "body diameter", low=0, low_open=True)
     launch: Launch = spec("-", "trajectory knobs")
     launch_site: LaunchSite = spec("-", "launch site and azimuth")

@@ -11,9 +11,9 @@ hand-owned data the generator never rewrites, once:
   :data:`UNCERTAINTY_RULES`, typical of a vehicle before its modal and wind-tunnel
   tests, each with its note);
 - ``design/<slice>.toml``: the LQR weights of the feedback structure the slice's
-  Q-bar calls for (:func:`design_structure`), the gains the LQR gives for them
-  (:func:`robustlv.control.lqr.design_control`), and FCS settings from the slice's
-  own figures (:func:`fcs_settings`).
+  stage and Q-bar call for (:func:`design_structure`), the gains the LQR gives for them
+  (:func:`robustlv.control.lqr.design_control`), the roll PD gains of the lateral LQR's
+  roll row, and FCS settings from the slice's own figures (:func:`fcs_settings`).
 
 Both are starting points for the engineers who own them: ``robustlv design``
 iterates the weights, ``robustlv uncertainty`` edits the sets.
@@ -34,9 +34,8 @@ from robustlv.errors import RobustlvError
 
 # Feedback structures by flight regime, with their starting weights [chosen]: the structures of the
 # reference document's designs (section 2.1: attitude control at low Q-bar, load relief with alpha and
-# its integral at high Q-bar; section 3.1: no alpha feedback in vacuum), the weights those of the bundled
-# classic_lv's initial designs.
-VACUUM_QBAR_PSF = 1.0          # below: no aerodynamic feedback (the alpha estimate is noise)
+# its integral at high Q-bar; section 3.1: no alpha feedback in the upper stage, whose aerodynamics are
+# negligible), the weights those of the bundled classic_lv's initial designs.
 LOAD_RELIEF_QBAR_PSF = 250.0   # above: the gimbal turns the vehicle into the wind
 
 
@@ -56,17 +55,23 @@ STRUCTURES = {
     "load_relief": Structure("load_relief", "load relief: alpha and its integral weighted so the gimbal turns the "
                              "vehicle into the wind", {"theta": 0.0014, "q": 0.5, "alpha": 0.5, "alpha_int": 0.0182},
                              1.0),
-    "vacuum": Structure("vacuum", "vacuum: no alpha feedback (negligible aerodynamics)",
+    "vacuum": Structure("vacuum", "upper stage: no alpha feedback (negligible aerodynamics)",
                         {"theta": 0.28, "q": 0.048, "theta_int": 0.00062}, 3.0),
 }
 PITCH_TO_YAW = {"theta": "psi", "q": "r", "alpha": "beta", "theta_int": "psi_int", "alpha_int": "beta_int"}
 ROLL_WEIGHTS = {"phi": 1.0, "p": 0.5}
 
-# Low-pass filter in each loop at this fraction of the lowest selected flex frequency [chosen]: the filter's
-# phase lag at the rigid crossover stays small while the bending peak is attenuated.
+# Low-pass filter in each loop [chosen]: in stage 1 at this fraction of the lowest selected flex frequency
+# (the filter's phase lag at the 1-3 rad/s rigid crossover stays small while the bending peak is attenuated);
+# in the upper stage, whose vacuum weights cross over below 1 rad/s, at classic_lv's T490 value, a decade
+# below the bending and engine-rocking modes, so that they are gain-stabilised.
 LOWPASS_FRACTION_OF_BENDING = 0.5
+UPPER_STAGE_LOWPASS_RAD_S = 8.0
 LOWPASS_DAMPING = 0.7
 ESTIMATOR_BANDWIDTH_RAD_S = 2.5   # [chosen] classic_lv's 2-3 rad/s: below the slosh, above the rigid crossover
+# Gust requirement from loads [chosen], as classic_lv's: the design load is the largest Q-bar of the ascent
+# times the allowed incidence dispersion at max-Q, so at low Q-bar a gust may cause a larger incidence
+MAX_Q_INCIDENCE_RAD = 0.068
 
 # (parameter, field, kind, size, note) of every slice; {tank} and {mode} are filled per slice.
 UNCERTAINTY_RULES = (
@@ -125,26 +130,28 @@ def uncertainty_set(slice_name, slice_data, modes_data, solid):
             "parameters": [{"name": n, "field": f, kind: size, "note": note} for n, f, kind, size, note in rows]}
 
 
-def design_structure(qbar_psf):
-    """The feedback structure for a slice's Q-bar: vacuum, attitude control or load relief."""
-    if qbar_psf < VACUUM_QBAR_PSF:
+def design_structure(stage_number, qbar_psf):
+    """The feedback structure of a slice: upper stage (vacuum), attitude control or load relief by Q-bar."""
+    if stage_number > 1:
         return STRUCTURES["vacuum"]
     return STRUCTURES["load_relief" if qbar_psf > LOAD_RELIEF_QBAR_PSF else "attitude"]
 
 
-def fcs_settings(lowest_flex_rad_s, structure):
-    """Low-pass at :data:`LOWPASS_FRACTION_OF_BENDING` of the lowest selected flex frequency, the estimator
-    where the structure feeds alpha back."""
-    fcs = {"lowpass_bandwidth_rad_s": round(LOWPASS_FRACTION_OF_BENDING * lowest_flex_rad_s, 2),
-           "lowpass_damping": LOWPASS_DAMPING}
-    if "alpha" in structure.pitch_weights:
-        fcs["estimator_bandwidth_rad_s"] = ESTIMATOR_BANDWIDTH_RAD_S
+def fcs_settings(lowest_flex_rad_s, structure, design_load_psf_rad):
+    """Low-pass filter (module constants; without flex modes the FCS default), the alpha estimator and the gust
+    load requirement where the structure feeds alpha back."""
+    if "alpha" not in structure.pitch_weights:
+        return {"lowpass_bandwidth_rad_s": UPPER_STAGE_LOWPASS_RAD_S, "lowpass_damping": LOWPASS_DAMPING}
+    fcs = {"lowpass_damping": LOWPASS_DAMPING, "estimator_bandwidth_rad_s": ESTIMATOR_BANDWIDTH_RAD_S,
+           "qalpha_max_psf_rad": round(design_load_psf_rad, 1)}
+    if lowest_flex_rad_s is not None:
+        fcs["lowpass_bandwidth_rad_s"] = round(LOWPASS_FRACTION_OF_BENDING * lowest_flex_rad_s, 2)
     return fcs
 
 
-def initial_design(slice_name, slice_data, modes_data):
+def initial_design(slice_name, stage_number, slice_data, modes_data, design_load_psf_rad):
     """The design file of one slice before its gains: structure, weights and FCS (a TOML-ready dict)."""
-    structure = design_structure(slice_data["flight"]["qbar_psf"])
+    structure = design_structure(stage_number, slice_data["flight"]["qbar_psf"])
     pitch = structure.pitch_weights
     lateral = {**ROLL_WEIGHTS, **{PITCH_TO_YAW[s]: w for s, w in pitch.items()}}
     flex = [m["frequency_rad_s"] for m in (modes_data or {}).get("modes", [])]
@@ -153,7 +160,7 @@ def initial_design(slice_name, slice_data, modes_data):
                       "r_weights": Inline(pitch=structure.r_weight)},
             "lateral": {"states": list(lateral), "inputs": ["roll", "yaw"], "q_weights": Inline(lateral),
                         "r_weights": Inline(roll=structure.r_weight, yaw=structure.r_weight)},
-            "fcs": fcs_settings(min(flex) if flex else 60.0, structure)}, structure
+            "fcs": fcs_settings(min(flex) if flex else None, structure, design_load_psf_rad)}, structure
 
 
 def _header(what, source):
@@ -174,17 +181,19 @@ def new_case(case_dir, description_path):
     write_atomic(case_dir / DESCRIPTION_FILE, description_path.read_text())
     written = [case_dir / DESCRIPTION_FILE] + write_case(case_dir)
     structures = {}
+    design_load = max(read_toml(case_dir / "stage1" / "trajectory.toml")["qbar_psf"]) * MAX_Q_INCIDENCE_RAD
     for spec in description.slices:
         slice_data = read_toml(case_dir / "slices" / f"{spec.name}.toml")
         modes_file = case_dir / "modes" / f"{spec.name}.toml"
         modes_data = read_toml(modes_file) if modes_file.is_file() else None
-        solid = description.stage(flying_stage(description, spec.time_s)).motor is not None
+        stage_number = flying_stage(description, spec.time_s)
+        solid = description.stage(stage_number).motor is not None
         path = case_dir / "uncertainty" / f"{spec.name}.toml"
         path.parent.mkdir(exist_ok=True)
         write_atomic(path, document(uncertainty_set(spec.name, slice_data, modes_data, solid), _header(
             f"Parameter uncertainties of slice {spec.name}. Dotted field paths as in robustlv.data.paths.",
             DESCRIPTION_FILE)))
-        design, structures[spec.name] = initial_design(spec.name, slice_data, modes_data)
+        design, structures[spec.name] = initial_design(spec.name, stage_number, slice_data, modes_data, design_load)
         path = case_dir / "design" / f"{spec.name}.toml"
         path.parent.mkdir(exist_ok=True)
         write_atomic(path, document(design, _header(

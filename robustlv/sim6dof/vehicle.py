@@ -107,7 +107,13 @@ def description_of(case):
     if not path.is_file():
         raise DatasetError(case.root, DESCRIPTION_FILE, "no such file",
                            "the vehicle description the 6-DOF flight takes propellant loads, Isp and exit areas from")
-    return read_description(path)
+    description = read_description(path)
+    for number in (1, 2):
+        if description.stage(number).motor is not None:
+            raise DatasetError(path, f"stage{number}.motor", "a solid motor",
+                               "liquid stages only: the 6-DOF flight burns each stage at constant vacuum thrust and "
+                               "flow (a solid motor's thrust follows its grain, which the 6-DOF does not model yet)")
+    return description
 
 
 def nominal_parameters(case: Case) -> FlightParameters:
