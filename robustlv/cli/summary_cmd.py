@@ -54,13 +54,14 @@ def format_insertion(insertion):
 
 
 def format_table(case_name, rows):
-    """Fixed-width text table of ``{slice: row}``."""
+    """Fixed-width text table of ``{slice: row}``, the slice column as wide as the longest name."""
     header = ("slice", "stage", "time s", "Mach", "V ft/s", "Qbar psf", "mass slug", "thrust lbf",
               "flex", "uncert")
+    width = max([6] + [len(name) for name in rows]) + 1
     lines = [f"case {case_name}: {len(rows)} slices",
-             "{:<7}{:>6}{:>8}{:>7}{:>9}{:>10}{:>11}{:>12}{:>6}{:>8}".format(*header)]
+             f"{header[0]:<{width}}" + "{:>6}{:>8}{:>7}{:>9}{:>10}{:>11}{:>12}{:>6}{:>8}".format(*header[1:])]
     for name, r in rows.items():
-        lines.append(f"{name:<7}{r['stage']:>6}{r['time_s']:>8.1f}{r['mach']:>7.2f}{r['velocity_ft_s']:>9.1f}"
+        lines.append(f"{name:<{width}}{r['stage']:>6}{r['time_s']:>8.1f}{r['mach']:>7.2f}{r['velocity_ft_s']:>9.1f}"
                      f"{r['qbar_psf']:>10.1f}{r['mass_slug']:>11.1f}{r['thrust_lbf']:>12.0f}"
                      f"{r['n_flex_modes']:>6}{r['n_uncertain']:>8}")
     return "\n".join(lines)
