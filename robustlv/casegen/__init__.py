@@ -1,6 +1,8 @@
-"""Case generator: a bundled vehicle's datasets from one physical description.
+"""Case generator: a vehicle's datasets from one physical description.
 
-``python -m robustlv.casegen CASE_DIR`` reads ``CASE_DIR/vehicle_description.toml``
+``robustlv new CASE_DIR --from DESCRIPTION.toml`` (:mod:`robustlv.casegen.scaffold`) makes a new
+case from a description; ``python -m robustlv.casegen CASE_DIR`` (``robustlv casegen``) reads
+``CASE_DIR/vehicle_description.toml``
 (:mod:`robustlv.casegen.description`) and rewrites every generated file of the
 case (:mod:`robustlv.casegen.writer`); every float is written rounded to 6
 significant digits (:mod:`robustlv.casegen.toml_text`), so the output is the same on
@@ -12,6 +14,8 @@ hand-edited data and are never regenerated.
 The chain, one idea per module:
 
 - :mod:`~robustlv.casegen.atmosphere`: 1976 US Standard Atmosphere, English units;
+- :mod:`~robustlv.casegen.solid_motor`, :mod:`~robustlv.casegen.propulsion`: a stage's thrust and flow
+  versus time, liquid engines or a solid motor's grain and burn-rate law;
 - :mod:`~robustlv.casegen.trajectory`: point-mass gravity-turn ascent, stage 1 then stage 2;
 - :mod:`~robustlv.casegen.mass_properties`: mass, CG and inertias as the tanks drain;
 - :mod:`~robustlv.casegen.slosh`: first slosh mode by the pendulum analogy versus fill;
@@ -22,7 +26,9 @@ The chain, one idea per module:
 - :mod:`~robustlv.casegen.flex_sets`: modal files per slice and the selected flex sets;
 - :mod:`~robustlv.casegen.slices`, :mod:`~robustlv.casegen.stage_tables`: slice datasets,
   stage base files and stage tables;
-- :mod:`~robustlv.casegen.tuning`: the one-off fit of the description's tuned knobs.
+- :mod:`~robustlv.casegen.tuning`: the one-off fit of classic_lv's tuned knobs to its reference figures
+  (:func:`~robustlv.casegen.tuning.tune_steering` fits any description's stage-2 steering to its orbit);
+- :mod:`~robustlv.casegen.scaffold`: a new case's initial uncertainty sets and LQR designs.
 
 Modal data files (``structure/``), inch-based Nastran units:
 
