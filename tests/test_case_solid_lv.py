@@ -52,8 +52,10 @@ def test_the_6dof_flight_refuses_the_solid_stage_by_name(capsys):
     assert "stage1.motor" in err and "liquid stages only" in err and err.count("\n") == 1
 
 
-def test_an_upper_stage_slice_is_analysed(case):
-    result = analyse_slice(case.slice("s2_late"), samples=0)
+def test_a_solid_stage_slice_is_analysed(case):
+    # a coarse grid keeps the test short; the report sweeps the full grid (the case README gives its figures)
+    result = analyse_slice(case.slice("liftoff"), omega=np.logspace(-1.0, 2.5, 12), samples=0)
     assert set(result.axes) == {"pitch", "lateral"}
     for axis in result.axes.values():
-        assert np.isfinite(axis.rs_peak.upper) and axis.rs_peak.lower <= axis.rs_peak.upper * (1 + 1e-9)
+        assert axis.rs_peak.lower <= axis.rs_peak.upper * (1 + 1e-9)
+        assert axis.rs_peak.upper < 1.0   # robust stability holds at lift-off (robustlv check: certified 0.374)
