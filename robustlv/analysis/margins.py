@@ -44,6 +44,7 @@ import numpy as np
 
 from robustlv.analysis.disk import DiskMargin, disk_margin
 from robustlv.control.margins import (
+    eigen,
     frequency_grid,
     loop_crossings,
     loop_margins,
@@ -222,7 +223,7 @@ def loop_modes(loop, dataset, demand):
     most in the mode's states; a flex mode is kept when its IMU slope is
     largest about the demand's body axis (every mode without an IMU point).
     """
-    values, vectors = np.linalg.eig(np.asarray(loop.A))
+    values, vectors = eigen(loop.A)
     states = list(loop.state_labels)
     upper = np.flatnonzero(values.imag > 0)
     weight = np.abs(vectors) / np.linalg.norm(vectors, axis=0)
@@ -300,15 +301,45 @@ def delay_margin(crossings):
     return float(min(delays, default=np.inf))
 
 
-def full_loop_margins(loop: control.StateSpace, rigid_loop: control.StateSpace, dataset: SliceDataset, demand: str,
-                      requirements: MarginRequirements) -> FullLoopMargins:
-    """:class:`FullLoopMargins` of a SISO loop ``loop`` with slosh and flex, given its rigid counterpart.
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class RigidFigures:
+    """The rigid-body figures of a loop with slosh and flex, and what they were read from.
 
-    ``requirements`` (:class:`robustlv.data.design.MarginRequirements`) sets the Nichols zones and decides
-    between the two stabilisations of a mode that meets one requirement only.
+    Attributes
+    ----------
+    modes : list of LoopMode
+    omega : numpy.ndarray
+        ``MARGIN_GRID`` with every mode's band (:meth:`LoopMode.grid`): the grid of the loop's crossings.
+    full, rigid : tuple of Crossing
+        Every crossing of the loop on ``omega``, and those of them that are the rigid loop's
+        (:func:`rigid_crossings`).
+    gain_low_db, gain_low_rad_s, gain_high_db, gain_high_rad_s, phase_deg, crossover_rad_s : float
+        As :class:`FullLoopMargins`.
     """
+
+    modes: list
+    omega: np.ndarray
+    full: tuple
+    rigid: tuple
+    gain_low_db: float
+    gain_low_rad_s: float
+    gain_high_db: float
+    gain_high_rad_s: float
+    phase_deg: float
+    crossover_rad_s: float
+
+
+def mode_grid(modes):
+    """``MARGIN_GRID`` with the band of every :class:`LoopMode` of ``modes``."""
+    return np.unique(np.concatenate([MARGIN_GRID, *(m.grid() for m in modes)]))
+
+
+def rigid_figures(loop: control.StateSpace, rigid_loop: control.StateSpace, dataset: SliceDataset,
+                  demand: str) -> RigidFigures:
+    """The :class:`RigidFigures` of a SISO loop ``loop`` with slosh and flex, given its rigid counterpart: the
+    low-frequency and high-frequency gain margins and the phase margin of the module text."""
     modes = loop_modes(loop, dataset, demand)
-    omega = np.unique(np.concatenate([MARGIN_GRID, *(m.grid() for m in modes)]))
+    omega = mode_grid(modes)
     full = loop_crossings(loop, omega)
     rigid = rigid_crossings(full, loop_crossings(rigid_loop, MARGIN_GRID), modes)
     gain_crossings = [c for c in rigid if c.kind == "gain"]
@@ -317,19 +348,35 @@ def full_loop_margins(loop: control.StateSpace, rigid_loop: control.StateSpace, 
     above = [c for c in rigid if c.kind == "phase" and c.gain_db < 0]
     low = min(below, key=lambda c: c.gain_db, default=None)
     high = max(above, key=lambda c: c.gain_db, default=None)
+    return RigidFigures(
+        modes=modes, omega=omega, full=full, rigid=tuple(rigid),
+        gain_low_db=-low.gain_db if low else -np.inf, gain_low_rad_s=low.frequency_rad_s if low else np.nan,
+        gain_high_db=-high.gain_db if high else np.inf, gain_high_rad_s=high.frequency_rad_s if high else np.nan,
+        phase_deg=phase.critical_offset_deg if phase else np.inf,
+        crossover_rad_s=phase.frequency_rad_s if phase else np.nan)
+
+
+def full_loop_margins(loop: control.StateSpace, rigid_loop: control.StateSpace, dataset: SliceDataset, demand: str,
+                      requirements: MarginRequirements) -> FullLoopMargins:
+    """:class:`FullLoopMargins` of a SISO loop ``loop`` with slosh and flex, given its rigid counterpart.
+
+    ``requirements`` (:class:`robustlv.data.design.MarginRequirements`) sets the Nichols zones and decides
+    between the two stabilisations of a mode that meets one requirement only.
+    """
+    figures = rigid_figures(loop, rigid_loop, dataset, demand)
+    modes = figures.modes
     own = {m.name: [] for m in modes}
-    for c in full:
-        if c not in rigid and modes:
+    for c in figures.full:
+        if c not in figures.rigid and modes:
             own[_nearest_mode(c.frequency_rad_s, modes).name].append(c)
     mode_margins = tuple(mode_margin(m, own[m.name], _mode_peak(loop, rigid_loop, m), requirements) for m in modes)
     return FullLoopMargins(
         loop=demand,
-        gain_low_db=-low.gain_db if low else -np.inf, gain_low_rad_s=low.frequency_rad_s if low else np.nan,
-        gain_high_db=-high.gain_db if high else np.inf, gain_high_rad_s=high.frequency_rad_s if high else np.nan,
-        phase_deg=phase.critical_offset_deg if phase else np.inf,
-        crossover_rad_s=phase.frequency_rad_s if phase else np.nan,
-        delay_s=delay_margin(full), modes=mode_margins,
-        nichols_entries=nichols_entries(loop, omega, zone_gain_db=requirements.zone_gain_db,
+        gain_low_db=figures.gain_low_db, gain_low_rad_s=figures.gain_low_rad_s,
+        gain_high_db=figures.gain_high_db, gain_high_rad_s=figures.gain_high_rad_s,
+        phase_deg=figures.phase_deg, crossover_rad_s=figures.crossover_rad_s,
+        delay_s=delay_margin(figures.full), modes=mode_margins,
+        nichols_entries=nichols_entries(loop, figures.omega, zone_gain_db=requirements.zone_gain_db,
                                         zone_phase_deg=requirements.zone_phase_deg))
 
 
@@ -377,7 +424,7 @@ def axis_margins(dataset: SliceDataset, axis: str, *, loops: SliceLoops | None =
     for demand in demands:
         loop, rigid_loop = loops.broken_loop(demand), loops.broken_loop(demand, rigid=True)
         full.append(full_loop_margins(loop, rigid_loop, dataset, demand, requirements))
-        omega = np.unique(np.concatenate([MARGIN_GRID, *(m.grid() for m in loop_modes(loop, dataset, demand))]))
+        omega = mode_grid(loop_modes(loop, dataset, demand))
         grids.append(omega)
         disks.append(disk_margin(loop, omega, skew=requirements.disk_skew, name=demand))
     if len(demands) == 1:

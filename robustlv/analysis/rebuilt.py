@@ -30,7 +30,7 @@ from robustlv.errors import RobustlvError
 from robustlv.uncertainty import ParameterUncertainty, dataset_at, named_ss, parameter_ranges, stacked, upper_lft
 
 
-def _with_channel(nominal):
+def with_channel(nominal):
     """``nominal`` with the inputs ``w_k`` into ``[x'; y]`` and the outputs ``z_k`` reading ``[x; u]``."""
     n, m, p = nominal.nstates, nominal.ninputs, nominal.noutputs
     w = [f"rebuilt_w[{k}]" for k in range(n + p)]
@@ -70,7 +70,7 @@ class Rebuilder:
         close = control_layer_close(dataset) if close is None else close
         nominal = self._build(dataset, **build_options)
         self._p0 = stacked(nominal)
-        plant, self._w, self._z = _with_channel(nominal)
+        plant, self._w, self._z = with_channel(nominal)
         self._loop = close(plant, self._w, self._z)
         w = [list(self._loop.input_labels).index(name) for name in self._w]
         z = [list(self._loop.output_labels).index(name) for name in self._z]
@@ -84,7 +84,10 @@ class Rebuilder:
         if unknown:
             raise RobustlvError(f"slice {self._dataset.name}: found deltas for {unknown}; expected uncertain "
                                 f"parameter names among {', '.join(sorted(self._known))}.")
-        model = self._build(dataset_at(self._dataset, self._parameters, deltas), **self._options)
+        return self.change_of(self._build(dataset_at(self._dataset, self._parameters, deltas), **self._options))
+
+    def change_of(self, model: control.StateSpace) -> np.ndarray:
+        """``[A B; C D](model) - [A B; C D](0)`` of a vehicle already rebuilt (same states, inputs, outputs)."""
         return stacked(model) - self._p0
 
     def __call__(self, deltas):
@@ -93,7 +96,13 @@ class Rebuilder:
     def largest_pole_real(self, deltas: Mapping[str, float]) -> float:
         """Largest real part of the rebuilt loop's poles: ``A + B1 dP (I - D11 dP)^-1 C1`` without building the
         named system (the same matrix ``__call__`` returns)."""
-        change = self.change(deltas)
+        return self._largest_pole_real(self.change(deltas))
+
+    def largest_pole_real_of(self, model: control.StateSpace) -> float:
+        """:meth:`largest_pole_real` of a vehicle already rebuilt by the builder (``model``)."""
+        return self._largest_pole_real(self.change_of(model))
+
+    def _largest_pole_real(self, change):
         e = change @ np.linalg.inv(np.eye(self._d11.shape[0]) - self._d11 @ change)
         return float(np.linalg.eigvals(self._a + self._b1 @ e @ self._c1).real.max())
 

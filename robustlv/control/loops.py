@@ -120,11 +120,12 @@ def break_loop(plant: control.StateSpace, fcs: control.StateSpace, demand: str, 
     return break_loops(plant, fcs, [demand], name=name or f"{demand}_loop")
 
 
-def break_loops(plant, fcs, demands, *, name="broken_loops"):
+def break_loops(plant, fcs, demands, *, name="broken_loops", extra_inputs=(), extra_outputs=()):
     """The loop transfer matrix L broken at every one of ``demands`` at once (the other loops closed).
 
-    Inputs ``demands`` (what enters the mixing logic), outputs ``<demand>_loop``
-    = minus what the FCS demands; ``(I + L)^-1`` closes it back.
+    Inputs ``demands`` (what enters the mixing logic), then ``extra_inputs`` (other inputs of the plant, such
+    as uncertainty wires), outputs ``<demand>_loop`` = minus what the FCS demands, then ``extra_outputs``;
+    ``(I + L)^-1`` closes it back.
     """
     wrong = [d for d in demands if d not in fcs.output_labels]
     if wrong or not demands:
@@ -133,7 +134,8 @@ def break_loops(plant, fcs, demands, *, name="broken_loops"):
     opened = renamed(fcs, outputs={d: f"{d}_fcs" for d in demands})
     negate = gain_block([[-1.0 if d == e else 0.0 for e in demands] for d in demands], [f"{d}_fcs" for d in demands],
                         [f"{d}_loop" for d in demands], "negate")
-    return connect([plant, opened, negate], list(demands), [f"{d}_loop" for d in demands], name=name)
+    return connect([plant, opened, negate], [*demands, *extra_inputs], [*(f"{d}_loop" for d in demands),
+                                                                       *extra_outputs], name=name)
 
 
 def open_loop(vehicle: control.StateSpace, dataset: SliceDataset, demand: str, *,

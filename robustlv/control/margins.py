@@ -7,6 +7,7 @@ import functools
 
 import control
 import numpy as np
+import scipy.linalg
 from numpy.typing import ArrayLike
 
 from robustlv.control.errors import ControlError
@@ -65,9 +66,24 @@ MODAL_CACHE_SIZE = 32
 
 
 @functools.lru_cache(maxsize=MODAL_CACHE_SIZE)
+def _eigen(shape, a):
+    values, vectors = np.linalg.eig(np.frombuffer(a, float).reshape(shape))
+    for array in (values, vectors):
+        array.flags.writeable = False
+    return values, vectors
+
+
+def eigen(a):
+    """``(lambda, V)`` of ``numpy.linalg.eig(a)``, kept for the last ``MODAL_CACHE_SIZE`` matrices keyed by their
+    bytes (read-only arrays): the modal form of a loop and the search for its modes share one decomposition."""
+    a = np.ascontiguousarray(a, float)
+    return _eigen(a.shape, a.tobytes())
+
+
+@functools.lru_cache(maxsize=MODAL_CACHE_SIZE)
 def _modal_form(shapes, a, b, c):
     a, b, c = (np.frombuffer(m, float).reshape(s) for m, s in zip((a, b, c), shapes))
-    values, vectors = np.linalg.eig(a)
+    values, vectors = eigen(a)
     if not np.linalg.cond(vectors) < MODAL_CONDITION_MAX:
         return None
     out = values, c @ vectors, np.linalg.solve(vectors, b)
@@ -84,6 +100,37 @@ def modal_form(a, b, c):
     return _modal_form((a.shape, b.shape, c.shape), a.tobytes(), b.tobytes(), c.tobytes())
 
 
+@functools.lru_cache(maxsize=MODAL_CACHE_SIZE)
+def _schur_form(shapes, a, b, c):
+    a, b, c = (np.frombuffer(m, float).reshape(s) for m, s in zip((a, b, c), shapes))
+    t, z = scipy.linalg.schur(a, output="complex")
+    out = t, z.conj().T @ b, c @ z
+    for array in out:
+        array.flags.writeable = False
+    return out
+
+
+def schur_form(a, b, c):
+    """``(T, Z^H B, C Z)`` of the complex Schur form ``A = Z T Z^H`` (``Z`` unitary, ``T`` upper triangular), kept
+    as :func:`modal_form` keeps its forms."""
+    a, b, c = (np.ascontiguousarray(m, float) for m in (a, b, c))
+    return _schur_form((a.shape, b.shape, c.shape), a.tobytes(), b.tobytes(), c.tobytes())
+
+
+def schur_response(t, zb, cz, omega):
+    """``(C Z) (j w I - T)^-1 (Z^H B)`` on ``omega``, shape ``(len(omega), outputs, inputs)``: one back-substitution
+    for the whole grid, row by row from the last, ``x_i = (r_i + T[i, i+1:] x[i+1:]) / (j w - T[i, i])``
+    (Golub and Van Loan, Matrix Computations, 4th ed., sec. 3.1.2 and 7.6; Laub, IEEE TAC 26 (1981) 407, solves
+    the same system from the Hessenberg form)."""
+    n, s = t.shape[0], 1j * omega
+    x = np.empty((n, omega.size, zb.shape[1]), complex)
+    for i in range(n - 1, -1, -1):
+        r = zb[i][None, :] + np.tensordot(t[i, i + 1:], x[i + 1:], axes=1) if i < n - 1 else \
+            np.broadcast_to(zb[i], (omega.size, zb.shape[1]))
+        x[i] = r / (s - t[i, i])[:, None]
+    return np.einsum("oj,jki->koi", cz, x)
+
+
 def frequency_response(system, omega):
     """Complex frequency response ``H(j w)`` of a StateSpace, shape ``(len(omega), outputs, inputs)``.
 
@@ -91,7 +138,10 @@ def frequency_response(system, omega):
     eigenvectors (``A = V diag(lambda) V^-1``, condition of ``V`` below
     ``MODAL_CONDITION_MAX``): ``H(j w) = (C V) diag(1 / (j w - lambda)) (V^-1 B) + D``,
     one decomposition for the whole grid (and for every grid of the same system: :func:`modal_form`);
-    otherwise python-control's ``frequency_response`` (a Hessenberg solve per frequency).
+    otherwise from the complex Schur form ``A = Z T Z^H`` (:func:`schur_form`, a unitary reduction, backward
+    stable whatever the eigenvectors): ``H(j w) = (C Z) (j w I - T)^-1 (Z^H B) + D`` by one triangular
+    back-substitution over the whole grid (:func:`schur_response`), where python-control solves the Hessenberg
+    form once per frequency (slycot ``tb05ad``).
     """
     omega = np.asarray(omega, float).reshape(-1)
     a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
@@ -100,9 +150,8 @@ def frequency_response(system, omega):
         if modal is not None:
             values, left, right = modal
             resolvent = 1.0 / (1j * omega[:, None] - values[None, :])
-            return np.einsum("on,kn,ni->koi", left, resolvent, right) + d[None]
-        response = np.asarray(control.frequency_response(system, omega).complex)
-        return np.moveaxis(response.reshape(system.noutputs, system.ninputs, omega.size), -1, 0)
+            return (resolvent[:, None, :] * left[None]) @ right + d[None]
+        return schur_response(*schur_form(a, b, c), omega) + d[None]
     return np.broadcast_to(d, (omega.size, *d.shape)).astype(complex)
 
 

@@ -13,13 +13,18 @@ runner task.
 import dataclasses
 from collections.abc import Sequence
 
+import numpy as np
+
+from robustlv.analysis.disk import disk_margin
 from robustlv.analysis.loop import control_layer_close
-from robustlv.analysis.margins import axis_margins
+from robustlv.analysis.margins import rigid_figures
 from robustlv.analysis.rebuilt import Rebuilder
 from robustlv.control.plant import analysis_vehicle, assemble_plant
 from robustlv.control.slice_analysis import slice_loops
 from robustlv.data import SliceDataset
+from robustlv.data.design import MarginRequirements
 from robustlv.montecarlo.draws import draw_sample
+from robustlv.montecarlo.loops import AxisLoops, PerturbedLoops
 from robustlv.uncertainty import dataset_at, parameter_ranges
 
 FIGURES = ("gain_low_db", "gain_high_db", "phase_deg", "disk_alpha", "disk_phase_deg")
@@ -77,8 +82,38 @@ def flown_by_nominal_fcs(loops, dataset):
                                rigid_plant=assemble_plant(rigid, loops.mixing, loops.actuators))
 
 
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class SampleMargins:
+    """The margins a sample keeps (:class:`SampleOutcome`'s), read as :func:`robustlv.analysis.axis_margins`
+    reads them: the weakest rigid figures of the axis's loops (:func:`robustlv.analysis.margins.rigid_figures`)
+    and the disk margin of the loops broken together, on the grid of every loop's modes."""
+
+    gain_low_db: float
+    gain_high_db: float
+    phase_deg: float
+    disk_alpha: float
+    disk_phase_deg: float
+
+
+def sample_margins(loops: AxisLoops, dataset: SliceDataset, requirements: MarginRequirements) -> SampleMargins:
+    """:class:`SampleMargins` of an axis's broken loops ``loops`` (:class:`robustlv.montecarlo.loops.AxisLoops`)
+    of the vehicle of ``dataset``, without what a sample does not keep (mode margins, Nichols entries, delay margin,
+    loop-at-a-time disk margins of a multi-loop axis)."""
+    figures = [rigid_figures(loops.loops[d], loops.rigid[d], dataset, d) for d in loops.loops]
+    disk = disk_margin(loops.multiloop, np.unique(np.concatenate([f.omega for f in figures])),
+                       skew=requirements.disk_skew)
+    return SampleMargins(gain_low_db=max(f.gain_low_db for f in figures),
+                         gain_high_db=min(f.gain_high_db for f in figures),
+                         phase_deg=min(f.phase_deg for f in figures), disk_alpha=disk.alpha,
+                         disk_phase_deg=disk.phase_deg)
+
+
 class SampleEvaluator:
     """Evaluates samples of one slice and axis: ``evaluator(index) -> SampleOutcome``.
+
+    What does not depend on the sample is built once: the nominal control layer, the rebuilt closed loop's channel
+    (:class:`robustlv.analysis.Rebuilder`) and the broken loops' (:class:`robustlv.montecarlo.loops.PerturbedLoops`).
+    Per sample the dataset is perturbed and its vehicle built once, with and without slosh and flex.
 
     Parameters
     ----------
@@ -102,17 +137,20 @@ class SampleEvaluator:
         self.loops = slice_loops(dataset)
         self.requirements = dataset.control_design.requirements
         self.rebuild = Rebuilder(dataset, self.parameters, close=control_layer_close(dataset, loops=self.loops))
+        self.broken = PerturbedLoops(dataset, self.loops, axis)
+
+    def deltas(self, index):
+        """The draw of sample ``index``."""
+        return draw_sample(self.specs, self.drawn, self.seed, self.dataset.name, self.axis, index)
 
     def __call__(self, index):
-        deltas = draw_sample(self.specs, self.drawn, self.seed, self.dataset.name, self.axis, index)
+        deltas = self.deltas(index)
         perturbed = dataset_at(self.dataset, self.parameters, deltas)
-        margins = axis_margins(perturbed, self.axis, loops=flown_by_nominal_fcs(self.loops, perturbed),
-                               requirements=self.requirements, rigid=False)
-        return SampleOutcome(index=index, deltas=deltas, max_pole_real=self.rebuild.largest_pole_real(deltas),
-                             gain_low_db=max(m.gain_low_db for m in margins.loops),
-                             gain_high_db=min(m.gain_high_db for m in margins.loops),
-                             phase_deg=min(m.phase_deg for m in margins.loops),
-                             disk_alpha=margins.multiloop.alpha, disk_phase_deg=margins.multiloop.phase_deg)
+        vehicle = analysis_vehicle(perturbed)
+        margins = sample_margins(self.broken.at(vehicle, analysis_vehicle(perturbed, slosh=False, flex=False)),
+                                 perturbed, self.requirements)
+        return SampleOutcome(index=index, deltas=deltas, max_pole_real=self.rebuild.largest_pole_real_of(vehicle),
+                             **dataclasses.asdict(margins))
 
 
 def sample_batch(dataset: SliceDataset, axis: str, names: Sequence[str], seed: int, scale_uncertainty: float,
