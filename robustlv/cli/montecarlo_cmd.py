@@ -5,8 +5,11 @@ or the truncated normal a parameter's ``distribution = "normal"`` and ``sigma`` 
 for each (not the LFT) and flown by the nominal FCS: closed-loop stability, full-loop gain and phase margins and
 disk margins. DIR/montecarlo.json holds, per slice and axis, the samples, the unstable ones, the 1, 5 and 50 %
 margins, the worst sample's parameters and the mu certificate tried on the samples; DIR/<slice>_<axis>_*.png the
-histograms and the margin scatter. The certificates and each axis's parameters come from the slices' mu
-analyses (as robustlv check runs them, cached) or, with --mu FILE, from a report's summary.json. A sample
+histograms and the margin scatter. With --6dof the same draws are also flown through the 6-DOF simulation
+(to insertion, or to --until T), their insertion (perigee, apogee, inclination) and loads (max Q-alpha, max
+gimbal) per sample, percentiles and worst flight written under each slice's "6dof". The certificates and
+each axis's parameters come from the slices' mu analyses (as robustlv check runs them, cached) or, with
+--mu FILE, from a report's summary.json. A sample
 inside the region robust-stability mu certifies that is unstable is a bug, reported on stderr (exit 1). Exit 0
 otherwise, 2 on bad input.
 """
@@ -37,6 +40,12 @@ def add_parser(sub):
                         help="read the mu certificates from a report's summary.json made at the same "
                              "--scale-uncertainty (default: analyse the slices, as robustlv check does, or read "
                              "them from the cache)")
+    parser.add_argument("--6dof", dest="six_dof", nargs="?", const=True, default=False, metavar="MAP",
+                        help="also fly every sample through the 6-DOF (insertion and loads in montecarlo.json); "
+                             "MAP: a flight map file (TOML [[map]] field, flight) instead of the default one "
+                             "(normal-force and moment slopes, thrust)")
+    parser.add_argument("--until", type=positive_float, default=None, metavar="T",
+                        help="with --6dof, stop each flight at flight time T (s) instead of insertion")
     add_common_options(parser)
     parser.set_defaults(run=run)
 
@@ -64,7 +73,9 @@ def cache_note(written):
 def run(args):
     written = run_montecarlo(args.case, args.out, samples=args.samples, slices=args.slices, seed=args.seed,
                              scale_uncertainty=args.scale_uncertainty, points=args.points, mu_summary=args.mu,
-                             **run_options(args))
+                             six_dof=bool(args.six_dof),
+                             flight_map=args.six_dof if isinstance(args.six_dof, str) else None,
+                             until_s=args.until, **run_options(args))
     for line in written.bugs:
         print(f"robustlv montecarlo: {line}", file=sys.stderr)
     unstable = sum(a["unstable"] for s in written.summary["slices"].values() for a in s["axes"].values())

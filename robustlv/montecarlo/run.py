@@ -10,6 +10,9 @@ samples then run in batches of
 parameters, the seed, the scale factor and the sample numbers; every sample draws from its own generator
 (:func:`robustlv.montecarlo.draws.sample_generator`), so the results do not depend on the batches nor on the
 workers.
+
+With ``six_dof`` the same draws are flown through the 6-DOF, one flight per sample and slice, one task each
+(:mod:`robustlv.montecarlo.flights`; not cached: a flight depends on the whole case, not on one slice).
 """
 
 import dataclasses
@@ -21,14 +24,23 @@ from robustlv import __version__
 from robustlv.data import load_case, write_atomic
 from robustlv.errors import RobustlvError
 from robustlv.montecarlo.certificates import SliceCertificates, from_slice_result, from_summary
+from robustlv.montecarlo.flights import (
+    FLIGHT_MAP,
+    flight_parameters,
+    flight_seed,
+    fly_sample,
+    load_flight_map,
+    mapped_parameters,
+)
 from robustlv.montecarlo.plots import histograms, margin_scatter
 from robustlv.montecarlo.sample import sample_batch
 from robustlv.montecarlo.statistics import certificate_check
-from robustlv.montecarlo.summary import axis_entry, run_header
+from robustlv.montecarlo.summary import axis_entry, flights_entry, run_header
 from robustlv.report.evaluate import REPORT_POINTS
 from robustlv.report.run import slice_runs
 from robustlv.report.write import prepare_folder, select_slices
 from robustlv.runner import ResultCache, Task, content_key, run_tasks
+from robustlv.sim6dof import nominal_parameters
 from robustlv.uncertainty import parameter_ranges
 
 BATCH_SAMPLES = 20
@@ -82,12 +94,16 @@ def slice_certificates(case, names, *, mu_summary, scale_uncertainty, points, ru
 def run_montecarlo(case_path: str | os.PathLike, out: str | os.PathLike, *, samples: int,
                    slices: Sequence[str] | None = None, seed: int = 0, scale_uncertainty: float = 1.0,
                    scheduler: str | None = None, workers: int | None = None, cache: ResultCache | None = None,
-                   points: int = REPORT_POINTS, mu_summary: dict | None = None) -> MonteCarloRun:
+                   points: int = REPORT_POINTS, mu_summary: dict | None = None, six_dof: bool = False,
+                   flight_map: str | os.PathLike | None = None, until_s: float | None = None) -> MonteCarloRun:
     """Draw ``samples`` parameter combinations per slice and axis, evaluate them on the rebuilt vehicle and write
     ``out/montecarlo.json`` with ``<slice>_<axis>_histograms.png`` and ``<slice>_<axis>_scatter.png``.
 
     ``scheduler``, ``workers`` and ``cache`` are :func:`robustlv.runner.run_tasks`'s; ``points`` the frequencies
     of the slices' mu sweeps (the certificates), or ``mu_summary`` a report's ``summary.json`` to read them from.
+    ``six_dof`` also flies every sample through the 6-DOF (to ``until_s``, default insertion) with the flight map
+    ``flight_map`` (a file; default :data:`robustlv.montecarlo.flights.FLIGHT_MAP`), adding ``"6dof"`` to each
+    slice.
 
     Returns
     -------
@@ -97,6 +113,10 @@ def run_montecarlo(case_path: str | os.PathLike, out: str | os.PathLike, *, samp
         raise RobustlvError(f"--samples {samples}: found no samples to draw; expected a whole number of at least 1.")
     case = load_case(case_path)
     names = select_slices(case, slices)
+    flights_map = None
+    if six_dof:
+        flights_map = FLIGHT_MAP if flight_map is None else load_flight_map(flight_map, case,
+                                                                            [case.slice(n) for n in names])
     out = prepare_folder(out)
     run = {"scheduler": scheduler, "workers": workers, "cache": cache}
     certified, analyses = slice_certificates(case, names, mu_summary=mu_summary,
@@ -125,7 +145,36 @@ def run_montecarlo(case_path: str | os.PathLike, out: str | os.PathLike, *, samp
         (out / f"{name}_{axis}_histograms.png").write_bytes(histograms(outcome, title))
         (out / f"{name}_{axis}_scatter.png").write_bytes(
             margin_scatter(outcome, title, None if check is None else check.radius))
+    if flights_map is not None:
+        fly_slices(case, certified, drawn, slices_out, flights_map, samples=samples, seed=seed,
+                   scale_uncertainty=scale_uncertainty, until_s=until_s, run={**run, "cache": None})
     summary = {**run_header(case.name, __version__, samples, seed, scale_uncertainty), "slices": slices_out}
     write_atomic(out / JSON_FILE, json.dumps(summary, indent=2) + "\n")
     from_cache = tuple(o.label for o in [*analyses, *outcomes.values()] if o.from_cache)
     return MonteCarloRun(summary=summary, samples=drawn, bugs=tuple(bugs), from_cache=from_cache)
+
+
+def fly_slices(case, certified, drawn, slices_out, flight_map, *, samples, seed, scale_uncertainty, until_s, run):
+    """Fly every sample of every slice of ``certified`` through the 6-DOF and add its ``"6dof"`` entry to
+    ``slices_out``; ``drawn`` holds the samples by ``(slice, axis)``."""
+    nominal, plans, tasks = nominal_parameters(case), [], []
+    for entry in certified:
+        if not entry.axes:
+            continue
+        dataset = case.slice(entry.name)
+        ranges = {p.name: p for p in parameter_ranges(dataset, dataset.uncertainty_set.scaled(scale_uncertainty))}
+        mapped, not_flown = mapped_parameters(dataset, ranges.values(),
+                                              {c.axis: set(c.parameters) for c in entry.axes}, flight_map)
+        flights = []
+        for index in range(samples):
+            deltas = {m.name: drawn[(entry.name, m.axis)][index].deltas[m.name] for m in mapped}
+            parameters, values = flight_parameters(nominal, mapped, ranges, deltas)
+            args = (case, parameters, until_s, flight_seed(seed, entry.name, index))
+            tasks.append(Task(label=f"{entry.name} 6dof {index}", function=fly_sample, args=args,
+                              key=content_key("montecarlo.fly_sample", case.name, *args[1:])))
+            flights.append((index, values, tasks[-1].label))
+        plans.append((entry.name, mapped, not_flown, flights))
+    outcomes = {o.label: o.value for o in run_tasks(tasks, unit="flights", **run)}
+    for name, mapped, not_flown, flights in plans:
+        slices_out[name]["6dof"] = flights_entry([(i, v, outcomes[label]) for i, v, label in flights], mapped,
+                                                 not_flown, until_s)

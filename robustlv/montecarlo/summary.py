@@ -12,11 +12,21 @@ Shape::
          "worst": {"index", "why", "max_pole_real", figures..., "parameters": {name: {"field", "unit", "delta",
                    "nominal": [...], "value": [...]}}},
          "certificate": null | {"rs_upper", "radius", "certifies_robust_stability", "inside", "inside_unstable",
-                                "bug", "contradicting": [{"index", "max_pole_real", "deltas"}]}}}}}}
+                                "bug", "contradicting": [{"index", "max_pole_real", "deltas"}]}}},
+         "6dof": {"samples", "until_s", "mapping": [{"parameter", "axis", "field", "flight"}], "not_flown",
+                  "percentile_method", "percentiles": {"perigee_nmi" | "apogee_nmi" | "inclination_deg" |
+                  "max_qalpha_psf_deg" | "max_gimbal_deg": {"1", "5", "50", "95", "99"}},
+                  "worst": {"index", "why", figures..., "end_s", "values": {flight path: [...]}},
+                  "flights": [{"index", figures..., "end_s", "values"}]}}}}
+
+``"6dof"`` is there with ``--6dof`` only (:mod:`robustlv.montecarlo.flights`).
 
 Non-finite numbers are written as null; numbers keep 6 significant digits.
 """
 
+import numpy as np
+
+from robustlv.montecarlo.flights import FLIGHT_FIGURES, FLIGHT_PERCENTILES
 from robustlv.montecarlo.sample import FIGURES
 from robustlv.montecarlo.statistics import (
     PERCENTILE_METHOD,
@@ -70,3 +80,25 @@ def run_header(case_name, version, samples, seed, scale_uncertainty):
     """The run's own keys of ``montecarlo.json``."""
     return {"case": case_name, "robustlv_version": version, "samples": samples, "seed": seed,
             "scale_uncertainty": scale_uncertainty, "percentile_method": PERCENTILE_METHOD}
+
+
+def flights_entry(flights, mapped, not_flown, until_s):
+    """The ``"6dof"`` entry of one slice (``--6dof``) from its sample flights, ``[(index, values, FlightFigures)]``
+    with ``values`` the flight parameters set (path to values), the slice's
+    :class:`robustlv.montecarlo.flights.MappedParameter` records and the names of its parameters not flown. The
+    worst flight is the one of largest ``|q alpha|`` (the loads the frequency domain does not see)."""
+    def figures(f):
+        return {name: number(getattr(f, name)) for name in FLIGHT_FIGURES}
+
+    worst = max(flights, key=lambda s: s[2].max_qalpha_psf_deg)
+    return {"samples": len(flights), "until_s": until_s,
+            "mapping": [{"parameter": m.name, "axis": m.axis, "field": m.field, "flight": m.flight} for m in mapped],
+            "not_flown": list(not_flown), "percentile_method": PERCENTILE_METHOD,
+            "percentiles": {name: {str(p): number(v) for p, v in zip(FLIGHT_PERCENTILES, np.percentile(
+                [getattr(f, name) for _, _, f in flights], FLIGHT_PERCENTILES, method=PERCENTILE_METHOD))}
+                for name in FLIGHT_FIGURES},
+            "worst": {"index": worst[0], "why": "largest max Q-alpha", **figures(worst[2]), "end_s": number(
+                worst[2].end_s), "values": {k: [number(x) for x in v] for k, v in worst[1].items()}},
+            "flights": [{"index": i, **figures(f), "end_s": number(f.end_s),
+                         "values": {k: [number(x) for x in v] for k, v in values.items()}}
+                        for i, values, f in flights]}
