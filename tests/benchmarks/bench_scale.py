@@ -27,14 +27,17 @@ keying, reading, the statistics, the figures and the JSON), with Amdahl at 64 wo
 read from a summary of the slice's analysis made once beforehand (``--mc-points`` frequencies, 10 by default:
 the certificate's accuracy does not change the samples' cost), so the runs time the samples alone.
 
-Then the cost of one sample on that slice, per axis, split into the rebuild with the closed loop's stability
-(:meth:`robustlv.analysis.Rebuilder.largest_pole_real`) and the margins (the full-loop margins and disk margins
-of :func:`robustlv.analysis.axis_margins`), against python-control on the same perturbed loop: ``feedback`` and
+Then the cost of one sample on that slice, per axis (:class:`robustlv.montecarlo.sample.SampleEvaluator`: the
+rebuild, the closed loop's stability, the full-loop rigid margins and the disk margin from loops closed as LFTs
+around channels built once per slice), wall and CPU time (the machine may be shared), against two peers on the
+same draws: the straightforward path it replaced (the closed loop's stability by
+:meth:`robustlv.analysis.Rebuilder.largest_pole_real`, the rebuilt vehicle assembled and broken by signal names,
+:func:`robustlv.analysis.axis_margins`), and python-control on the same perturbed loops: ``feedback`` and
 ``poles`` for the stability, ``stability_margins`` (of the loop's ``frd`` on the margins' frequencies: the
 polynomial form of a loop of this size overflows) and ``disk_margins`` (on the same frequencies) for the margins.
-Target: under 20 ms a sample.
+Target: under 20 ms a sample (judged on CPU time).
 
-Run: ``python tests/benchmarks/bench_scale.py [--slices T280,T350] [--points 100] [--part report|montecarlo]
+Run: ``python tests/benchmarks/bench_scale.py [--slices T280,T350] [--points 100] [--part report|montecarlo|sample]
 [--mc-samples 1000] [--mc-slice T80]`` (prints; asserts nothing).
 """
 
@@ -58,16 +61,14 @@ import numpy as np  # noqa: E402
 from robustlv.analysis import Rebuilder, axis_margins  # noqa: E402
 from robustlv.analysis.loop import control_layer_close  # noqa: E402
 from robustlv.analysis.margins import MARGIN_GRID  # noqa: E402
-from robustlv.control.slice_analysis import slice_loops  # noqa: E402
 from robustlv.data import load_case  # noqa: E402
 from robustlv.montecarlo import run_montecarlo  # noqa: E402
-from robustlv.montecarlo.draws import draw_sample  # noqa: E402
-from robustlv.montecarlo.sample import flown_by_nominal_fcs  # noqa: E402
+from robustlv.montecarlo.sample import SampleEvaluator, flown_by_nominal_fcs  # noqa: E402
 from robustlv.report.evaluate import REPORT_POINTS  # noqa: E402
 from robustlv.report.run import run_slices, slice_runs  # noqa: E402
 from robustlv.report.write import make_report  # noqa: E402
 from robustlv.runner import ResultCache, Task, content_key, run_tasks  # noqa: E402
-from robustlv.uncertainty import dataset_at, parameter_ranges  # noqa: E402
+from robustlv.uncertainty import dataset_at  # noqa: E402
 
 CASE = pathlib.Path(__file__).resolve().parents[2] / "cases" / "classic_lv"
 TARGET_EDIT_FRACTION, TARGET_OVERHEAD, TARGET_SAMPLE_S = 1 / 8, 0.02, 0.020
@@ -85,6 +86,13 @@ def timed(run):
     return time.perf_counter() - start, value
 
 
+def timed_cpu(run):
+    """``((wall, cpu), value)``: the CPU time of this process beside the wall time (the machine may be shared)."""
+    start, cpu = time.perf_counter(), time.process_time()
+    value = run()
+    return (time.perf_counter() - start, time.process_time() - cpu), value
+
+
 def amdahl(serial_fraction, workers):
     return 1.0 / (serial_fraction + (1.0 - serial_fraction) / workers)
 
@@ -93,7 +101,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--slices", default=None, help="comma-separated slice names (default all)")
     parser.add_argument("--points", type=int, default=REPORT_POINTS)
-    parser.add_argument("--part", choices=("report", "montecarlo"), default=None, help="one part only (default both)")
+    parser.add_argument("--part", choices=("report", "montecarlo", "sample"), default=None,
+                        help="one part only (default all; sample: the per-sample cost alone)")
     parser.add_argument("--mc-samples", type=int, default=1000, help="Monte Carlo samples per axis (default 1000)")
     parser.add_argument("--mc-slice", default="T80", help="slice of the Monte Carlo (default T80, max-Q)")
     parser.add_argument("--mc-points", type=int, default=10, help="frequencies of the certificate's mu sweeps")
@@ -102,6 +111,7 @@ def main():
         report_scaling(args)
     if args.part in (None, "montecarlo"):
         montecarlo_scaling(args)
+    if args.part in (None, "montecarlo", "sample"):
         sample_cost(args.mc_slice)
 
 
@@ -144,52 +154,51 @@ def montecarlo_scaling(args):
 
 
 def sample_cost(name):
-    """One sample's cost per axis on slice ``name``, robustlv against python-control on the same loop."""
+    """One sample's cost per axis on slice ``name``: the Monte Carlo's sample (the fast path), the straightforward
+    path it replaced and python-control on the same loops, wall and CPU time of each."""
     dataset = load_case(CASE).slice(name)
-    parameters = parameter_ranges(dataset, dataset.uncertainty_set)
-    specs = {s.name: s for s in dataset.uncertainty_set.parameters}
-    loops_nominal = slice_loops(dataset)
-    rebuild = Rebuilder(dataset, parameters, close=control_layer_close(dataset, loops=loops_nominal))
-    requirements = dataset.control_design.requirements
-    total = 0.0
+    names = [p.name for p in dataset.uncertainty_set.parameters]
+    total, total_cpu = 0.0, 0.0
     for axis, demands in (("pitch", ["pitch"]), ("lateral", ["roll", "yaw"])):
-        drawn = parameters
-        draws = [draw_sample([specs[p.name] for p in drawn], drawn, 1, name, axis, i)
-                 for i in range(PER_SAMPLE_REPEATS)]
-        stability, _ = timed(lambda: [rebuild.largest_pole_real(d) for d in draws])
-        perturbed = [dataset_at(dataset, parameters, d) for d in draws]
+        evaluate = SampleEvaluator(dataset, axis, names, 1, 1.0)
+        evaluate(0)  # imports and first-call set-up outside the timing
+        indices = range(1, PER_SAMPLE_REPEATS + 1)
+        (wall, cpu), _ = timed_cpu(lambda: [evaluate(i) for i in indices])
+        ours, ours_cpu = wall / PER_SAMPLE_REPEATS, cpu / PER_SAMPLE_REPEATS
+        total, total_cpu = total + ours, total_cpu + ours_cpu
+        draws = [evaluate.deltas(i) for i in indices]
+        rebuild = Rebuilder(dataset, evaluate.parameters,
+                            close=control_layer_close(dataset, loops=evaluate.loops))
 
-        def margins():
-            return [axis_margins(p, axis, loops=flown_by_nominal_fcs(loops_nominal, p), requirements=requirements,
-                                 rigid=False) for p in perturbed]
+        def straightforward():
+            for d in draws:
+                rebuild.largest_pole_real(d)
+                p = dataset_at(dataset, evaluate.parameters, d)
+                axis_margins(p, axis, loops=flown_by_nominal_fcs(evaluate.loops, p),
+                             requirements=evaluate.requirements, rigid=False)
 
-        margin_time, _ = timed(margins)
-        ours = (stability + margin_time) / PER_SAMPLE_REPEATS
-        total += ours
-        loops = [flown_by_nominal_fcs(loops_nominal, p) for p in perturbed]
+        (old_wall, old_cpu), _ = timed_cpu(straightforward)
+        perturbed = [dataset_at(dataset, evaluate.parameters, d) for d in draws]
+        loops = [flown_by_nominal_fcs(evaluate.loops, p) for p in perturbed]
         broken = [[lp.broken_loop(d) for d in demands] for lp in loops]
-        closed = [lp.closed_loop() for lp in loops]
-        peer_stability, _ = timed(lambda: [np.max(control.feedback(b[0], 1).poles().real) for b in broken])
-        peer_closed, _ = timed(lambda: [np.max(c.poles().real) for c in closed])
 
-        def peer_margins():
+        def peer():
             for b in broken:
+                np.max(control.feedback(b[0], 1).poles().real)
                 for loop in b:
                     control.stability_margins(control.frd(loop, MARGIN_GRID))  # polynomials overflow at this size
                     control.disk_margins(loop, MARGIN_GRID)
 
-        peer_margin_time, _ = timed(peer_margins)
-        peer = (peer_stability + peer_margin_time) / PER_SAMPLE_REPEATS
-        print(f"{name} {axis} sample ({len(parameters)} parameters drawn): robustlv {1e3 * ours:.1f} ms (rebuild and "
-              f"stability {1e3 * stability / PER_SAMPLE_REPEATS:.1f} ms, margins "
-              f"{1e3 * margin_time / PER_SAMPLE_REPEATS:.1f} ms); python-control on the same loops "
-              f"{1e3 * peer:.1f} ms (feedback + poles {1e3 * peer_stability / PER_SAMPLE_REPEATS:.1f} ms, "
-              f"frd + stability_margins + disk_margins {1e3 * peer_margin_time / PER_SAMPLE_REPEATS:.1f} ms; "
-              "poles of the "
-              f"whole closed loop {1e3 * peer_closed / PER_SAMPLE_REPEATS:.1f} ms): ratio {peer / ours:.2f}")
-    verdict = "met" if total / 2 <= TARGET_SAMPLE_S else "missed"
-    print(f"mean cost of a sample on {name}: {1e3 * total / 2:.1f} ms an axis (target < {1e3 * TARGET_SAMPLE_S:.0f} "
-          f"ms: {verdict})")
+        (peer_wall, peer_cpu), _ = timed_cpu(peer)
+        n = PER_SAMPLE_REPEATS
+        print(f"{name} {axis} sample ({len(names)} parameters drawn, {n} samples): robustlv {1e3 * ours:.1f} ms wall "
+              f"({1e3 * ours_cpu:.1f} ms CPU); the straightforward path (rebuild and close by names, axis_margins) "
+              f"{1e3 * old_wall / n:.1f} ms wall ({1e3 * old_cpu / n:.1f} ms CPU), ratio {old_cpu / cpu:.2f} (CPU); "
+              f"python-control on the same loops (feedback + poles, frd + stability_margins + disk_margins) "
+              f"{1e3 * peer_wall / n:.1f} ms wall ({1e3 * peer_cpu / n:.1f} ms CPU), ratio {peer_cpu / cpu:.2f} (CPU)")
+    verdict = "met" if total_cpu / 2 <= TARGET_SAMPLE_S else "missed"
+    print(f"mean cost of a sample on {name}: {1e3 * total / 2:.1f} ms wall, {1e3 * total_cpu / 2:.1f} ms CPU an axis "
+          f"(target < {1e3 * TARGET_SAMPLE_S:.0f} ms, on CPU time: {verdict})")
 
 
 def report_scaling(args):
