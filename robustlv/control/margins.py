@@ -150,7 +150,8 @@ def frequency_response(system, omega):
         if modal is not None:
             values, left, right = modal
             resolvent = 1.0 / (1j * omega[:, None] - values[None, :])
-            return (resolvent[:, None, :] * left[None]) @ right + d[None]
+            weights = (left.T[:, :, None] * right[:, None, :]).reshape(values.size, -1)  # (C V)_on (V^-1 B)_ni
+            return (resolvent @ weights).reshape(omega.size, *d.shape) + d[None]
         return schur_response(*schur_form(a, b, c), omega) + d[None]
     return np.broadcast_to(d, (omega.size, *d.shape)).astype(complex)
 
