@@ -94,3 +94,11 @@ def test_an_unknown_field_in_a_flight_map_exits_2_with_one_paragraph(tmp_path, c
     assert "\n" not in err and "Traceback" not in err
     assert str(flight_map) in err and key in err and says in err and "expected" in err
     assert not (tmp_path / "out" / "montecarlo.json").exists()
+
+
+def test_until_without_6dof_exits_2_with_one_paragraph(tmp_path, capsys):
+    code = main(["montecarlo", str(CLASSIC_CASE), "--slices", "T80", "--samples", "2", "--mu",
+                 str(mu_summary(tmp_path / "summary.json")), "--until", "1", "--workers", "1", "--no-cache",
+                 "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and "\n" not in err and "--until 1" in err and "--6dof" in err

@@ -128,13 +128,13 @@ def flight_parameters(nominal, mapped, ranges, deltas):
     """The flight parameters of one sample: ``nominal`` with each :class:`MappedParameter` moved by its field's
     relative change at ``deltas[name]`` (module text; ``ranges`` name to ParameterUncertainty), and the values
     set, by flight path."""
-    values = {}
+    parameters, values = nominal, {}
     for m in mapped:
         p = ranges[m.name]
         ratio = p.values_at(deltas[m.name])[0] / p.nominal[0][1]
-        nominal = replace_values(nominal, m.flight, lambda v, ratio=ratio: float(v * ratio))
-        values[m.flight] = [float(v) for _, v in get_values(nominal, m.flight)]
-    return nominal, values
+        parameters = replace_values(parameters, m.flight, lambda v, ratio=ratio: float(v * ratio))
+        values[m.flight] = [float(v) for _, v in get_values(parameters, m.flight)]
+    return parameters, values
 
 
 def flight_seed(seed, slice_name, index):

@@ -113,6 +113,9 @@ def run_montecarlo(case_path: str | os.PathLike, out: str | os.PathLike, *, samp
         raise RobustlvError(f"--samples {samples}: found no samples to draw; expected a whole number of at least 1.")
     case = load_case(case_path)
     names = select_slices(case, slices)
+    if until_s is not None and not six_dof:
+        raise RobustlvError(f"--until {until_s:g}: found a flight time without --6dof; expected --until with "
+                            "--6dof only (it stops the 6-DOF flights of the samples).")
     flights_map = None
     if six_dof:
         flights_map = FLIGHT_MAP if flight_map is None else load_flight_map(flight_map, case,

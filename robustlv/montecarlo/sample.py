@@ -3,11 +3,14 @@ margins.
 
 For each sample the axis's parameters are drawn (:mod:`robustlv.montecarlo.draws`), the others left at nominal,
 as the mu analysis of the axis and its region check perturb them. The rebuilt (non-LFT) vehicle's closed loop
-gives the stability (:meth:`robustlv.analysis.Rebuilder.largest_pole_real`: stable when every pole has a
+gives the stability (:meth:`robustlv.analysis.Rebuilder.largest_pole_real_of`: stable when every pole has a
 negative real part); the same rebuilt vehicle, with the nominal mixing, actuators and flight control system,
-gives the full-loop classical margins and the disk margins of the axis's loops
-(:func:`robustlv.analysis.axis_margins`, without the rigid loops' own margins). A batch of samples is one
-runner task.
+gives the full-loop classical margins and the disk margins of the axis's loops as
+:func:`robustlv.analysis.axis_margins` reads them (:func:`sample_margins`: the rigid figures and the disk margin
+of the loops broken together, what a sample keeps). The loops are upper LFTs of the rebuilt vehicle's matrices
+around channels built once per slice (:mod:`robustlv.montecarlo.loops`); :func:`flown_by_nominal_fcs` is the
+straightforward path (the rebuilt vehicle assembled and broken by signal names) the tests hold them to. A batch
+of samples is one runner task.
 """
 
 import dataclasses
@@ -75,7 +78,8 @@ class SampleOutcome:
 def flown_by_nominal_fcs(loops, dataset):
     """The control layer ``loops`` (:class:`robustlv.control.slice_analysis.SliceLoops`) of the nominal slice
     with the vehicle of ``dataset`` (a perturbed copy) in place of its own: the nominal law, FCS, mixing and
-    actuators."""
+    actuators. The straightforward path to a sample's loops, which :class:`SampleEvaluator` replaces by LFTs
+    (tests/test_montecarlo_fast_path.py and tests/benchmarks/bench_scale.py compare the two)."""
     vehicle = analysis_vehicle(dataset)
     rigid = analysis_vehicle(dataset, slosh=False, flex=False)
     return dataclasses.replace(loops, vehicle=vehicle, plant=assemble_plant(vehicle, loops.mixing, loops.actuators),
