@@ -88,13 +88,17 @@ def test_whole_flight_events_inclination_and_loads(case, whole_flight):
     assert np.max(np.abs(h["theta_error_deg"][h.time_s > 30.0])) < 5.0
 
 
-@pytest.mark.xfail(strict=True, reason="the 6-DOF flies stage 2 on the open-loop pitch program of the case's "
-                   "point-mass ascent and cuts off on energy: it ends 1.2 deg above the horizon on a 26 x 175 nmi "
-                   "orbit at 28.34 deg; a closed-loop stage-2 guidance is the open part of the 6-DOF issue")
 def test_whole_flight_reaches_the_target_orbit(case, whole_flight):
     """Source: the issue's insertion check: perigee and apogee within a few nmi (here 5) and the inclination
-    within 0.1 deg of the case's target orbit, which the case's point-mass ascent reaches (robustlv summary)."""
-    h = whole_flight[1].history
+    within 0.1 deg of the case's target orbit (classic_lv: 100 nmi circular at 28.5 deg), reached by stage 2's
+    closed-loop guidance (robustlv.sim6dof.upfg) and the cut-off on the target's energy. Measured: 99.98 x
+    100.79 nmi at 28.501 deg (the apogee's 0.8 nmi: the energy cut-off is taken at the 0.02 s step, 0.6 nmi of
+    semi-major axis per step at cut-off). The cut-off comes before the propellant runs out, and the flight
+    path is horizontal within 0.1 deg."""
+    vehicle, flight = whole_flight
+    h = flight.history
     assert h["inclination_deg"][-1] == pytest.approx(case.orbit.inclination_deg, abs=0.1)
     assert h["perigee_nmi"][-1] == pytest.approx(case.orbit.perigee_nmi, abs=5.0)
     assert h["apogee_nmi"][-1] == pytest.approx(case.orbit.apogee_nmi, abs=5.0)
+    assert abs(h["inertial_gamma_deg"][-1]) < 0.1
+    assert h["mass_slug"][-1] > vehicle.stages[1].mass[False].dry_mass_slug

@@ -24,7 +24,9 @@ per tank and the actuators' ``(x, delta, delta')`` per gimbal plane:
    held load torques ``T = -I_e e . w' + m_e l_e e . (d x f_g)`` (the linear model's tail-wags-dog
    torque: ``e`` the gimbal axis, ``d`` the thrust axis, ``f_g`` the specific force at the gimbal).
 
-Between steps (sample period = step; the guidance every ``GUIDANCE_PERIOD_S``): guidance and FCS from the IMU
+Between steps (sample period = step; the attitude command every ``GUIDANCE_PERIOD_S``, the stage-2 closed-loop
+guidance's major cycle every ``upfg.CYCLE_S`` from its engagement until ``upfg.TERMINAL_S`` before its cut-off):
+guidance and FCS from the IMU
 (attitude and rates of the state, accelerometer of the last step), the RCS phase plane, the friction logic, then events:
 fairing jettison at its time, stage-1 cut-off and separation when its usable propellant is out,
 stage-2 ignition after the coast, and cut-off when the osculating orbit's semi-major axis reaches
@@ -44,7 +46,7 @@ import numpy as np
 from robustlv.casegen.atmosphere import standard_atmosphere
 from robustlv.sim.history import TimeHistory
 from robustlv.sim.pendulum import pendulum_dynamics
-from robustlv.sim6dof import kernel, quaternion
+from robustlv.sim6dof import kernel, quaternion, upfg
 from robustlv.sim6dof.aerodynamics import aero_loads
 from robustlv.sim6dof.air_data import AirData, air_data
 from robustlv.sim6dof.earth import (
@@ -386,6 +388,7 @@ def fly(vehicle: FlightVehicle, *, until_s: float | None = None, seed: int = 0, 
     ignition_time = None
     rcs_mode = None
     accelerations = {"acc_y": 0.0, "acc_z": 0.0}
+    peg = None
     record_every = max(1, round(record_period_s / dt))
     guidance_every = max(1, round(GUIDANCE_PERIOD_S / dt))
     sampled = {s.number: s.actuators.sample_s is not None for s in vehicle.stages}
@@ -425,9 +428,12 @@ def fly(vehicle: FlightVehicle, *, until_s: float | None = None, seed: int = 0, 
             static = kernel_inputs(vehicle, phase)
         stage = phase.stage
         table_time = t if stage.number == 1 else stage.trajectory_start_s + (t - events.get("ignition", t))
+        if elements is not None and phase.burning:
+            peg = _peg_update(vehicle, peg, t, r_eci, v_eci, x[MASS])
         if k % guidance_every == 0 or len(events) > events_before:
+            thrust = peg.direction(t) if peg is not None else None
             q_cmd = attitude_command(vehicle.guidance, vehicle.earth, stage.number, table_time, t, x[POSITION],
-                                     x[VELOCITY])
+                                     x[VELOCITY], thrust)
         errors = quaternion.error_angles(q_cmd, x[ATTITUDE])
         w = x[RATE]
         if phase.burning:
@@ -466,7 +472,7 @@ def fly(vehicle: FlightVehicle, *, until_s: float | None = None, seed: int = 0, 
             if elements is None:
                 r_eci, v_eci = ecef_to_eci(vehicle.earth, t, x[POSITION], x[VELOCITY])
                 elements = orbit_elements(vehicle.earth, r_eci, v_eci)
-            row = _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_time)
+            row = _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_time, q_cmd)
             names = names or tuple(row)
             rows.append([row[n] for n in names])
         if last:
@@ -478,6 +484,21 @@ def fly(vehicle: FlightVehicle, *, until_s: float | None = None, seed: int = 0, 
     return Flight(history, events, time.perf_counter() - start, x.copy(), snapshots)
 
 
+def _peg_update(vehicle, peg, t, r_eci, v_eci, mass):
+    """The stage-2 closed-loop guidance's solution at ``t`` while stage 2 burns: engaged at ``peg_start_s``,
+    cycled every ``upfg.CYCLE_S`` until ``upfg.TERMINAL_S`` before its cut-off, then held (module docstring)."""
+    g = vehicle.guidance
+    mu = vehicle.earth.gm_ft3_s2
+    if g.peg_target is None or t < g.peg_start_s - 1e-9:
+        return peg
+    if peg is None:
+        return upfg.engage(mu, g.peg_target, g.peg_stage, t, r_eci, v_eci, mass)
+    since = t - peg.time_s
+    if since >= upfg.CYCLE_S - 1e-9 and peg.tgo_s - since > upfg.TERMINAL_S:
+        return upfg.cycle(mu, g.peg_target, g.peg_stage, peg, t, r_eci, v_eci, mass)
+    return peg
+
+
 def _load_torques(phase, x, aux):
     """:func:`load_torques` from the kernel's AUX (compiled)."""
     stage = phase.stage
@@ -487,7 +508,7 @@ def _load_torques(phase, x, aux):
                                stage.nozzle_inertia_slug_ft2)
 
 
-def _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_time):
+def _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_time, q_cmd):
     """The recorded signals of one step (units in the names)."""
     stage = phase.stage
     frame = signals["frame"]
@@ -497,6 +518,7 @@ def _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_t
     gamma = math.degrees(math.asin(float(v @ up) / speed)) if speed > 1e-6 else 90.0
     body_x = signals["c"][:, 0]
     theta = math.degrees(math.asin(max(-1.0, min(1.0, float(body_x @ up)))))
+    command_x = quaternion.to_matrix(q_cmd)[:, 0]
     ref = vehicle.guidance
     trajectory_stage = stage.number
     gamma_ref = math.degrees(ref.pitch_rad(trajectory_stage, table_time))
@@ -506,7 +528,9 @@ def _row(vehicle, phase, t, x, signals, elements, errors, demands, held, table_t
            "latitude_deg": math.degrees(signals["lat"]), "longitude_deg": math.degrees(signals["lon"]),
            "velocity_ft_s": speed, "inertial_velocity_ft_s": float(np.linalg.norm(v_eci)),
            "gamma_deg": gamma, "inertial_gamma_deg": elements.flight_path_deg, "theta_deg": theta,
-           "theta_ref_deg": gamma_ref, "inclination_deg": elements.inclination_deg,
+           "theta_ref_deg": gamma_ref,
+           "theta_cmd_deg": math.degrees(math.asin(max(-1.0, min(1.0, float(command_x @ up))))),
+           "inclination_deg": elements.inclination_deg,
            "inclination_error_deg": (math.degrees(inclination_error(ref, r_eci, v_eci))
                                      if ref.plane_normal is not None else 0.0),
            "perigee_nmi": elements.perigee_nmi, "apogee_nmi": elements.apogee_nmi,
@@ -584,7 +608,7 @@ def fly_unguided(vehicle, *, max_time_s=3000.0, record_period_s=RECORD_PERIOD_S)
             signals = _signals(vehicle, phase, held, x, aux)
             r_eci, v_eci = ecef_to_eci(vehicle.earth, t, x[POSITION], x[VELOCITY])
             row = _row(vehicle, phase, t, x, signals, orbit_elements(vehicle.earth, r_eci, v_eci), np.zeros(3),
-                       np.zeros(3), held, t)
+                       np.zeros(3), held, t, x[ATTITUDE])
             names = names or tuple(row)
             rows.append([row[n] for n in names])
         if last:

@@ -57,6 +57,12 @@ class Guidance:
         ``n_ref`` in ECI; None without a target orbit (no inclination control).
     steering_start_s : float
         When the inclination control starts.
+    peg_target : robustlv.sim6dof.upfg.Target or None
+        The stage-2 cut-off target; None without a target orbit (stage 2 flies the pitch program).
+    peg_stage : robustlv.sim6dof.upfg.Stage
+        Stage 2's vacuum thrust and exhaust velocity, as the guidance sees them.
+    peg_start_s, peg_ramp_s : float
+        When the stage-2 closed-loop guidance engages, and the blend into it.
     """
 
     stage_times_s: tuple
@@ -64,6 +70,10 @@ class Guidance:
     azimuth_rad: float
     plane_normal: np.ndarray | None
     steering_start_s: float
+    peg_target: object
+    peg_stage: object
+    peg_start_s: float
+    peg_ramp_s: float
 
     def pitch_rad(self, stage, time_s):
         """``theta_ref`` of ``stage`` at the table time ``time_s``."""
@@ -128,8 +138,9 @@ def command_frame(frame, heading, theta):
     return np.column_stack([x, y, cross(x, y)])
 
 
-def attitude_command(guidance, earth, stage, table_time_s, time_s, r_ecef, v_ecef):
-    """The command quaternion (body in ECEF) at the vehicle's position."""
+def attitude_command(guidance, earth, stage, table_time_s, time_s, r_ecef, v_ecef, thrust_eci=None):
+    """The command quaternion (body in ECEF) at the vehicle's position; with ``thrust_eci`` (the closed-loop
+    guidance's unit thrust direction) blended in from ``peg_start_s`` (module docstring)."""
     lat, lon, _ = ecef_to_geodetic(earth, r_ecef)
     frame = local_frame(lat, lon)
     r_eci, v_eci = ecef_to_eci(earth, time_s, r_ecef, v_ecef)
@@ -137,4 +148,11 @@ def attitude_command(guidance, earth, stage, table_time_s, time_s, r_ecef, v_ece
     c, s = math.cos(angle), math.sin(angle)
     to_eci = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     heading = heading_rad(guidance, time_s, r_eci, v_eci, frame @ to_eci.T)
-    return quaternion.from_matrix(command_frame(frame, heading, guidance.pitch_rad(stage, table_time_s)))
+    theta = guidance.pitch_rad(stage, table_time_s)
+    if thrust_eci is not None:
+        d = to_eci.T @ thrust_eci
+        east, north, up = frame
+        w = _smooth((time_s - guidance.peg_start_s) / guidance.peg_ramp_s)
+        theta += w * (math.asin(max(-1.0, min(1.0, float(d @ up)))) - theta)
+        heading += w * math.remainder(math.atan2(float(d @ east), float(d @ north)) - heading, 2.0 * math.pi)
+    return quaternion.from_matrix(command_frame(frame, heading, theta))

@@ -17,11 +17,13 @@ import math
 
 import numpy as np
 
+from robustlv.casegen.atmosphere import G0_FT_S2
 from robustlv.casegen.description import read_description
 from robustlv.data.case import Case
 from robustlv.errors import DatasetError
 from robustlv.sim.gimbal import gimbal_actuators
 from robustlv.sim.rcs import reaction_control
+from robustlv.sim6dof import upfg
 from robustlv.sim6dof.aerodynamics import aero_tables
 from robustlv.sim6dof.earth import WGS84, Earth
 from robustlv.sim6dof.fcs import stage_schedule
@@ -209,10 +211,16 @@ def flight_vehicle(case: Case, parameters: FlightParameters | None = None, *, ea
     for n in (1, 2):
         t = case.stage(n).trajectory
         theta.append((np.asarray(t.time_s, float), np.radians(np.add(t.gamma_deg, t.alpha_deg))))
-    normal = (target_plane_normal(earth, case.launch_site, case.orbit.inclination_deg)
-              if case.orbit is not None else None)
+    orbit = case.orbit
+    normal = target_plane_normal(earth, case.launch_site, orbit.inclination_deg) if orbit is not None else None
+    peg_target = (upfg.orbit_target(earth.gm_ft3_s2, earth.equatorial_radius_ft, orbit.perigee_nmi, orbit.apogee_nmi,
+                                    normal) if orbit is not None else None)
+    engines = stages[1].engines
+    peg_stage = upfg.Stage(engines.count * engines.vacuum_thrust_lbf, engines.isp_vacuum_s * G0_FT_S2)
+    launch = description.launch
     guidance = Guidance(tuple(x for x, _ in theta), tuple(y for _, y in theta),
                         math.radians(case.launch_site.azimuth_deg), normal,
-                        steering_start_s(case.stage(1).trajectory))
+                        steering_start_s(case.stage(1).trajectory), peg_target, peg_stage,
+                        launch.stage2_steering_start_s, launch.stage2_steering_ramp_s)
     return FlightVehicle(stages, parameters, earth, case.launch_site, case.orbit, guidance,
                          description.fairing.separation_s, description.fairing.mass_slug, case.title)
