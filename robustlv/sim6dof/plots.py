@@ -8,11 +8,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 PLOTS = {
-    "flight_path": ("Flight-path angle and its reference", (("gamma_deg", "gamma (Earth-relative)"),
-                                                           ("theta_ref_deg", "pitch reference (gamma + alpha)"),
-                                                           ("inertial_gamma_deg", "gamma (inertial)")), "deg"),
+    "flight_path": ("Flight-path angle and its reference",
+                    (("gamma_deg", "gamma (Earth-relative)"),
+                     ("theta_ref_deg", "pitch of the case's ascent (gamma + alpha)"),
+                     ("inertial_gamma_deg", "gamma (inertial)")), "deg"),
     "pitch_inclination": ("Pitch attitude and inclination", (("theta_deg", "pitch attitude above horizontal"),
-                                                             ("theta_ref_deg", "pitch command"),
+                                                             ("theta_cmd_deg", "pitch command"),
                                                              ("inclination_deg", "inclination")), "deg"),
     "loads": ("Q-alpha and Q-beta", (("qalpha_psf_deg", "Q-alpha"), ("qbeta_psf_deg", "Q-beta")), "psf deg"),
 }
