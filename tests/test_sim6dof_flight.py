@@ -92,9 +92,9 @@ def test_whole_flight_reaches_the_target_orbit(case, whole_flight):
     """Source: the issue's insertion check: perigee and apogee within a few nmi (here 5) and the inclination
     within 0.1 deg of the case's target orbit (classic_lv: 100 nmi circular at 28.5 deg), reached by stage 2's
     closed-loop guidance (robustlv.sim6dof.upfg) and the cut-off on the target's energy. Measured: 99.98 x
-    100.79 nmi at 28.501 deg (the apogee's 0.8 nmi: the energy cut-off is taken at the 0.02 s step, 0.6 nmi of
-    semi-major axis per step at cut-off). The cut-off comes before the propellant runs out, and the flight
-    path is horizontal within 0.1 deg."""
+    100.79 nmi at 28.501 deg, at the target's radius within 2 ft and 1.4 ft/s above its speed (the energy cut-off
+    is taken at the 0.02 s step, 2.3 ft/s; each ft/s above circular raises the apogee 0.55 nmi). The cut-off
+    comes before the propellant runs out, and the flight path is horizontal within 0.1 deg."""
     vehicle, flight = whole_flight
     h = flight.history
     assert h["inclination_deg"][-1] == pytest.approx(case.orbit.inclination_deg, abs=0.1)
