@@ -156,7 +156,7 @@ def interval_around(realisation, omega0, d, g, beta, cuts=()):
     ``Phi <= 0`` on the whole interval, its ends included (by continuity). ``cuts`` are
     further frequencies the interval may not cross (where ``M`` itself is singular).
     """
-    points = np.concatenate([crossings(realisation, d, g, beta), np.asarray(cuts, dtype=float)])
+    points = np.sort(np.concatenate([crossings(realisation, d, g, beta), np.asarray(cuts, dtype=float)]))
     below = points[points <= omega0]
     above = points[points > omega0]
     low = float(below[-1]) if below.size else 0.0

@@ -6,8 +6,12 @@ whole interval around it, found exactly from the state-space realisation
 (:mod:`robustlv.mu.axis_intervals`). The level is one for the whole covering:
 the largest bound evaluated times ``1 + cover_rtol`` (so the covering's bound
 is within ``cover_rtol`` of the largest pointwise one), and never below
-``LEVEL_FLOOR`` times the largest ``sigma_max(M)`` (real mu can be 0 off
-isolated frequencies).
+``LEVEL_FLOOR`` times the largest balanced ``sigma_max(T M T^-1)`` (``T`` the
+Osborne scaling of the structure: an upper bound of complex mu; real mu can be
+0 off isolated frequencies). The floor is relative to that bound, not to
+``sigma_max(M)`` itself: a loop with a near-integrator has ``M(0)`` of norm
+1e4 where mu is 0.26, and a floor of 1e-3 times that norm (9.6) would have set
+the covering's level ten times above every bound evaluated.
 
 The covering runs from 0 to infinity. From the left end ``pos`` of what is not
 yet covered it takes, among the frequency just below ``pos`` and those at or
@@ -29,9 +33,14 @@ what a grid hides:
 
 A frequency certified by the branch and bound over the real-parameter box
 (:mod:`robustlv.mu.upper_box`) gives the intersection of the intervals of its
-sub-boxes, each the interval of the D,G certificate of the recentred problem
-``M' = (I - M C)^-1 M R`` (a state-space system too), cut where ``I - M C``
-turns singular (an eigenvalue of its state matrix on the imaginary axis).
+sub-boxes at the covering level, each the interval of the D,G certificate of
+the recentred problem ``M' = (I - M C)^-1 M R`` (a state-space system too), cut
+where ``I - M C`` turns singular (an eigenvalue of its state matrix on the
+imaginary axis). The sub-boxes' scalings are optimised again at that frequency
+and level, warm started from the partition's: a partition certified at one
+frequency is taken as it is at the frequencies next to it, and its stored
+scalings are those of the first frequency (on the bundled T350 lateral robust
+stability they gave a bound of 3.2 on a sub-box whose own bound was 0.82).
 
 Every interval is checked again, like a pointwise certificate, at each
 frequency evaluated inside it (:func:`robustlv.mu.axis_intervals.holds`); one
@@ -48,7 +57,7 @@ from robustlv.mu.axis_intervals import holds, imaginary_frequencies, interval_ar
 from robustlv.mu.blocks import BlockStructure, ComplexScalar, RealScalar
 from robustlv.mu.bounds import fast_upper
 from robustlv.mu.upper_box import BoxCertificate, certificate_near, recentred
-from robustlv.mu.upper_fast import scaled_bound
+from robustlv.mu.upper_fast import osborne_scaling
 
 COVER_STEP = 0.02
 """Relative excess of the level over a bound found above every bound known, when the covering goes on past it."""
@@ -146,7 +155,7 @@ class _Cover:
         self.omegas = [p.omega for p in self.points]
         self.peak = max(p.upper for p in self.points)
         # A positive level even where every bound known is 0 (real mu can vanish off isolated frequencies).
-        floor = LEVEL_FLOOR * max(np.linalg.norm(p.matrix, 2) for p in self.points)
+        floor = LEVEL_FLOOR * _balanced_norm(structure, np.stack([p.matrix for p in self.points]))
         self.level = max(self.peak * (1 + options.cover_rtol), floor, np.finfo(float).tiny)
         self.cache = {}
 
@@ -170,10 +179,10 @@ class _Cover:
 
     def _box_interval(self, point):
         """The intersection of the sub-boxes' intervals (module docstring)."""
-        box, beta = point.box, point.upper
+        box, beta = point.box, max(point.upper, self.level)
         expand = np.repeat(np.arange(len(self.structure.blocks)), self.structure.padded_sizes)
         m_box, _ = recentred(self.structure, point.matrix, beta, box.centre, box.half)
-        _, d, g = scaled_bound(self.structure, m_box, box.warm)
+        _, d, g, _ = fast_upper(self.structure, m_box, self.options.upper_iterations, box.warm, self.options.lmi_rtol)
         if not np.all(holds(m_box, d, g, 1.0, 0.0)):
             return None
         low, high = 0.0, np.inf
@@ -323,6 +332,12 @@ def cover_axis(structure, realisation, points, options, budget, box_level=None, 
         intervals.append(found)
         pos = found.omega_high
     return AxisCovering(tuple(intervals), True, added=cover.added)
+
+
+def _balanced_norm(structure, m):
+    """The largest ``sigma_max(T M T^-1)`` over the stack ``m`` (padded), ``T`` its Osborne scaling."""
+    t = osborne_scaling(structure, m)
+    return float(np.linalg.norm(t[:, :, None] * m / t[:, None, :], ord=2, axis=(-2, -1)).max())
 
 
 def _converging(intervals):
