@@ -23,6 +23,24 @@ eigenvalues next to ``w0`` (Ferreres & Biannic 1998, "A mu analysis technique
 without frequency gridding"; Lawrence, Tits & Van Dooren 2000; Roos & Biannic 2010).
 Eigenvalues within ``IMAGINARY_RTOL`` of the axis count as crossings, so rounding
 can only shorten an interval.
+
+The converse does not hold: every ``jw`` where ``Phi`` is singular is an
+eigenvalue of ``H``, but a mode of ``A`` that ``B`` or ``C`` barely reaches is
+one too, whatever ``Phi`` does there. A loop with a near-integrator (the bundled
+case's poles at -1.9e-11 rad/s) puts such candidates at 1e-22 ... 1e-11 rad/s,
+and no interval would reach 0. So the candidates are crossings only where the
+sign changes: between two consecutive candidates ``det Phi`` has no zero, the
+inertia of ``Phi`` is constant (Sylvester), and ``Phi < 0`` at one frequency of
+that open segment gives ``Phi < 0`` on all of it; an interval extends from
+``w0`` over each next segment whose test frequency (its geometric middle) is
+negative definite, and ends at the first candidate past which it is not.
+
+The tests are on the congruent problem ``D = I``: with ``D = L L^H``,
+``L^-1 Phi L^-H = M_s^H M_s + j (G_s M_s - M_s^H G_s) - beta^2 I`` for
+``M_s = L^H M L^-H`` (realisation ``(A, B L^-H, L^H C, L^H E L^-H)``) and
+``G_s = L^-1 G L^-H``, which has the inertia of ``Phi`` and entries of the size
+of ``beta^2``. At the near-integrator the optimal ``D`` has a condition number of
+1e19, and ``Phi`` itself cannot be told from 0 in floating point there.
 """
 
 from dataclasses import dataclass
@@ -31,11 +49,15 @@ import numpy as np
 import scipy.linalg
 
 from robustlv.mu.certificate import _herm, lmi_matrix, lmi_scale
+from robustlv.mu.errors import MuError
 
 IMAGINARY_RTOL = 1e-8
 """An eigenvalue ``lambda`` of ``H`` counts as on the imaginary axis when ``|Re lambda| <= IMAGINARY_RTOL
 (|lambda| + 1e-3 ||H||_1)`` (rounding moves it by about ``eps ||H||``, ten thousand times less): a near-axis
 pair is taken as a crossing (the interval is cut there), never missed."""
+STRICT_RTOL = 1e-10
+"""A test frequency counts as negative definite when ``lambda_max`` of the congruent ``Phi`` is below
+``-STRICT_RTOL`` times the size of its terms (rounding is about ``1e-15`` of it)."""
 
 
 @dataclass(frozen=True)
@@ -95,16 +117,33 @@ def crossings(realisation, d, g, beta):
     -------
     ndarray
         The non-negative imaginary parts of the eigenvalues of ``H`` (or of the
-        pencil) within ``IMAGINARY_RTOL`` of the imaginary axis.
+        pencil) within ``IMAGINARY_RTOL`` of the imaginary axis, of the problem
+        as it is (``D`` normalised to ``||D|| = 1``) and of the congruent one
+        (``D = I``, module docstring), both kept. The two are one problem in
+        exact arithmetic, but rounding moves a near-axis pair of one of them off
+        the axis where the other keeps it: the congruent one is the accurate one
+        where ``D`` is ill-conditioned (1e19 at the bundled T350's
+        near-integrator), the original one where ``G`` dominates ``D`` (a jump of
+        real mu: on a repeated real scalar with ``||G|| = 7 ||D||`` the congruent
+        one alone missed a crossing pair 1e-5 rad/s wide that a dense grid of the
+        certificate's eigenvalues shows). A candidate that is not a crossing
+        costs only a test in :func:`interval_around`.
     """
-    a, b, c, e = realisation.a, realisation.b, realisation.c, realisation.e
-    n = a.shape[0]
-    if n == 0:
+    if realisation.a.shape[0] == 0:
         return np.array([])
+    scaled, g_s = congruent(realisation, d, g)
     # Phi is homogeneous in (D, G): scaled to ||D|| = 1 the Hamiltonian's entries are of the size of the
     # realisation's (first-order scalings can drift to 1e9).
     size_d = np.linalg.norm(d, 2)
-    d, g = d / size_d, g / size_d
+    found = np.concatenate([_hamiltonian_crossings(realisation, d / size_d, g / size_d, beta),
+                            _hamiltonian_crossings(scaled, np.eye(d.shape[0]), g_s, beta)])
+    return np.sort(found)
+
+
+def _hamiltonian_crossings(realisation, d, g, beta):
+    """:func:`crossings` of one realisation and scalings (no union)."""
+    a, b, c, e = realisation.a, realisation.b, realisation.c, realisation.e
+    n = a.shape[0]
     q = _herm(c.conj().T @ d @ c)
     s = c.conj().T @ (d @ e - 1j * g)
     r = lmi_matrix(e, d, g, beta)
@@ -149,16 +188,70 @@ def holds(m, d, g, beta, rtol):
     return worst <= rtol * lmi_scale(m, stack_d, stack_g, levels)
 
 
-def interval_around(realisation, omega0, d, g, beta, cuts=()):
-    """The closed interval ``[low, high]`` (``high`` may be inf) around ``omega0`` between the crossings next to it.
+def congruent(realisation, d, g):
+    """The realisation of ``M_s = L^H M L^-H`` and ``G_s = L^-1 G L^-H`` (``D = L L^H``): the problem with
+    ``D = I`` whose ``Phi`` is ``L^-1 Phi L^-H`` (module docstring).
 
-    The certificate must hold strictly at ``omega0`` (checked by the caller); then
-    ``Phi <= 0`` on the whole interval, its ends included (by continuity). ``cuts`` are
-    further frequencies the interval may not cross (where ``M`` itself is singular).
+    Raises
+    ------
+    MuError
+        If ``D`` is not positive definite.
     """
-    points = np.sort(np.concatenate([crossings(realisation, d, g, beta), np.asarray(cuts, dtype=float)]))
-    below = points[points <= omega0]
-    above = points[points > omega0]
-    low = float(below[-1]) if below.size else 0.0
-    high = float(above[0]) if above.size else np.inf
-    return low, high
+    try:
+        chol = np.linalg.cholesky(_herm(d))
+    except np.linalg.LinAlgError as exc:
+        raise MuError("D scaling: found a matrix that is not positive definite; expected D > 0.") from exc
+
+    def right(x):
+        """``x L^-H``."""
+        return scipy.linalg.solve_triangular(chol, x.conj().T, lower=True).conj().T
+
+    lh = chol.conj().T
+    g_s = right(scipy.linalg.solve_triangular(chol, g, lower=True))
+    return Realisation(realisation.a, right(realisation.b), lh @ realisation.c, right(lh @ realisation.e)), _herm(g_s)
+
+
+def negative(m_s, g_s, beta):
+    """Whether ``M_s^H M_s + j (G_s M_s - M_s^H G_s) - beta^2 I`` (the congruent ``Phi``) is negative definite
+    by ``STRICT_RTOL`` of the size of its terms."""
+    eye = np.eye(m_s.shape[-1])
+    worst = np.linalg.eigvalsh(lmi_matrix(m_s, eye, g_s, beta))[-1]
+    return bool(worst < -STRICT_RTOL * lmi_scale(m_s, eye, g_s, beta))
+
+
+def _middle(low, high):
+    """A frequency inside the open segment ``(low, high)`` (``high`` may be inf)."""
+    if not np.isfinite(high):
+        return 2.0 * low + 1.0
+    return float(np.sqrt(low * high)) if low > 0 else 0.5 * high
+
+
+def interval_around(realisation, omega0, d, g, beta, cuts=()):
+    """The closed interval ``[low, high]`` (``high`` may be inf) around ``omega0`` on which ``Phi <= 0``, or None
+    where ``Phi(omega0)`` is not negative definite.
+
+    From ``omega0`` the interval extends over each next segment between candidate crossings that tests
+    negative definite (module docstring), and ends at the first candidate past which it does not; its ends
+    hold by continuity. ``cuts`` are further frequencies the interval may not cross (where the recentred
+    ``M`` of a sub-box has a pole), not tested; the nearest on each side of ``omega0`` bounds it (in any order).
+    """
+    scaled, g_s = congruent(realisation, d, g)
+    if not negative(scaled.response(omega0), g_s, beta):
+        return None
+    candidates = crossings(realisation, d, g, beta)
+    cuts = np.asarray(cuts, dtype=float)
+    floor = float(cuts[cuts <= omega0].max(initial=0.0))
+    ceiling = float(cuts[cuts > omega0].min(initial=np.inf))
+    above = [c for c in candidates if omega0 < c < ceiling] + [ceiling]
+    high = above[0]
+    for c, following in zip(above[:-1], above[1:]):
+        if not negative(scaled.response(_middle(c, following)), g_s, beta):
+            break
+        high = following
+    below = [floor] + [c for c in candidates if floor < c <= omega0]
+    low = below[-1]
+    for c, preceding in zip(below[:0:-1], below[-2::-1]):
+        if not negative(scaled.response(_middle(preceding, c)), g_s, beta):
+            break
+        low = preceding
+    return float(low), float(high)

@@ -169,9 +169,10 @@ class _Cover:
         """The widest interval of the point's scalings (and alternatives) at the covering level."""
         beta, best = self.level, None
         for d, g in ((point.d, point.g),) + point.alternatives:
-            if not beta > 0 or not holds(point.matrix[None], d, g, beta, 0.0)[0]:
+            around = interval_around(self.realisation, point.omega, d, g, beta) if beta > 0 else None
+            if around is None:
                 continue
-            low, high = interval_around(self.realisation, point.omega, d, g, beta)
+            low, high = around
             candidate = FrequencyInterval(low, high, float(beta), point.omega, d, g)
             if (best is None or high - low > best.omega_high - best.omega_low) and self._checked(candidate):
                 best = candidate
@@ -183,13 +184,13 @@ class _Cover:
         expand = np.repeat(np.arange(len(self.structure.blocks)), self.structure.padded_sizes)
         m_box, _ = recentred(self.structure, point.matrix, beta, box.centre, box.half)
         _, d, g, _ = fast_upper(self.structure, m_box, self.options.upper_iterations, box.warm, self.options.lmi_rtol)
-        if not np.all(holds(m_box, d, g, 1.0, 0.0)):
-            return None
         low, high = 0.0, np.inf
         for k in range(box.centre.shape[0]):
             sub, poles = self.realisation.feedback(box.centre[k, expand] / beta, box.half[k, expand] / beta)
-            lo, hi = interval_around(sub, point.omega, d[k], g[k], 1.0, imaginary_frequencies(poles))
-            low, high = max(low, lo), min(high, hi)
+            around = interval_around(sub, point.omega, d[k], g[k], 1.0, imaginary_frequencies(poles))
+            if around is None:
+                return None
+            low, high = max(low, around[0]), min(high, around[1])
         for other in self.points:
             if low <= other.omega <= high and np.isfinite(other.omega) and other is not point:
                 m_other, _ = recentred(self.structure, other.matrix, beta, box.centre, box.half)
