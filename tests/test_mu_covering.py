@@ -19,7 +19,7 @@ from robustlv.mu import (
     RealScalar,
     mu_sweep,
 )
-from robustlv.mu.axis_intervals import Realisation, crossings
+from robustlv.mu.axis_intervals import Realisation, crossings, interval_around
 from robustlv.mu.certificate import lmi_matrix
 
 GRID = np.logspace(-1, 2, 10)
@@ -197,3 +197,75 @@ def test_frequency_response_data_keeps_the_grid_certificate():
     data = np.moveaxis(system.frequency_response(GRID).complex, -1, 0)
     sweep = mu_sweep(data, [ComplexFull(2, 2)], GRID)
     assert sweep.certified == "grid" and sweep.intervals == ()
+
+
+def _mode(w, zeta):
+    return np.array([[-zeta * w, w], [-w, -zeta * w]])
+
+
+def _near_integrator(seed):
+    """A 2x2 upper-triangular ``M(s)`` (``m21 = 0``): ``m11`` and ``m22`` one lightly damped mode each, ``m12``
+    also two near-integrator poles at -1.9e-11 and -1.95e-11 rad/s (the bundled T350 loop has this pair), so
+    that ``||M(0)|| = 1e4``. For ``diag(delta_1, delta_2)`` complex, ``det(I - M Delta) = (1 - m11 delta_1)
+    (1 - m22 delta_2)``: ``mu = max(|m11|, |m22|)`` at every frequency, reached by D scalings whose condition
+    number grows without bound (they scale ``m12`` away). Also returns the two diagonal subsystems."""
+    rng = np.random.default_rng(seed)
+    zero = np.zeros
+    a = np.block([[_mode(rng.uniform(0.5, 2.0), 0.02), zero((2, 4))],
+                  [zero((2, 2)), _mode(rng.uniform(3.0, 20.0), 0.01), zero((2, 2))],
+                  [zero((2, 4)), np.diag([-1.9e-11, -1.95e-11])]])
+    b, c = np.zeros((6, 2)), np.zeros((2, 6))
+    b[0:2, 0], c[0, 0:2] = 0.3 * rng.standard_normal(2), 0.3 * rng.standard_normal(2)
+    b[2:4, 1], c[1, 2:4] = 0.3 * rng.standard_normal(2), 0.3 * rng.standard_normal(2)
+    b[4:6, 1], c[0, 4:6] = 1e-4, 1e-3
+    d = np.array([[0.1, 0.5], [0.0, 0.1]])
+    diagonal = [control.ss(a[:2, :2], b[:2, :1], c[:1, :2], d[:1, :1]),
+                control.ss(a[2:4, 2:4], b[2:4, 1:], c[1:, 2:4], d[1:, 1:])]
+    return control.ss(a, b, c, d), diagonal
+
+
+def test_covering_closes_past_a_near_integrator_at_the_exact_supremum():
+    # mu = max(|m11|, |m22|) (module of _near_integrator): its supremum is the larger H-infinity norm of the two
+    # diagonal entries (slycot ab13dd through python-control). The covering once stopped at 0 rad/s here (its
+    # intervals ended at Hamiltonian eigenvalues of the near-integrator, 1e-17 rad/s, that are no crossing), or
+    # took its level from ||M(0)|| (1e4 times 1e-3: a bound of 10.4 where mu is below 1.3).
+    for seed in range(6):
+        system, diagonal = _near_integrator(seed)
+        sweep = mu_sweep(system, [ComplexScalar(1), ComplexScalar(1)], GRID, options=FAST)
+        assert _check_covering(sweep)
+        exact = max(control.norm(part, "inf") for part in diagonal)
+        assert exact * (1 - 1e-9) <= sweep.peak_upper <= exact * 1.01
+
+
+def _scaled_sigma(realisation, scale, omega):
+    """``sigma_max(T M(j w) T^-1)``, ``T = diag(scale)``, on a grid: by the SVD of the explicitly scaled matrix."""
+    m = np.stack([realisation.response(w) for w in omega])
+    return np.linalg.norm(scale[:, None] * m / scale[None, :], 2, axis=(1, 2))
+
+
+def test_interval_of_an_ill_conditioned_certificate_is_where_a_dense_grid_says():
+    # D = diag(1e-18, 1), G = 0 certifies beta where sigma_max(D^1/2 M D^-1/2) < beta (Phi = M^H D M - beta^2 D):
+    # checked by the SVD of the scaled matrix on a log grid from 1e-14 rad/s. The Hamiltonian of this D has
+    # eigenvalues near the near-integrator (at 1.5e-17 rad/s) where Phi is no singular: the interval steps over
+    # them. At a level below the supremum the interval ends where the grid's sigma_max crosses beta, and a cut
+    # (given in any order) below the crossing leaves the lower end at the crossing.
+    system, _ = _near_integrator(0)
+    realisation = Realisation(*(np.asarray(x) for x in (system.A, system.B, system.C, system.D)))
+    d, g = np.diag([1e-18, 1.0]).astype(complex), np.zeros((2, 2), dtype=complex)
+    scale = np.sqrt(np.diag(d).real)
+    omega = np.concatenate([[0.0], np.logspace(-14, 3, 20001)])
+    sigma = _scaled_sigma(realisation, scale, omega)
+    for w0 in (0.0, 1e-12, 1.0):
+        assert interval_around(realisation, w0, d, g, 1.01 * sigma.max()) == (0.0, np.inf)
+    before_peak = omega < omega[np.argmax(sigma)]
+    w0 = omega[before_peak][np.argmin(sigma[before_peak])]
+    beta = 0.5 * (sigma.max() + sigma[before_peak].min())
+    low, high = interval_around(realisation, w0, d, g, beta)
+    inside = (omega >= low) & (omega <= high)
+    assert np.all(sigma[inside] <= beta * (1 + 1e-9))
+    below, above = omega[(omega < low) & (sigma > beta)], omega[(omega > high) & (sigma > beta)]
+    step = omega[2] / omega[1] - 1  # one step of the log grid, relative
+    assert above.size and above.min() - high <= 1.01 * step * high
+    assert low - below.max() <= 1.01 * step * low if below.size else low == 0.0
+    assert interval_around(realisation, w0, d, g, beta, cuts=(2 * high, 0.0, 0.5 * low)) == (low, high)
+    assert interval_around(realisation, w0, d, g, beta, cuts=(0.5 * (w0 + high), 0.0)) == (low, 0.5 * (w0 + high))
