@@ -117,31 +117,36 @@ def crossings(realisation, d, g, beta):
     -------
     ndarray
         The non-negative imaginary parts of the eigenvalues of ``H`` (or of the
-        pencil) within ``IMAGINARY_RTOL`` of the imaginary axis, of the problem
-        as it is (``D`` normalised to ``||D|| = 1``) and of the congruent one
-        (``D = I``, module docstring), both kept. The two are one problem in
-        exact arithmetic, but rounding moves a near-axis pair of one of them off
-        the axis where the other keeps it: the congruent one is the accurate one
-        where ``D`` is ill-conditioned (1e19 at the bundled T350's
-        near-integrator), the original one where ``G`` dominates ``D`` (a jump of
-        real mu: on a repeated real scalar with ``||G|| = 7 ||D||`` the congruent
-        one alone missed a crossing pair 1e-5 rad/s wide that a dense grid of the
-        certificate's eigenvalues shows). A candidate that is not a crossing
-        costs only a test in :func:`interval_around`.
+        pencil) within ``IMAGINARY_RTOL`` of the imaginary axis.
+    """
+    if realisation.a.shape[0] == 0:
+        return np.array([])
+    # Phi is homogeneous in (D, G): scaled to ||D|| = 1 the Hamiltonian's entries are of the size of the
+    # realisation's (first-order scalings can drift to 1e9).
+    size_d = np.linalg.norm(d, 2)
+    return _hamiltonian_crossings(realisation, d / size_d, g / size_d, beta)
+
+
+def candidates(realisation, d, g, beta):
+    """:func:`crossings` of the problem as it is and of the congruent one (``D = I``, module docstring), both
+    kept, sorted.
+
+    The two are one problem in exact arithmetic, but rounding moves a near-axis pair of one of them off the
+    axis where the other keeps it: the congruent one is the accurate one where ``D`` is ill-conditioned (1e19
+    at the bundled T350's near-integrator), the original one where ``G`` dominates ``D`` (a jump of real mu: on
+    a repeated real scalar with ``||G|| = 7 ||D||`` the congruent one alone missed a crossing pair 1e-5 rad/s
+    wide that a dense grid of the certificate's eigenvalues shows). A candidate that is not a crossing costs
+    only a test in :func:`interval_around`.
     """
     if realisation.a.shape[0] == 0:
         return np.array([])
     scaled, g_s = congruent(realisation, d, g)
-    # Phi is homogeneous in (D, G): scaled to ||D|| = 1 the Hamiltonian's entries are of the size of the
-    # realisation's (first-order scalings can drift to 1e9).
-    size_d = np.linalg.norm(d, 2)
-    found = np.concatenate([_hamiltonian_crossings(realisation, d / size_d, g / size_d, beta),
-                            _hamiltonian_crossings(scaled, np.eye(d.shape[0]), g_s, beta)])
-    return np.sort(found)
+    return np.sort(np.concatenate([crossings(realisation, d, g, beta),
+                                   _hamiltonian_crossings(scaled, np.eye(d.shape[0]), g_s, beta)]))
 
 
 def _hamiltonian_crossings(realisation, d, g, beta):
-    """:func:`crossings` of one realisation and scalings (no union)."""
+    """:func:`crossings` of one realisation and scalings as they are."""
     a, b, c, e = realisation.a, realisation.b, realisation.c, realisation.e
     n = a.shape[0]
     q = _herm(c.conj().T @ d @ c)
@@ -238,17 +243,17 @@ def interval_around(realisation, omega0, d, g, beta, cuts=()):
     scaled, g_s = congruent(realisation, d, g)
     if not negative(scaled.response(omega0), g_s, beta):
         return None
-    candidates = crossings(realisation, d, g, beta)
+    found = candidates(realisation, d, g, beta)
     cuts = np.asarray(cuts, dtype=float)
     floor = float(cuts[cuts <= omega0].max(initial=0.0))
     ceiling = float(cuts[cuts > omega0].min(initial=np.inf))
-    above = [c for c in candidates if omega0 < c < ceiling] + [ceiling]
+    above = [c for c in found if omega0 < c < ceiling] + [ceiling]
     high = above[0]
     for c, following in zip(above[:-1], above[1:]):
         if not negative(scaled.response(_middle(c, following)), g_s, beta):
             break
         high = following
-    below = [floor] + [c for c in candidates if floor < c <= omega0]
+    below = [floor] + [c for c in found if floor < c <= omega0]
     low = below[-1]
     for c, preceding in zip(below[:0:-1], below[-2::-1]):
         if not negative(scaled.response(_middle(preceding, c)), g_s, beta):
