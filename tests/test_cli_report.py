@@ -112,10 +112,14 @@ def classic_case(tmp_path):
 def test_check_on_the_bundled_case_names_every_axis_that_misses_the_gate(classic_case, tmp_path, capsys):
     """The gate as a design review reads it (mu with whole-axis certificates, full-model and disk margins, the
     rebuilt vehicle): on the orbital classic_lv every axis but T350's fails a check, each on a figure it names.
-    T350 passes its margins and disk margins, and its design waives rs and rp (the LOX slosh, cleared by the
-    non-linear pendulum simulation). T80, at max-Q, fails only on its aerodynamic gain margin inside the 8 dB
-    Nichols zone. The retuning of the other designs is open work; this test makes any change of the verdict
-    show."""
+    T350 passes every check on its own figures, its rs and rp on covered whole-axis bounds (pitch 0.9289 and
+    0.9771, lateral 0.9289 and 0.9289), so its design's waiver is not used and nothing is waived; before the
+    covering closed on T350 (near-integrator, box partitions) those four were certified on the grid only and
+    waived. Measured: T350 by ``robustlv check cases/classic_lv --slices T350`` (34 passed, 0 waived, 0 failed)
+    at the commit that fixed the covering; the other slices' verdicts are those of the earlier whole-case run
+    (the fix only changed T350's certification among the checks the gate reads there). T80, at max-Q, fails
+    only on its aerodynamic gain margin inside the 8 dB Nichols zone. The retuning of the other designs is
+    open work; this test makes any change of the verdict show."""
     junit = tmp_path / "mu.xml"
     assert main(["check", str(classic_case), "--junit", str(junit)]) == 1
     out = capsys.readouterr().out.strip().splitlines()
@@ -123,22 +127,24 @@ def test_check_on_the_bundled_case_names_every_axis_that_misses_the_gate(classic
     failing_axes = out[-1].split(" failed (")[1].rstrip(")").split(", ")
     assert failing_axes == [f"{s} {a}" for s in ("T10", "T100", "T120", "T140", "T166", "T180", "T280", "T30",
                                                  "T420", "T490", "T60", "T80") for a in ("lateral", "pitch")]
-    waived_lines = [line for line in out if "WAIVED" in line]
-    assert waived == 4 and sorted(line.split()[:3] for line in waived_lines) == [
-        ["T350", "lateral", "RP"], ["T350", "lateral", "RS"], ["T350", "pitch", "RP"], ["T350", "pitch", "RS"]]
+    assert waived == 0 and not [line for line in out if "WAIVED" in line]
     assert not [line for line in out if line.startswith("T350") and " FAIL" in line]
+    assert len([line for line in out if line.startswith("T350") and "certified upper bound" in line
+                and "at every frequency" in line]) == 6
     assert {line.split()[2] for line in out if line.startswith("T80") and " FAIL" in line} == {"MARGINS"}
-    assert f'failures="{failed}"' in junit.read_text() and 'skipped="4"' in junit.read_text()
+    assert f'failures="{failed}"' in junit.read_text() and 'skipped="0"' in junit.read_text()
     assert passed > 0 and failed > 0
 
 
 def test_check_strict_ignores_the_waivers(classic_case, capsys):
-    """T350's mu checks (rs, rp of both axes) fail without the LOX-slosh waiver; its margin and disk checks pass."""
-    assert main(["check", str(classic_case), "--slices", "T350", "--strict"]) == 1
+    """T350's mu checks (rs, rp of both axes) pass on their own whole-axis bounds, so ignoring the design's
+    LOX-slosh waiver changes nothing there (measured with ``robustlv check cases/classic_lv --slices T350``: 34
+    passed, 0 waived, 0 failed; before the covering closed on T350 they failed without the waiver, certified on
+    the grid only)."""
+    assert main(["check", str(classic_case), "--slices", "T350", "--strict"]) == 0
     out = capsys.readouterr().out.strip().splitlines()
-    assert out[-1] == "30 passed, 0 waived, 4 failed (T350 lateral, T350 pitch)"
-    failed = sorted(line.split()[2] for line in out[:-1] if " FAIL" in line)
-    assert failed == ["RP", "RP", "RS", "RS"]
+    assert out[-1] == "34 passed, 0 waived, 0 failed"
+    assert not [line for line in out[:-1] if " FAIL" in line or "WAIVED" in line]
 
 
 def test_check_fails_when_the_max_q_uncertainty_is_scaled_up(classic_case, capsys):
