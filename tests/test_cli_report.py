@@ -115,9 +115,10 @@ def test_check_on_the_bundled_case_names_every_axis_that_misses_the_gate(classic
     T350 passes every check on its own figures, its rs and rp on covered whole-axis bounds (pitch 0.9289 and
     0.9771, lateral 0.9289 and 0.9289), so its design's waiver is not used and nothing is waived; before the
     covering closed on T350 (near-integrator, box partitions) those four were certified on the grid only and
-    waived. Measured: T350 by ``robustlv check cases/classic_lv --slices T350`` (34 passed, 0 waived, 0 failed)
-    at the commit that fixed the covering; the other slices' verdicts are those of the earlier whole-case run
-    (the fix only changed T350's certification among the checks the gate reads there). T80, at max-Q, fails
+    waived. Measured at the commit that fixed the covering by ``robustlv check cases/classic_lv --workers 2``:
+    exit 1, 349 passed, 0 waived, 109 failed (these 24 axes), JUnit failures="109" skipped="0", no check
+    certified on the grid only (T280 lateral rp, 1960 before from a level taken from ``||M(0)||``, is now
+    1.065, failing on its attained lower bound 1.056). T80, at max-Q, fails
     only on its aerodynamic gain margin inside the 8 dB Nichols zone. The retuning of the other designs is
     open work; this test makes any change of the verdict show."""
     junit = tmp_path / "mu.xml"
