@@ -21,6 +21,13 @@ estimate of the peak's change (the new peak is at least the new value at
 ``w*``). This is the figure MATLAB's ``robstab`` reports as the sensitivity
 of the margin to each uncertainty (there per percent of range), here as a
 change of mu for ranges ``100 h`` % wider.
+
+mu itself cannot fall when a range widens (``S_p`` commutes with Delta and
+``S_p >= I``, so every destabilising ``Delta`` for ``M`` is one of no larger
+norm for ``S_p M``); the upper bounds are optimised to a tolerance, so a
+parameter that does not drive the peak can show a small negative
+``d_peak`` (down to about -0.2 % of the peak on the bundled case at max-Q):
+that is the resolution of the ranking.
 """
 
 from __future__ import annotations
