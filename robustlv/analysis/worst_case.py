@@ -20,8 +20,11 @@ system around it:
   fraction of a percent away on the rebuilt vehicle, and the gain at ``w*``
   alone then falls far below the peak it still has.
 
-The LFT is exact (:mod:`robustlv.uncertainty.ifl`), so the tolerance covers
-the bisection and rounding only, not a model error. Then, for robust
+The LFT is exact in each parameter alone (:mod:`robustlv.uncertainty.ifl`)
+but not in products of parameters, so the rebuilt vehicle may confirm a
+worst case only a little beyond the tolerance (at max-Q on the bundled case:
+1.6 % along the RP worst case); the tolerance covers the bisection and
+rounding, and such a case is reported as not confirmed. Then, for robust
 stability, :func:`vehicle_worst_case` searches the rebuilt vehicle itself
 from that point for a smaller destabilising combination: its size is the
 attained lower bound for the vehicle (``1 / size`` a lower bound of the
