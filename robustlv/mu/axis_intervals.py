@@ -48,8 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from robustlv.mu.certificate import _herm, lmi_matrix, lmi_scale
-from robustlv.mu.errors import MuError
+from robustlv.mu.certificate import _herm, lmi_matrix, lmi_scale, scaling_cholesky
 
 IMAGINARY_RTOL = 1e-8
 """An eigenvalue ``lambda`` of ``H`` counts as on the imaginary axis when ``|Re lambda| <= IMAGINARY_RTOL
@@ -202,10 +201,7 @@ def congruent(realisation, d, g):
     MuError
         If ``D`` is not positive definite.
     """
-    try:
-        chol = np.linalg.cholesky(_herm(d))
-    except np.linalg.LinAlgError as exc:
-        raise MuError("D scaling: found a matrix that is not positive definite; expected D > 0.") from exc
+    chol = scaling_cholesky(d)
 
     def right(x):
         """``x L^-H``."""

@@ -29,6 +29,20 @@ def lmi_scale(m, d, g, beta):
             + beta2 * np.linalg.norm(d, axis=(-2, -1)))
 
 
+def scaling_cholesky(d):
+    """``L`` lower triangular with ``D = L L^H`` (of the Hermitian part of ``D``).
+
+    Raises
+    ------
+    MuError
+        If ``D`` is not positive definite.
+    """
+    try:
+        return np.linalg.cholesky(_herm(d))
+    except np.linalg.LinAlgError as exc:
+        raise MuError("D scaling: found a matrix that is not positive definite; expected D > 0.") from exc
+
+
 def lmi_beta(m, d, g):
     """Smallest beta for which fixed ``D > 0``, ``G`` satisfy the LMI.
 
@@ -41,10 +55,7 @@ def lmi_beta(m, d, g):
     MuError
         If ``D`` is not positive definite.
     """
-    try:
-        chol = np.linalg.cholesky(_herm(d))
-    except np.linalg.LinAlgError as exc:
-        raise MuError("D scaling: found a matrix that is not positive definite; expected D > 0.") from exc
+    chol = scaling_cholesky(d)
     mh = m.conj().T
     a = _herm(mh @ d @ m + 1j * (g @ m - mh @ g))
     left = scipy.linalg.solve_triangular(chol, a, lower=True)
