@@ -164,7 +164,7 @@ class AxisRobustness:
     (:mod:`robustlv.analysis.region_check`; None when not run);
     ``rs_sensitivity`` and ``rp_sensitivity`` rank the parameters by how much
     each drives the RS and RP peaks
-    (:class:`robustlv.analysis.ParameterSensitivity`, largest first).
+    (:class:`robustlv.analysis.ParameterSensitivity`, largest first; None when not computed).
     Whether the axis passes is the verdict's (``robustlv.report.verdict``),
     against the design's limits and waivers.
     """
@@ -182,8 +182,8 @@ class AxisRobustness:
     rp_worst_case: WorstCase | None
     margins: object = None
     region_check: RegionCheck | None = None
-    rs_sensitivity: tuple = ()
-    rp_sensitivity: tuple = ()
+    rs_sensitivity: tuple | None = ()
+    rp_sensitivity: tuple | None = ()
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True, eq=False)

@@ -126,7 +126,7 @@ def nominal_performance(loop: control.StateSpace, axis: str, scaling: Performanc
 
 def analyse_axis(axis: str, loop: control.StateSpace, ifl: IflModel, scaling: PerformanceScaling, omega: np.ndarray,
                  rebuild: Callable[[Mapping[str, float]], control.StateSpace], *,
-                 options: MuOptions = ANALYSIS_MU_OPTIONS) -> AxisRobustness:
+                 options: MuOptions = ANALYSIS_MU_OPTIONS, sensitivity: bool = True) -> AxisRobustness:
     """NP, RS and RP of one axis of a closed loop with every wire.
 
     Parameters
@@ -141,6 +141,9 @@ def analyse_axis(axis: str, loop: control.StateSpace, ifl: IflModel, scaling: Pe
     rebuild : callable
         ``rebuild(deltas)``: closed loop of the rebuilt vehicle at the parameter deltas.
     options : MuOptions
+    sensitivity : bool
+        Rank the parameters by their effect on the RS and RP peaks (:mod:`robustlv.analysis.sensitivity`);
+        without it ``rs_sensitivity`` and ``rp_sensitivity`` are None.
 
     Returns
     -------
@@ -171,8 +174,11 @@ def analyse_axis(axis: str, loop: control.StateSpace, ifl: IflModel, scaling: Pe
     def gain(rebuilt):
         return performance_gain(rebuilt, output, scaling)
 
-    rs_sensitivity = peak_sensitivity(rs_system, blocks, rs_sweep.peak_omega, performance=False, options=options)
-    rp_sensitivity = peak_sensitivity(system, blocks, rp_sweep.peak_omega, performance=True, options=options)
+    rs_sensitivity = rp_sensitivity = None
+    if sensitivity:
+        rs_sensitivity = peak_sensitivity(rs_system, blocks, rs_sweep.peak_omega, performance=False,
+                                          options=options)
+        rp_sensitivity = peak_sensitivity(system, blocks, rp_sweep.peak_omega, performance=True, options=options)
     return AxisRobustness(
         axis=axis, parameters=tuple(dict.fromkeys(b.parameter for b in blocks)),
         block_sizes=tuple(b.size for b in blocks), nominal_performance=_curve(np_sweep),
@@ -227,7 +233,8 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
                   build: Callable[..., control.StateSpace] | None = None,
                   close: Callable[..., control.StateSpace] | None = None, loops: SliceLoops | None = None,
                   samples: int = 16, seed: int = 0, region: bool = True, margins: bool = False,
-                  options: MuOptions = ANALYSIS_MU_OPTIONS, **build_options: object) -> SliceRobustness:
+                  sensitivity: bool = True, options: MuOptions = ANALYSIS_MU_OPTIONS,
+                  **build_options: object) -> SliceRobustness:
     """Robustness of one time slice: NP, RS, RP per axis, worst cases and a sampling check.
 
     Parameters
@@ -260,6 +267,9 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
     margins : bool
         Add the classical and disk margins of each axis's full loops
         (:func:`robustlv.analysis.margins.axis_margins`, on the design file's requirements).
+    sensitivity : bool
+        Rank the parameters driving each RS and RP peak (:func:`analyse_axis`); a gate that does not show the
+        ranking can leave it out (about a tenth of a slice's time at max-Q, a quarter on stage 2).
     options : MuOptions
         Effort of the sweeps; default ``ANALYSIS_MU_OPTIONS``.
     **build_options
@@ -295,7 +305,8 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
     omega = with_zero(frequency_grid(dataset) if omega is None else omega)
 
     rebuild = Rebuilder(dataset, ifl.parameters, build=build, close=close, **build_options)
-    axes = {axis: analyse_axis(axis, loop, ifl, scaling, omega, rebuild, options=options) for axis in AXES}
+    axes = {axis: analyse_axis(axis, loop, ifl, scaling, omega, rebuild, options=options, sensitivity=sensitivity)
+            for axis in AXES}
     if region:
         axes = with_region_checks(dataset, ifl, axes, rebuild, seed=seed)
     if margins:

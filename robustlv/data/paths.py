@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import functools
 import re
 from collections.abc import Callable
 from typing import Any
@@ -25,8 +26,10 @@ class PathError(ValueError):
     """A path that does not lead to a value; ``reason`` says where it stops."""
 
 
+@functools.lru_cache(maxsize=4096)
 def parse(path):
-    """Tokens of a path: ("attr", name) and ("sel", text)."""
+    """Tokens of a path: ("attr", name) and ("sel", text); a tuple, cached (a sweep moves the same few paths
+    thousands of times)."""
     tokens, pos = [], 0
     while pos < len(path):
         m = _TOKEN.match(path, pos)
@@ -39,7 +42,24 @@ def parse(path):
         pos = m.end()
     if not tokens or tokens[0][0] != "attr":
         raise PathError(f"'{path}' does not start with a field name")
-    return tokens
+    return tuple(tokens)
+
+
+@functools.lru_cache(maxsize=None)
+def _fields(record_type):
+    """Field name to ``dataclasses.Field`` of a record type."""
+    return {f.name: f for f in dataclasses.fields(record_type)}
+
+
+def _replaced(record, name, value):
+    """``dataclasses.replace(record, name=value)``; for a record without ``__post_init__`` (nothing to re-run) and
+    with a ``__dict__``, a copy of its fields with one changed, which costs a tenth of a new ``__init__``."""
+    if hasattr(record, "__post_init__") or not hasattr(record, "__dict__"):
+        return dataclasses.replace(record, **{name: value})
+    new = object.__new__(type(record))
+    new.__dict__.update(record.__dict__)
+    object.__setattr__(new, name, value)
+    return new
 
 
 def _select(obj, sel, where):
@@ -78,14 +98,14 @@ def _apply(obj, tokens, fn, where, meta=None):
     if kind == "attr":
         if not dataclasses.is_dataclass(obj):
             raise PathError(f"{where} is a value, not a table, so '.{value}' does not apply")
-        fields = {f.name: f for f in dataclasses.fields(obj)}
+        fields = _fields(type(obj))
         if value not in fields:
             close = difflib.get_close_matches(value, list(fields), n=1)
             hint = f" (did you mean '{close[0]}'?)" if close else ""
             raise PathError(f"{where or 'the dataset'} has no field '{value}'{hint}")
         inner = _apply(getattr(obj, value), tokens[1:], fn, f"{where}.{value}" if where else value,
                        fields[value].metadata)
-        return dataclasses.replace(obj, **{value: inner})
+        return _replaced(obj, value, inner)
     keys = _select(obj, value, where)
     if isinstance(obj, dict):
         out = dict(obj)

@@ -74,7 +74,9 @@ class SliceOutcome:
 
 
 def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True, points=REPORT_POINTS, options=ANALYSIS_MU_OPTIONS):
-    """Analyse one slice for the report (see :class:`SliceOutcome`) on ``points`` frequencies."""
+    """Analyse one slice for the report (see :class:`SliceOutcome`) on ``points`` frequencies; with ``plots``
+    (the slice page), also the loop plots and the parameters' ranking by their effect on the peaks, which
+    ``robustlv check`` neither shows nor gates."""
     loops, loop_plots, size = None, {}, {}
     try:
         built = slice_loops(dataset)
@@ -88,7 +90,7 @@ def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True, points=REPORT_
                     loop_plots[path.stem.removeprefix(f"{dataset.name}_")] = path.read_bytes()
         omega = frequency_grid(dataset, points=points)
         robustness = analyse_slice(dataset, scale_uncertainty=scale_uncertainty, omega=omega, options=options,
-                                   loops=built, margins=True)
+                                   loops=built, margins=True, sensitivity=plots)
     except (RobustlvError, MuError) as exc:
         return SliceOutcome(dataset=dataset, robustness=None, loops=loops, loop_plots=loop_plots,
                             model_size=size, error=str(exc))

@@ -146,7 +146,9 @@ def _peak_bounds(peak, sensitivity):
 
 def sensitivity_summary(sensitivity):
     """``[{"parameter", "d_peak"}]``, largest first: the change of the peak's upper bound with that parameter's
-    range 10 % wider (:mod:`robustlv.analysis.sensitivity`)."""
+    range 10 % wider (:mod:`robustlv.analysis.sensitivity`); None when not computed (``robustlv check``)."""
+    if sensitivity is None:
+        return None
     return [{"parameter": s.parameter, "d_peak": number(s.d_peak)} for s in sensitivity]
 
 

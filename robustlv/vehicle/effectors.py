@@ -33,6 +33,13 @@ def cross3(a, b):
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
+def cross_rows(a, b):
+    """a_k x b_k row by row, for arrays of 3-vectors (``k x 3``) or one 3-vector broadcast against them."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
+                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
+
+
 @dataclasses.dataclass(frozen=True)
 class EffectorLoad:
     """Load one unit of an effector command puts on the vehicle.

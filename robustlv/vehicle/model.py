@@ -77,6 +77,7 @@ from robustlv.vehicle.effectors import (
     E_Y,
     E_Z,
     cross3,
+    cross_rows,
     gimbal_loads,
     gimbal_planes,
     nozzle_axis,
@@ -226,14 +227,17 @@ def build_model(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True,
     loads += throttle_loads(dataset) + rcs_loads(dataset)
     for ld in loads:
         point_load(ld.point, ld.position_ft, ld.force, ld.couple, col[ld.name])
-    # thrust following the structure at the gimbal
-    for engine in dataset.engines:
+    # thrust following the structure at the gimbal: mode k rotates the thrust by its slope (force
+    # slope_k x T at the gimbal) and moves its line of action by its shape (couple shape_k x T)
+    etas = [col[f"eta_{mode.number}"] for mode in modes]
+    for engine in dataset.engines if nm else ():
         thrust = engine.thrust_lbf * nozzle_axis(engine)
-        for k, mode in enumerate(modes):
-            shape, slope = points[engine.name][0][k], points[engine.name][1][k]
-            eta = col[f"eta_{mode.number}"]
-            point_load(engine.name, engine.position_ft, cross3(slope, thrust), np.zeros(3), eta)
-            moment[:, eta] += cross3(shape, thrust)
+        shapes, slopes = points[engine.name]
+        f = cross_rows(slopes, thrust)
+        force[:, etas] += f.T
+        moment[:, etas] += (cross_rows(np.asarray(engine.position_ft, float) - cg, f)
+                            + cross_rows(shapes, thrust)).T
+        gen[:, etas] += shapes @ f.T
 
     # slosh forces and couples on the tank
     slosh_rows = []
