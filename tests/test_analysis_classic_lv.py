@@ -34,7 +34,7 @@ MAX_Q_PARAMETERS = {
 
 @pytest.fixture(scope="module")
 def max_q():
-    return analyse_slice(load_case(CLASSIC_CASE).slice("T80"), omega=OMEGA, samples=8)
+    return analyse_slice(load_case(CLASSIC_CASE).slice("T80"), omega=OMEGA, samples=8, sensitivity=False)
 
 
 def test_unstable_nominal_loop_is_refused():
@@ -143,7 +143,7 @@ def test_max_q_set_scaled_past_robust_stability_destabilises_rebuilt_vehicle(max
     """Source: the rebuilt vehicle at the worst case of the set scaled to 1.5 / mu_upper of pitch RS."""
     factor = 1.5 / max_q.axes["pitch"].rs_peak.upper
     scaled = analyse_slice(load_case(CLASSIC_CASE).slice("T80"), omega=OMEGA, samples=0, scale_uncertainty=factor,
-                           region=False)
+                           region=False, sensitivity=False)
     pitch = scaled.axes["pitch"]
     assert pitch.rs_peak.lower > 1.0
     worst = pitch.rs_worst_case
@@ -183,7 +183,8 @@ def test_interior_real_mu_peak_between_grid_points_is_found_in_both_axes(points)
     and local-search figures were not re-run for it). Both axes must find it (every lower bound is a
     verified perturbation), on the report's grid and on a coarse one (whose zoom starts cold)."""
     dataset = load_case(CLASSIC_CASE).slice("T180")
-    result = analyse_slice(dataset, samples=0, omega=frequency_grid(dataset, points=points), region=False)
+    result = analyse_slice(dataset, samples=0, omega=frequency_grid(dataset, points=points), region=False,
+                           sensitivity=False)
     for axis in ("pitch", "lateral"):
         robustness = result.axes[axis]
         assert robustness.rs_peak.lower >= 0.355, axis

@@ -54,7 +54,7 @@ def test_the_6dof_flight_refuses_the_solid_stage_by_name(capsys):
 
 def test_a_solid_stage_slice_is_analysed(case):
     # a coarse grid keeps the test short; the report sweeps the full grid (the case README gives its figures)
-    result = analyse_slice(case.slice("liftoff"), omega=np.logspace(-1.0, 2.5, 12), samples=0)
+    result = analyse_slice(case.slice("liftoff"), omega=np.logspace(-1.0, 2.5, 12), samples=0, sensitivity=False)
     assert set(result.axes) == {"pitch", "lateral"}
     for axis in result.axes.values():
         assert axis.rs_peak.lower <= axis.rs_peak.upper * (1 + 1e-9)
