@@ -129,8 +129,8 @@ def test_region_check_catches_the_first_order_lft(t30, t30_lfts):
 
 @pytest.mark.xfail(strict=True, reason="on the orbital classic_lv (T30 low-pass 22 rad/s) the exact LFT's pitch "
                    "region at radius 1.25 holds 6 unstable vertices of the rebuilt vehicle (pole +1.1e-3, all eight "
-                   "parameters at a corner): the certificate is contradicted, and the cause (a residual of the "
-                   "rational fit, or the covering) is not yet found")
+                   "parameters at a corner): the certificate is contradicted. The cause is the products of "
+                   "parameters, which a one-at-a-time LFT cannot hold (the next test): open work")
 def test_region_check_passes_the_exact_lft(t30, t30_lfts):
     """Source: the rebuilt T30 vehicle at every vertex and 1,000 interior points of the exact LFT's certified
     region, which must all be stable for the certificate to stand."""
@@ -138,3 +138,38 @@ def test_region_check_passes_the_exact_lft(t30, t30_lfts):
     mu_exact, parameters = pitch_rs_upper(exact, t30)
     held = region_check(t30, parameters, mu_exact, rebuild.largest_pole_real)
     assert held.passed and held.max_pole_real < 0.0, held.describe()
+
+
+UNSTABLE_VERTEX = {"mass": -1, "cg_x": -1, "iyy": 1, "cm_alpha": 1, "cz_alpha": 1, "thrust": 1, "lox_mass": 1,
+                   "lox_frequency": 1}
+"""The direction of the worst of the six unstable vertices of the exact LFT's certified pitch region (radius
+1.2496 = 0.999 / 0.7994, found by the region check of the test above)."""
+
+
+def test_the_unstable_vertices_come_from_products_of_parameters(t30):
+    """Source: the rebuilt vehicle at one vertex of the exact LFT's region against the model an exact
+    one-at-a-time LFT represents there, ``P0 + sum_i (P(delta_i e_i) - P0)`` (each parameter's change exact, their
+    sum additive). The rebuilt loop is unstable (pole +1.1e-3), the additive one stable (-5.9e-4): what the LFT
+    misses is the cross terms, 6.5 % of the change, the largest from ``iyy`` and ``cm_alpha`` together (the
+    pitch acceleration ``Q S l C_m_alpha alpha / I_yy`` is a product of the two; the entry that moves most is the
+    gimbal's load torque from alpha)."""
+    exact = extract_ifl(t30, build=analysis_vehicle)
+    rebuild = Rebuilder(t30, exact.parameters)
+    deltas = {name: 1.2496 * sign for name, sign in UNSTABLE_VERTEX.items()}
+
+    def change(moved):
+        return stacked(analysis_vehicle(dataset_at(t30, exact.parameters, moved))) - stacked(analysis_vehicle(t30))
+
+    joint = change(deltas)
+    alone = {name: change({name: value}) for name, value in deltas.items()}
+    additive = sum(alone.values())
+    assert rebuild.largest_pole_real_of_change(joint) > 5e-4
+    assert rebuild.largest_pole_real_of_change(additive) < -3e-4
+    cross = np.linalg.norm(joint - additive) / np.linalg.norm(joint)
+    assert 0.03 < cross < 0.1
+
+    def pair_cross(x, y):
+        return np.linalg.norm(change({x: deltas[x], y: deltas[y]}) - alone[x] - alone[y])
+
+    pairs = {(x, y): pair_cross(x, y) for i, x in enumerate(deltas) for y in list(deltas)[i + 1:]}
+    assert max(pairs, key=pairs.get) == ("iyy", "cm_alpha")

@@ -96,13 +96,15 @@ class Rebuilder:
     def largest_pole_real(self, deltas: Mapping[str, float]) -> float:
         """Largest real part of the rebuilt loop's poles: ``A + B1 dP (I - D11 dP)^-1 C1`` without building the
         named system (the same matrix ``__call__`` returns)."""
-        return self._largest_pole_real(self.change(deltas))
+        return self.largest_pole_real_of_change(self.change(deltas))
 
     def largest_pole_real_of(self, model: control.StateSpace) -> float:
         """:meth:`largest_pole_real` of a vehicle already rebuilt by the builder (``model``)."""
-        return self._largest_pole_real(self.change_of(model))
+        return self.largest_pole_real_of_change(self.change_of(model))
 
-    def _largest_pole_real(self, change):
+    def largest_pole_real_of_change(self, change: np.ndarray) -> float:
+        """:meth:`largest_pole_real` of a vehicle given by its change ``[A B; C D] - [A B; C D](0)`` (same
+        states, inputs, outputs): a model that is not a rebuild, such as the sum of one-at-a-time changes."""
         e = change @ np.linalg.inv(np.eye(self._d11.shape[0]) - self._d11 @ change)
         return float(np.linalg.eigvals(self._a + self._b1 @ e @ self._c1).real.max())
 
