@@ -18,18 +18,17 @@ def flown():
     return case, vehicle, flight
 
 
-@pytest.mark.parametrize("slice_name, rigid_tolerance, slosh_tolerance", [("T80", 0.03, 0.005), ("T350", None, 0.035)])
+@pytest.mark.parametrize("slice_name, rigid_tolerance, slosh_tolerance", [("T80", 0.03, 0.003), ("T350", None, 0.001)])
 def test_rigid_and_slosh_poles_agree_with_the_linear_slice_model(flown, slice_name, rigid_tolerance,
                                                                  slosh_tolerance):
     """Source: robustlv.vehicle.build_model of the slice (an independent, linear derivation of the same physics).
     Tolerances, and their cause: the linear model freezes speed, dynamic pressure and thrust, linearises the
     aero tables at the slice's point-mass trajectory and has no Earth rotation, the 6-DOF flies its own state
-    (2.5 % on the max-Q aerodynamic roots; 3.5 % on the stage-2 slosh frequencies: 3.06 % at T350, the LH2 mode
-    4.238 rad/s against 4.371). That stage-2 difference is not the trajectory's: with stage 2 on closed-loop
-    guidance the 6-DOF's axial acceleration (54.32 ft/s^2), mass (549.5 slug), CG and slosh masses at T350 are
-    the slice's to four digits, and the figure is the one the open-loop pitch program gave; the two models'
-    slosh-rigid coupling differs (the uncoupled frequency sqrt(A_x / l) is 4.054 rad/s, which coupling raises
-    by 4.5 % in the 6-DOF and 7.8 % in the linear model), not yet traced to its term."""
+    (2.7 % on the max-Q aerodynamic roots). The slosh poles agree to 0.10 % at T80 and 0.013 % at T350 (LH2
+    4.2541 rad/s against 4.2547, LOX 5.3078 against 5.3082). They differed by 3.06 % at T350 until two terms
+    were corrected: the linear model scaled the 1 g slosh frequency by the local gravity instead of standard
+    gravity (sqrt(g0 / g), 2.9 % at 100 nmi), and the 6-DOF's pendulum felt the specific force of its pivot
+    without the rotating frame's accelerations at the mass (robustlv.sim.pendulum.mass_specific_force)."""
     case, vehicle, flight = flown
     dataset = case.slice(slice_name)
     matches = compare_poles(vehicle, flight.snapshots[dataset.flight.time_s], dataset)

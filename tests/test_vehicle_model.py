@@ -78,11 +78,15 @@ def test_time_to_double_matches_ln2_over_sqrt_m_alpha(t10):
 
 def test_slosh_poles_at_scaled_frequency_with_dataset_damping(t10):
     """A light slosh mass (0.01 slug) hardly loads the vehicle, so the slosh poles are those of
-    z'' + 2 zeta w z' + w^2 z = 0 with w = w_1g sqrt(A_x / g) (reference section 5.1), twice (y and z)."""
+    z'' + 2 zeta w z' + w^2 z = 0 with w = w_1g sqrt(A_x / g0), twice (y and z): reference section 5.1, the
+    frequencies "at 1g acceleration ... scaled proportionally to the square root of the vehicle acceleration",
+    1 g being standard gravity whatever the local gravity at the slice's altitude (the pendulum's w^2 = A_x / l)."""
     tank = dataclasses.replace(t10.slosh[0], mass_slug=0.01)
     d = dataclasses.replace(t10, slosh=(tank,))
-    w = tank.frequency_1g_rad_s * np.sqrt(d.flight.axial_accel_ft_s2 / d.flight.gravity_ft_s2)
+    w = tank.frequency_1g_rad_s * np.sqrt(d.flight.axial_accel_ft_s2 / (9.80665 / 0.3048))
     assert slosh_frequency_at(tank, d.flight) == pytest.approx(w, rel=1e-12)
+    in_orbit = dataclasses.replace(d.flight, gravity_ft_s2=30.4)
+    assert slosh_frequency_at(tank, in_orbit) == pytest.approx(w, rel=1e-12)
     expected = -tank.damping * w + 1j * w * np.sqrt(1 - tank.damping ** 2)
     poles = np.linalg.eigvals(build_model(d, flex=False).A)
     near = poles[np.abs(poles - expected) < 0.05 * w]

@@ -103,6 +103,37 @@ def pendulum_dynamics(length_ft, friction_per_s, lateral, specific_force):
     return np.array([x, y, z]), -reaction - np.array([ax, ay, az]), reaction
 
 
+def mass_specific_force(pivot_specific_force, rate, rate_dot, length_ft, lateral):
+    """The specific force the mass feels in a rotating vehicle: ``A`` of :func:`pendulum_dynamics` at the mass.
+
+    In body axes turning at ``w`` the mass at ``r`` (from the pivot) moving at ``r'`` sees the pivot's specific
+    force plus the frame's accelerations at ``r`` (Euler, centripetal and Coriolis):
+
+        A = A_pivot + w' x r + w x (w x r) + 2 w x r'.
+
+    At first order ``w' x r = -l w' x e_x``: the rotational acceleration at the mass station, which a
+    spring-mass slosh model takes at the mass (``robustlv.vehicle.build_model``).
+
+    Parameters
+    ----------
+    pivot_specific_force : array_like
+        ``A_pivot`` (ft/s^2, body axes).
+    rate, rate_dot : array_like
+        ``w`` (rad/s) and ``w'`` (rad/s^2) of the body.
+    length_ft : float
+        ``l``.
+    lateral : array_like
+        ``(y, z, y', z')`` of the mass relative to the pivot (ft, ft/s).
+    """
+    y, z, ydot, zdot = (float(v) for v in lateral)
+    x = -math.sqrt(max(length_ft * length_ft - y * y - z * z, 0.0))
+    xdot = -(y * ydot + z * zdot) / x if x else 0.0
+    r, v = np.array([x, y, z]), np.array([xdot, ydot, zdot])
+    w, wdot = np.asarray(rate, float), np.asarray(rate_dot, float)
+    return np.asarray(pivot_specific_force, float) + np.cross(wdot, r) + np.cross(w, np.cross(w, r)) \
+        + 2.0 * np.cross(w, v)
+
+
 @dataclasses.dataclass(frozen=True)
 class SphericalPendulum:
     """One tank's spherical pendulum as a simulation block (:mod:`robustlv.sim.simulator`).

@@ -13,7 +13,9 @@ per tank and the actuators' ``(x, delta, delta')`` per gimbal plane:
    (:mod:`~robustlv.sim6dof.aerodynamics`), RCS jets.
 3. Slosh: each tank's spherical pendulum (:func:`robustlv.sim.pendulum.pendulum_dynamics`) hangs
    from its pivot (the hinge station of the mass schedule) and feels the specific force at the
-   pivot, ``a + w' x d + w x (w x d)``, with the rigid body's acceleration ``a`` and ``w'`` including
+   pivot, ``a + w' x d + w x (w x d)``, plus the body frame's accelerations at the mass ``r``,
+   ``w' x r + w x (w x r) + 2 w x r'`` (:func:`robustlv.sim.pendulum.mass_specific_force`), with the
+   rigid body's acceleration ``a`` and ``w'`` including
    the slosh loads themselves (the coupling that raises the coupled slosh frequencies above the
    tanks' own): ``kernel.SLOSH_PASSES`` passes from the quasi-static estimate ``F / m``;
    its force ``m_s (-(A + r''))`` acts at the mass. The rigid body's translational mass is the
@@ -45,7 +47,7 @@ import numpy as np
 
 from robustlv.casegen.atmosphere import standard_atmosphere
 from robustlv.sim.history import TimeHistory
-from robustlv.sim.pendulum import pendulum_dynamics
+from robustlv.sim.pendulum import mass_specific_force, pendulum_dynamics
 from robustlv.sim6dof import kernel, quaternion, upfg
 from robustlv.sim6dof.aerodynamics import aero_loads
 from robustlv.sim6dof.air_data import AirData, air_data
@@ -184,7 +186,8 @@ def rates(vehicle, phase, held, t, x, record=False):
                 acceleration, reaction = np.zeros(3), -a_pivot
                 lateral = np.array([y, z, 0.0, 0.0])
             else:
-                position, acceleration, reaction = pendulum_dynamics(length, friction, lateral, a_pivot)
+                position, acceleration, reaction = pendulum_dynamics(
+                    length, friction, lateral, mass_specific_force(a_pivot, w, wdot_est, length, lateral))
             f = masses[k] * reaction
             slosh_force += f
             slosh_moment += cross(d + position, f)

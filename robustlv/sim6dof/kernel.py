@@ -207,10 +207,13 @@ def derivative(t, x, earth, atmosphere, wind, gust, mass, engines, aero, jets, a
                 depth2 = l2 - y * y - z * z
                 xs = -math.sqrt(max(depth2, 1e-12))
                 xdot = -(y * ydot + z * zdot) / xs
-                lam = (xs * a_pivot[0] + y * a_pivot[1] + z * a_pivot[2] - xdot * xdot - ydot * ydot
+                rel = np.array([xs, y, z])
+                a_mass = (a_pivot + _cross(wdot_est, rel) + _cross(w, _cross(w, rel))
+                          + 2.0 * _cross(w, np.array([xdot, ydot, zdot])))
+                lam = (xs * a_mass[0] + y * a_mass[1] + z * a_mass[2] - xdot * xdot - ydot * ydot
                        - zdot * zdot) / l2
                 reaction = np.array([fr * xdot - lam * xs, fr * ydot - lam * y, fr * zdot - lam * z])
-                acc = -reaction - a_pivot
+                acc = -reaction - a_mass
                 out[base], out[base + 1], out[base + 2], out[base + 3] = ydot, zdot, acc[1], acc[2]
             fs = ms_k[kt] * reaction
             slosh_force += fs

@@ -94,9 +94,19 @@ def _skew(v):
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
+STANDARD_GRAVITY_FT_S2 = 9.80665 / 0.3048
+"""``g0``, the "1 g" of a tank's slosh frequency (ISO 80000-3 standard gravity, 32.174 ft/s^2)."""
+
+
 def slosh_frequency_at(tank: SloshMass, flight: FlightCondition) -> float:
-    """Slosh frequency at the slice's axial acceleration: w_s = w_1g sqrt(A_x / g) (rad/s)."""
-    return tank.frequency_1g_rad_s * np.sqrt(flight.axial_accel_ft_s2 / flight.gravity_ft_s2)
+    """Slosh frequency at the slice's axial acceleration: ``w_s = w_1g sqrt(A_x / g0)`` (rad/s).
+
+    The pendulum analogue of the first slosh mode has ``w^2 = A_x / L`` whatever the local gravity (Abramson,
+    NASA SP-106, 1966, ch. 6), and ``w_1g`` is its frequency at one standard g (``robustlv.casegen.slosh``
+    writes ``L = g0 / w_1g^2``). Scaling by the local gravity instead would raise the stage-2 slosh
+    frequencies by ``sqrt(g0 / g)``: 3 % at 100 nmi.
+    """
+    return tank.frequency_1g_rad_s * np.sqrt(flight.axial_accel_ft_s2 / STANDARD_GRAVITY_FT_S2)
 
 
 def model_modes(dataset: SliceDataset, flex: bool = True, n_modes: int | None = None) -> tuple[FlexMode, ...]:
