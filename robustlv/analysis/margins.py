@@ -395,6 +395,9 @@ class AxisMargins:
         Disk margin of each loop broken alone.
     multiloop : DiskMargin
         Disk margin of the axis's loops broken together (the single loop for pitch).
+    worst_cases : tuple of WorstCaseDiskMargin
+        The worst-case disk margin of each loop over the uncertainty set
+        (:mod:`robustlv.analysis.worst_disk`), when the analysis computed it (empty otherwise).
     """
 
     axis: str
@@ -402,11 +405,18 @@ class AxisMargins:
     rigid: dict
     loop_at_a_time: tuple
     multiloop: DiskMargin
+    worst_cases: tuple = ()
 
     @property
     def weakest_disk(self) -> DiskMargin:
         """The loop-at-a-time disk margin of the loop with the smallest alpha."""
         return min(self.loop_at_a_time, key=lambda d: d.alpha)
+
+    @property
+    def worst_case(self):
+        """The :class:`robustlv.analysis.worst_disk.WorstCaseDiskMargin` of the loop with the smallest attained
+        alpha; None when none was computed."""
+        return min(self.worst_cases, key=lambda d: d.alpha, default=None)
 
 
 def axis_margins(dataset: SliceDataset, axis: str, *, loops: SliceLoops | None = None,

@@ -50,6 +50,7 @@ from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Pe
 from robustlv.analysis.region_check import with_region_checks
 from robustlv.analysis.sensitivity import peak_sensitivity
 from robustlv.analysis.worst_case import performance_gain, worst_case
+from robustlv.analysis.worst_disk import axis_worst_cases
 from robustlv.control.plant import analysis_vehicle
 from robustlv.control.slice_analysis import SliceLoops, slice_loops
 from robustlv.data.case import Case
@@ -259,7 +260,9 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
         (:func:`robustlv.analysis.region_check.region_check`, the axis's ``region_check``).
     margins : bool
         Add the classical and disk margins of each axis's full loops
-        (:func:`robustlv.analysis.margins.axis_margins`, on the design file's requirements).
+        (:func:`robustlv.analysis.margins.axis_margins`, on the design file's requirements) and each loop's
+        worst-case disk margin over the uncertainty set (:func:`robustlv.analysis.worst_disk.axis_worst_cases`,
+        on ``omega``, the vehicle rebuilt by ``build``).
     options : MuOptions
         Effort of the sweeps; default ``ANALYSIS_MU_OPTIONS``.
     **build_options
@@ -299,7 +302,11 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
     if region:
         axes = with_region_checks(dataset, ifl, axes, rebuild, seed=seed)
     if margins:
-        axes = {axis: dataclasses.replace(result, margins=axis_margins(dataset, axis, loops=loops))
+        skew = dataset.control_design.requirements.disk_skew
+        axes = {axis: dataclasses.replace(result, margins=dataclasses.replace(
+                    axis_margins(dataset, axis, loops=loops),
+                    worst_cases=axis_worst_cases(dataset, axis, ifl, loops, omega, result, skew=skew, build=build,
+                                                 **build_options)))
                 for axis, result in axes.items()}
     sampling = sampling_check(ifl, axes, rebuild, samples=samples, seed=seed) if samples else None
     alone = one_at_a_time_check(ifl, rebuild)

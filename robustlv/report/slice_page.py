@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from robustlv.analysis.worst_disk import CONFIRM_RTOL
 from robustlv.control.modes import mode_frequencies
 from robustlv.report.figures import mu_plot, sigma_plot
 from robustlv.report.html import esc, figure, fmt, heading, page, paragraph, table
@@ -165,7 +166,7 @@ def _full_margins_section(outcome):
     if r is None or all(a.margins is None for a in r.axes.values()):
         return ""
     requirements = outcome.dataset.control_design.requirements
-    loops, modes, disks, checks, classes = [], [], [], [], []
+    loops, modes, disks, worst, checks, classes = [], [], [], [], [], []
     for axis, result in r.axes.items():
         m = result.margins
         if m is None:
@@ -183,6 +184,14 @@ def _full_margins_section(outcome):
             gains = f"{_figure(d.gain_db[0])} / {_figure(d.gain_db[1])}"
             disks.append((f"{axis}: {d.loop}", _figure(d.alpha, 3), gains, _figure(d.phase_deg),
                           _figure(d.freq_rad_s, 4), _figure(d.skew, 2)))
+        nominal = {d.loop: d.alpha for d in m.loop_at_a_time}
+        for w in m.worst_cases:
+            worst.append((f"{axis}: {w.loop}", _figure(nominal.get(w.loop), 3), _figure(w.alpha, 3),
+                          _figure(w.alpha_certified, 3) if w.certified == "grid" else "not certified",
+                          f"{_figure(w.gain_db[0])} / {_figure(w.gain_db[1])}", _figure(w.phase_deg),
+                          _figure(w.freq_rad_s, 4), _figure(w.rebuilt_alpha, 3),
+                          "confirmed" if w.confirmed else "NOT confirmed",
+                          ", ".join(f"{p.name} {p.delta:+.2f}" for p in w.parameters) or "none"))
     for c in outcome.checks:
         if c.criterion in ("margins", "disk") and c.status != PASS:
             checks.append((c.axis, c.criterion, c.loop, c.figure, _figure(c.value, 4), _figure(c.required, 3),
@@ -205,6 +214,15 @@ def _full_margins_section(outcome):
         body.append(table(("loop: mode", "kind", "stabilised", "margin", "at (rad/s)"), modes))
     if disks:
         body.append(table(("disk margin", "alpha", "gain range (dB)", "phase (deg)", "at (rad/s)", "skew"), disks))
+    if worst:
+        body.append(paragraph("Worst-case disk margin of each loop over the uncertainty set "
+                              "(robustlv.analysis.worst_disk, as MATLAB's wcdiskmargin): the smallest disk margin "
+                              "found over the parameter box, attained by the combination listed (normalised "
+                              "deltas), its certified lower bound at the frequencies evaluated, and the disk margin "
+                              "of the rebuilt vehicle's loop at that combination (confirmed within "
+                              f"{100 * CONFIRM_RTOL:g} %). Reported, not gated."))
+        body.append(table(("loop", "nominal alpha", "worst-case alpha", "certified bound", "gain range (dB)",
+                           "phase (deg)", "at (rad/s)", "rebuilt alpha", "rebuilt vehicle", "worst case"), worst))
     body.append(table(("axis", "criterion", "loop", "figure", "value", "required", "at (rad/s)", "verdict"), checks,
                       classes=classes) if checks else paragraph("Every margin and disk-margin check passes."))
     return "\n".join(body)

@@ -12,7 +12,11 @@ Shape::
                               "nichols_entries": [{"freq_rad_s", "gain_db", "phase_deg", "depth"}],
                               "loops": {demand: {the same figures}}},
                   "disk": {"loop_at_a_time": {"loop", "alpha", "gain_db": [low, high], "phase_deg", "freq_rad_s"},
-                           "multiloop": {...}, "worst_case": null},
+                           "multiloop": {...},
+                           "worst_case": {"loop", "alpha", "alpha_certified", "certified", "freq_rad_s",
+                                          "gain_db": [low, high], "phase_deg", "skew", "rebuilt_alpha",
+                                          "confirmed", "parameters": {name: {"field", "unit", "delta",
+                                                                             "nominal", "value"}}}},
                   "rigid_margins": {"gain_db", "gain_reduction_db", "phase_deg", "crossover_rad_s", "loop"},
                   "worst_case": {"rs": {...}, "rp": {...}}, "parameters": [...],
                   "region_check": {"radius", "vertices", "interior", "unstable", "max_pole_real", ...},
@@ -23,7 +27,10 @@ Each axis entry is built from ``AXIS_FIELDS``, one function per key: a new
 per-axis figure is one more entry there. For the lateral axis ``margins``
 gives the weakest of the roll and yaw loops at the top (its name in
 ``loop``) and both under ``loops``; ``disk.loop_at_a_time`` the loop of the
-smaller disk. Non-finite numbers (an infinite gain margin) are written as null.
+smaller disk, ``disk.worst_case`` the loop of the smaller worst-case disk over
+the uncertainty set (:mod:`robustlv.analysis.worst_disk`: ``alpha`` attained
+by ``parameters`` and checked on the rebuilt vehicle, ``alpha_certified`` the
+certified lower bound, 0 when not certified). Non-finite numbers (an infinite gain margin) are written as null.
 """
 
 import math
@@ -51,10 +58,16 @@ def worst_case_summary(case):
         "vehicle_size": number(case.vehicle_size),
         "vehicle_lower": number(1.0 / case.vehicle_size) if case.vehicle_size else None,
         "vehicle_parameters": {p.name: number(p.delta) for p in case.vehicle_parameters},
-        "parameters": {p.name: {"field": p.field, "unit": p.unit, "delta": number(p.delta),
-                                "nominal": [number(v) for v in p.nominal], "value": [number(v) for v in p.value]}
-                       for p in case.parameters},
+        "parameters": parameters_summary(case.parameters),
     }
+
+
+def parameters_summary(parameters):
+    """Worst-case parameters (:class:`robustlv.analysis.WorstCaseParameter`) by name: field, unit, normalised
+    delta, nominal and worst-case physical values."""
+    return {p.name: {"field": p.field, "unit": p.unit, "delta": number(p.delta),
+                     "nominal": [number(v) for v in p.nominal], "value": [number(v) for v in p.value]}
+            for p in parameters}
 
 
 def region_check_summary(check):
@@ -129,14 +142,25 @@ def disk_entry(d):
             "freq_rad_s": number(d.freq_rad_s)}
 
 
+def worst_disk_entry(w):
+    """The worst-case disk margin of a loop over the uncertainty set, or None when it was not computed."""
+    if w is None:
+        return None
+    return {"loop": w.loop, "alpha": number(w.alpha), "alpha_certified": number(w.alpha_certified),
+            "certified": w.certified, "freq_rad_s": number(w.freq_rad_s),
+            "gain_db": [number(w.gain_db[0]), number(w.gain_db[1])], "phase_deg": number(w.phase_deg),
+            "skew": number(w.skew), "rebuilt_alpha": number(w.rebuilt_alpha), "confirmed": bool(w.confirmed),
+            "parameters": parameters_summary(w.parameters)}
+
+
 def disk_summary(result, checks):
-    """Disk margins of an axis: the weaker loop alone, the loops at once; no worst case over the uncertainty set
-    is computed yet (null)."""
+    """Disk margins of an axis: the weaker loop alone, the loops at once, and the weaker loop's worst case over
+    the uncertainty set."""
     margins = result.margins
     if margins is None:
         return None
     return {"loop_at_a_time": disk_entry(margins.weakest_disk), "multiloop": disk_entry(margins.multiloop),
-            "worst_case": None}
+            "worst_case": worst_disk_entry(margins.worst_case)}
 
 
 def _peak_bounds(peak, sensitivity):
