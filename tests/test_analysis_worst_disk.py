@@ -21,8 +21,8 @@ from test_uncertainty_ifl import STATES, mini_t10, toy_build
 
 from robustlv.analysis.rebuilt import Rebuilder
 from robustlv.analysis.worst_disk import CONFIRM_RTOL, disk_system, worst_case_disk_margin
-from robustlv.report.summary import worst_disk_entry
 from robustlv.mu import RealScalar, mu_sweep
+from robustlv.report.summary import worst_disk_entry
 from robustlv.uncertainty import PITCH, dataset_at, extract_ifl, named_ss, subsystem
 
 DEMAND = "dy_1"

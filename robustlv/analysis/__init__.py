@@ -4,7 +4,9 @@
 (:mod:`robustlv.analysis.records`) that the report layer renders; nothing
 here writes files. :func:`broken_loop` is the full loop of an axis broken at
 its actuator input, whose classical (:mod:`robustlv.analysis.margins`) and
-disk (:mod:`robustlv.analysis.disk`) margins the report states.
+disk (:mod:`robustlv.analysis.disk`) margins the report states, with its
+worst-case disk margin over the uncertainty set
+(:mod:`robustlv.analysis.worst_disk`).
 """
 
 from robustlv.analysis.disk import DiskMargin, disk_margin
@@ -42,13 +44,15 @@ from robustlv.analysis.robustness import (
 )
 from robustlv.analysis.sensitivity import ParameterSensitivity, peak_sensitivity
 from robustlv.analysis.worst_case import worst_case
+from robustlv.analysis.worst_disk import WorstCaseDiskMargin, axis_worst_cases, worst_case_disk_margin
 
 __all__ = [
     "AxisMargins", "AxisRobustness", "Curve", "DiskMargin", "FullLoopMargins", "LOAD_OUTPUT", "ModeMargin",
     "NicholsEntry", "OneAtATimeCheck", "ParameterSensitivity", "Peak", "PerformanceScaling", "Rebuilder",
-    "RegionCheck", "RegionSample", "SamplingCheck", "SliceRobustness", "WorstCase", "WorstCaseParameter",
+    "RegionCheck", "RegionSample", "SamplingCheck", "SliceRobustness", "WorstCase", "WorstCaseDiskMargin",
+    "WorstCaseParameter", "axis_worst_cases",
     "analyse_axis", "analyse_case", "analyse_slice", "axis_margins", "broken_loop", "control_layer_close",
     "disk_margin", "frequency_grid", "full_loop_margins", "largest_pole_real", "nominal_performance",
     "one_at_a_time_check", "peak_sensitivity", "performance_scaling", "rebuilt_closed_loop", "region_check",
-    "sampling_check", "worst_case",
+    "sampling_check", "worst_case", "worst_case_disk_margin",
 ]

@@ -36,18 +36,24 @@ Two figures come out, as ``wcdiskmargin`` gives them:
   closed there (``control.linfnorm``, slycot ab13dd); its ``alpha`` is exact
   for that combination, an upper bound of the worst case;
 * the certified bound (``alpha_certified``): ``1 / max_w gamma(w) beta(w)``
-  over the analysis grid and dense points about the attained peak, with
-  ``gamma`` first 2 % above the attained gain and raised by ``beta`` where
-  the bound is not below 1. A frequency is first screened by the Osborne-
-  balanced ``sigma_max`` (an upper bound of mu, free), then, where that is not
-  below 1, bounded by :func:`robustlv.mu.mu` (fast D,G scalings). Like the
-  sweeps' grid certificates it holds at the frequencies evaluated; robust
-  stability, which it needs between them, is the RS sweep's (certified on the
-  whole axis): when that is not below 1 no bound is certified (0). This
-  replaces the suggested bisection of full sweeps on ``gamma``: a sweep costs
-  about 10 s per loop at max-Q, the certificate here about 1 s, because the
-  attained worst case puts ``gamma`` next to its final value at once and the
-  screen leaves only the frequencies near the peak to the D,G bound.
+  over the analysis grid and dense points about the attained and the
+  nominal peaks. ``gamma`` starts 2 % above the attained gain and doubles,
+  for at most ``CERTIFY_ROUNDS`` rounds, at the frequencies whose bound is
+  not below 1. A frequency is first screened by the Osborne-balanced
+  ``sigma_max`` (an upper bound of mu, nearly free), then, where that is not
+  below 1, bounded by :func:`robustlv.mu.mu` (fast D,G scalings, 40
+  iterations), at most ``CERTIFY_BUDGET`` such bounds in all; past that
+  budget, or with a frequency still not below 1, nothing is certified
+  (``certified`` ``"none"``, 0). Like the sweeps' grid certificates it holds
+  at the frequencies evaluated; robust stability, which it needs between
+  them, is the RS sweep's (certified on the whole axis): when that is not
+  below 1 nothing is certified either. This replaces the suggested bisection
+  of full mu sweeps on ``gamma``: one sweep of this channel costs about 10 s
+  of CPU per loop at max-Q, the whole budget here about 5 s. The price: the
+  D,G bound alone, without the sweeps' branch and bound over the parameter
+  box, does not certify a loop whose worst case sits on the RS peak (at
+  max-Q, pitch and yaw at the LOX slosh, RS mu 0.92); the attained worst
+  case is still reported and checked.
 
 When the RS lower bound is at least 1 (a destabilising combination inside
 the box) the worst case is that combination, ``alpha`` 0: the rebuilt
@@ -55,15 +61,19 @@ vehicle's own (:func:`robustlv.analysis.worst_case.vehicle_worst_case`) when
 its size is inside the box, otherwise the RS lower bound's.
 
 The combination is mapped back to the parameters
-(:func:`robustlv.analysis.worst_case.block_deltas`) and confirmed on the
-rebuilt vehicle like the RS worst case: the rebuilt loop broken at the same
-demand (the vehicle rebuilt at the deltas, the nominal flight control system)
-has its disk margin computed (:func:`robustlv.analysis.disk.disk_margin`,
-tested against python-control's ``disk_margins``), after a check that it
-closes stably (otherwise its margin is 0); the worst case is confirmed when
-that margin is within ``CONFIRM_RTOL`` (2 %) of ``alpha`` (0 exactly for a
-destabilising case). The LFT is exact in each parameter alone, not in
-products (:mod:`robustlv.analysis.worst_case`), hence a relative tolerance.
+(:func:`robustlv.analysis.worst_case.block_deltas`) and checked on the
+rebuilt vehicle like the RS worst case: the vehicle rebuilt at the deltas and
+the nominal flight control system, broken at the same demand, give
+``rebuilt_alpha = 1 / ||S + c||_inf`` (0 when that loop closes unstably), the
+peak by python-control's ``linfnorm`` (slycot ab13dd: no grid to miss a
+lightly damped mode; the tests check it against python-control's
+``disk_margins``). The worst case is confirmed when ``rebuilt_alpha`` is
+within ``CONFIRM_RTOL`` (2 %) of ``alpha`` (0 exactly for a destabilising
+case). The LFT is exact in each parameter alone, not in products
+(:mod:`robustlv.analysis.worst_case`), and next to a loss of stability a small
+model difference moves the peak of ``S`` a lot: at max-Q the pitch worst case
+(alpha 0.090, 15 parameters at a vertex) gives 0.109 on the rebuilt vehicle,
+so it is reported as not confirmed, with both figures.
 
 The figures are reported, not gated: ``robustlv check``'s ``disk`` criterion
 stays the nominal loop-at-a-time margin against the design file's floor, as
@@ -84,12 +94,12 @@ from robustlv.analysis.loop import largest_pole_real
 from robustlv.analysis.margins import AXIS_DEMANDS
 from robustlv.analysis.rebuilt import Rebuilder
 from robustlv.analysis.worst_case import block_deltas, physical
-from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, frequency_response, mu
-from robustlv.mu.upper_fast import osborne_scaling
 from robustlv.control.loops import break_loops
 from robustlv.control.plant import assemble_plant
 from robustlv.control.slice_analysis import SliceLoops
 from robustlv.data.slice import SliceDataset
+from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, frequency_response, mu
+from robustlv.mu.upper_fast import osborne_scaling
 from robustlv.uncertainty import DeltaBlock, IflModel, named_ss, upper_lft
 
 DISK_INPUT, DISK_OUTPUT = "disk_r", "disk_e"
@@ -312,7 +322,8 @@ def certified_gain(response: np.ndarray, sizes: Sequence[int], gamma: float) -> 
 
 
 def balanced_sensitivity(loop: control.StateSpace, skew: float = 0.0) -> control.StateSpace:
-    """``S + (skew - 1) / 2`` of a SISO loop, ``S = (1 + L)^-1``: ``A - B E C, B E, -E C, E + c``, ``E = (1 + D)^-1``."""
+    """``S + (skew - 1) / 2`` of a SISO loop, ``S = (1 + L)^-1``: ``A - B E C, B E, -E C, E + c``,
+    ``E = (1 + D)^-1``."""
     a, b, c, d = (np.asarray(x, dtype=float) for x in (loop.A, loop.B, loop.C, loop.D))
     e = np.linalg.inv(np.eye(d.shape[0]) + d)
     return control.ss(a - b @ e @ c, b @ e, -e @ c, e + 0.5 * (skew - 1.0))
