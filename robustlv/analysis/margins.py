@@ -43,6 +43,7 @@ import control
 import numpy as np
 
 from robustlv.analysis.disk import DiskMargin, disk_margin
+from robustlv.analysis.records import WorstCaseDiskMargin
 from robustlv.control.margins import (
     eigen,
     frequency_grid,
@@ -413,8 +414,8 @@ class AxisMargins:
         return min(self.loop_at_a_time, key=lambda d: d.alpha)
 
     @property
-    def worst_case(self):
-        """The :class:`robustlv.analysis.worst_disk.WorstCaseDiskMargin` of the loop with the smallest attained
+    def worst_case(self) -> WorstCaseDiskMargin | None:
+        """The :class:`robustlv.analysis.WorstCaseDiskMargin` of the loop with the smallest attained
         alpha; None when none was computed."""
         return min(self.worst_cases, key=lambda d: d.alpha, default=None)
 

@@ -115,6 +115,50 @@ class WorstCase:
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
+class WorstCaseDiskMargin:
+    """The smallest disk margin of one loop over the parameter box, attained and certified
+    (:mod:`robustlv.analysis.worst_disk`).
+
+    Attributes
+    ----------
+    loop : str
+        The demand at which the loop is broken.
+    skew : float
+    alpha : float
+        Disk margin of the loop at the attained worst case ``parameters`` (0: they destabilise it): an upper
+        bound of the worst case, exact for that combination.
+    alpha_certified : float
+        Certified lower bound: every combination of the box has a disk margin of at least this, at the
+        frequencies evaluated (0 when robust stability is not certified).
+    freq_rad_s : float
+        Where the attained worst case's disk is smallest (the RS worst case's frequency for alpha 0).
+    gain_db, phase_deg
+        The gain range ``(low, high)`` and phase that ``alpha`` guarantees (:func:`robustlv.analysis.disk.disk_range`).
+    parameters : tuple of WorstCaseParameter
+        The worst case in physical units.
+    rebuilt_alpha : float
+        Disk margin of the rebuilt vehicle's loop at ``parameters`` (0 when it closes unstably).
+    confirmed : bool
+        ``rebuilt_alpha`` within 2 % of ``alpha`` (both 0 for a destabilising case).
+    certified : str
+        ``"grid"`` when ``alpha_certified`` holds at every frequency evaluated, ``"none"`` when no bound is
+        certified (``alpha_certified`` 0).
+    """
+
+    loop: str
+    skew: float
+    alpha: float
+    alpha_certified: float
+    freq_rad_s: float
+    gain_db: tuple
+    phase_deg: float
+    parameters: tuple
+    rebuilt_alpha: float
+    confirmed: bool
+    certified: str
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
 class SamplingCheck:
     """Random parameter combinations inside the certified region, rebuilt and closed.
 

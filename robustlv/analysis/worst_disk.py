@@ -93,6 +93,7 @@ from robustlv.analysis.disk import disk_range
 from robustlv.analysis.loop import largest_pole_real
 from robustlv.analysis.margins import AXIS_DEMANDS
 from robustlv.analysis.rebuilt import Rebuilder
+from robustlv.analysis.records import AxisRobustness, WorstCase, WorstCaseDiskMargin
 from robustlv.analysis.worst_case import block_deltas, physical
 from robustlv.control.loops import break_loops
 from robustlv.control.plant import assemble_plant
@@ -119,49 +120,6 @@ REFINE_ROUNDS = 3
 UPPER_OPTIONS = MuOptions(sdp="never", upper_iterations=40, lower_iterations=1, lower_restarts=0,
                           search_max_blocks=0)
 """The D,G bound of a frequency the screen leaves (cold start from Osborne balancing, 40 BFGS iterations)."""
-
-
-@dataclasses.dataclass(frozen=True, kw_only=True)
-class WorstCaseDiskMargin:
-    """The smallest disk margin of one loop over the parameter box, attained and certified.
-
-    Attributes
-    ----------
-    loop : str
-        The demand at which the loop is broken.
-    skew : float
-    alpha : float
-        Disk margin of the loop at the attained worst case ``parameters`` (0: they destabilise it): an upper
-        bound of the worst case, exact for that combination.
-    alpha_certified : float
-        Certified lower bound: every combination of the box has a disk margin of at least this, at the
-        frequencies evaluated (0 when robust stability is not certified).
-    freq_rad_s : float
-        Where the attained worst case's disk is smallest (the RS worst case's frequency for alpha 0).
-    gain_db, phase_deg
-        The gain range ``(low, high)`` and phase that ``alpha`` guarantees (:func:`robustlv.analysis.disk.disk_range`).
-    parameters : tuple of WorstCaseParameter
-        The worst case in physical units.
-    rebuilt_alpha : float
-        Disk margin of the rebuilt vehicle's loop at ``parameters`` (0 when it closes unstably).
-    confirmed : bool
-        ``rebuilt_alpha`` within ``CONFIRM_RTOL`` of ``alpha`` (both 0 for a destabilising case).
-    certified : str
-        ``"grid"`` when ``alpha_certified`` holds at every frequency evaluated, ``"none"`` when no bound is
-        certified (``alpha_certified`` 0).
-    """
-
-    loop: str
-    skew: float
-    alpha: float
-    alpha_certified: float
-    freq_rad_s: float
-    gain_db: tuple
-    phase_deg: float
-    parameters: tuple
-    rebuilt_alpha: float
-    confirmed: bool
-    certified: str
 
 
 def disk_system(broken: control.StateSpace, demand: str, wire_inputs: Sequence[str], wire_outputs: Sequence[str],
@@ -346,7 +304,8 @@ def _dense(omega, frequencies):
 
 def worst_case_disk_margin(broken: control.StateSpace, demand: str, ifl: IflModel, blocks: Sequence[DeltaBlock],
                            omega: np.ndarray, rebuild: Callable[[Mapping[str, float]], control.StateSpace], *,
-                           skew: float = 0.0, rs_upper: float = 0.0, rs_worst_case=None) -> WorstCaseDiskMargin:
+                           skew: float = 0.0, rs_upper: float = 0.0,
+                           rs_worst_case: WorstCase | None = None) -> WorstCaseDiskMargin:
     """The :class:`WorstCaseDiskMargin` of the loop broken at ``demand`` over the unit box of ``blocks``.
 
     Parameters
@@ -431,7 +390,7 @@ def breaking(loops: SliceLoops, demand: str) -> Callable[..., control.StateSpace
 
 
 def axis_worst_cases(dataset: SliceDataset, axis: str, ifl: IflModel, loops: SliceLoops, omega: np.ndarray,
-                     robustness, *, skew: float = 0.0, build: Callable[..., control.StateSpace],
+                     robustness: AxisRobustness, *, skew: float = 0.0, build: Callable[..., control.StateSpace],
                      **build_options: object) -> tuple[WorstCaseDiskMargin, ...]:
     """:func:`worst_case_disk_margin` of each loop of ``axis`` (``pitch``; ``roll`` and ``yaw``) on the slice's
     control layer, the axis's robust-stability blocks and its RS result ``robustness``
