@@ -41,17 +41,19 @@ Two figures come out, as ``wcdiskmargin`` gives them:
   for at most ``CERTIFY_ROUNDS`` rounds, at the frequencies whose bound is
   not below 1. A frequency is first screened by the Osborne-balanced
   ``sigma_max`` (an upper bound of mu, nearly free), then, where that is not
-  below 1, bounded by :func:`robustlv.mu.mu` (fast D,G scalings, 40
-  iterations), at most ``CERTIFY_BUDGET`` such bounds in all; past that
+  below 1, bounded by D,G scalings (:func:`chained_bounds`, warm started along
+  the frequencies as a sweep's grid is, then a cold start where that stays
+  above 1), at most ``CERTIFY_BUDGET`` such bounds in all; past that
   budget, or with a frequency still not below 1, nothing is certified
   (``certified`` ``"none"``, 0). Like the sweeps' grid certificates it holds
   at the frequencies evaluated; robust stability, which it needs between
   them, is the RS sweep's (certified on the whole axis): when that is not
   below 1 nothing is certified either. This replaces the suggested bisection
   of full mu sweeps on ``gamma``: one sweep of this channel costs about 10 s
-  of CPU per loop at max-Q, the whole budget here about 5 s. The price: the
-  D,G bound alone, without the sweeps' branch and bound over the parameter
-  box, does not certify a loop whose worst case sits on the RS peak (at
+  of CPU per loop at max-Q, the whole worst case here (search, certificate and
+  rebuilt check) 3.1 s for pitch and 4.7 s for the two lateral loops. The
+  price: the D,G bound alone, without the sweeps' branch and bound over the
+  parameter box, does not certify a loop whose worst case sits on the RS peak (at
   max-Q, pitch and yaw at the LOX slosh, RS mu 0.92); the attained worst
   case is still reported and checked.
 
@@ -99,7 +101,8 @@ from robustlv.control.loops import break_loops
 from robustlv.control.plant import assemble_plant
 from robustlv.control.slice_analysis import SliceLoops
 from robustlv.data.slice import SliceDataset
-from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, frequency_response, mu
+from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, frequency_response
+from robustlv.mu.bounds import fast_upper
 from robustlv.mu.upper_fast import osborne_scaling
 from robustlv.uncertainty import DeltaBlock, IflModel, named_ss, upper_lft
 
@@ -110,16 +113,18 @@ CERTIFY_STEP = 1.02
 """``gamma`` of the first certificate, relative to the attained worst-case gain."""
 CERTIFY_ROUNDS = 5
 CERTIFY_BUDGET = 160
-"""Most D,G bounds (one frequency each) a certificate spends: about 3 s of CPU at max-Q."""
+"""Most D,G bounds (one frequency each) a certificate spends (the max-Q roll loop's closes with 129)."""
 PEAK_BAND = 0.03
 PEAK_POINTS = 41
 """Dense points within 3 % of the attained and nominal peak frequencies, added to the certificate's grid."""
 CANDIDATES = 6
 """Frequencies whose first-order vertex is worst, each searched by L-BFGS-B."""
 REFINE_ROUNDS = 3
-UPPER_OPTIONS = MuOptions(sdp="never", upper_iterations=40, lower_iterations=1, lower_restarts=0,
-                          search_max_blocks=0)
-"""The D,G bound of a frequency the screen leaves (cold start from Osborne balancing, 40 BFGS iterations)."""
+LMI_RTOL = MuOptions().lmi_rtol
+"""Tolerance of the eigenvalue check of each D,G bound's LMI (the mu engine's default)."""
+CHAIN = 16
+COLD_ITERATIONS = 40
+WARM_ITERATIONS = 10
 
 
 def disk_system(broken: control.StateSpace, demand: str, wire_inputs: Sequence[str], wire_outputs: Sequence[str],
@@ -247,6 +252,22 @@ def _screen(structure, matrices):
     return np.linalg.norm(t[:, :, None] * padded / t[:, None, :], ord=2, axis=(-2, -1))
 
 
+def chained_bounds(structure: BlockStructure, matrices: np.ndarray) -> np.ndarray:
+    """Certified D,G upper bounds of mu for matrices in frequency order: the first ``CHAIN`` from Osborne
+    balancing (``COLD_ITERATIONS`` BFGS iterations), each later run of ``CHAIN`` warm started from the scalings
+    its predecessor reached (``WARM_ITERATIONS``), as a sweep's grid is
+    (:func:`robustlv.mu.bounds.fast_upper`, each bound checked by the eigenvalues of its LMI)."""
+    padded = structure.pad(matrices)
+    beta, warm = np.empty(padded.shape[0]), None
+    for lo in range(0, padded.shape[0], CHAIN):
+        part = padded[lo:lo + CHAIN]
+        start = None if warm is None else tuple(np.repeat(x[-1:], part.shape[0], axis=0) for x in warm)
+        bound, _, _, warm = fast_upper(structure, part, COLD_ITERATIONS if start is None else WARM_ITERATIONS,
+                                       start, LMI_RTOL)
+        beta[lo:lo + part.shape[0]] = bound
+    return beta
+
+
 def certified_gain(response: np.ndarray, sizes: Sequence[int], gamma: float) -> np.ndarray | None:
     """A certified bound of ``max_Delta |F_u(N(j w), Delta)|`` over the unit box at each frequency of ``response``.
 
@@ -268,8 +289,15 @@ def certified_gain(response: np.ndarray, sizes: Sequence[int], gamma: float) -> 
         if spent > CERTIFY_BUDGET:
             return None
         if need.size:
-            beta[need] = np.minimum(beta[need], np.atleast_1d(mu(scaled[need], structure,
-                                                                 options=UPPER_OPTIONS).upper))
+            beta[need] = np.minimum(beta[need], chained_bounds(structure, scaled[need]))
+            again = need[beta[need] >= 1.0]
+            spent += again.size
+            if spent > CERTIFY_BUDGET:
+                return None
+            if again.size:  # a warm start from a neighbour can stall: the cold optimisation there
+                cold = fast_upper(structure, structure.pad(scaled[again]), COLD_ITERATIONS, None,
+                                  LMI_RTOL)[0]
+                beta[again] = np.minimum(beta[again], cold)
         passed = beta < 1.0
         bound[todo[passed]] = level[todo[passed]] * beta[passed]
         todo = todo[~passed]
