@@ -73,3 +73,8 @@ def test_mimo_maximum_over_a_grid_matches_ab13md_everywhere():
     screened = _largest_mu(matrices)
     assert screened.max() == pytest.approx(full.max(), rel=1e-9)
     assert np.all(screened <= np.linalg.norm(matrices, ord=2, axis=(1, 2)) * (1 + 1e-12))
+
+
+def test_no_disk_guarantees_nothing():
+    """alpha 0 (a loop that an arbitrarily small change destabilises): the gain range is [0, 0] dB and the phase 0."""
+    assert disk_range(0.0) == (0.0, 0.0, 0.0)

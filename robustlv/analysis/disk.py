@@ -66,7 +66,7 @@ def disk_range(alpha, skew=0.0):
     """``(gain_low_db, gain_high_db, phase_deg)`` that a disk of size ``alpha`` and skew ``skew`` guarantees.
 
     When ``alpha (1 + skew) / 2 >= 1`` the disk is the half-plane ``Re f > gamma_min`` (or beyond): no upper gain
-    limit, and the phase ``arccos(gamma_min)``.
+    limit, and the phase ``arccos(gamma_min)``; ``alpha`` 0 (no disk) guarantees no gain and no phase.
     """
     low = (1 - alpha * (1 - skew) / 2) / (1 + alpha * (1 + skew) / 2)
     low_db = float(20 * np.log10(low)) if low > 0 else -np.inf
@@ -75,7 +75,7 @@ def disk_range(alpha, skew=0.0):
         return low_db, np.inf, float(np.degrees(np.arccos(np.clip(low, -1.0, 1.0))))
     high = (1 + alpha * (1 - skew) / 2) / denominator
     cosine = (1 + low * high) / (low + high)
-    phase = float(np.degrees(np.arccos(cosine))) if abs(cosine) < 1 else np.inf
+    phase = 0.0 if cosine >= 1 else (float(np.degrees(np.arccos(cosine))) if cosine > -1 else np.inf)
     return low_db, float(20 * np.log10(high)), phase
 
 
