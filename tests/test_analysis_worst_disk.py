@@ -191,3 +191,26 @@ def test_summary_entry_names_the_issue_keys(toy):
     for value in entry["parameters"].values():
         assert set(value) == {"field", "unit", "delta", "nominal", "value"}
     assert entry["gain_db"][0] < 0 < entry["gain_db"][1]
+
+
+def test_slice_page_shows_the_worst_case_beside_the_nominal_margin(toy):
+    """The slice page's margin section lists each loop's worst case: nominal and worst-case alpha, the bound, the
+    rebuilt vehicle's figure and the parameters."""
+    from types import SimpleNamespace
+
+    from robustlv.analysis.disk import disk_margin
+    from robustlv.analysis.margins import AxisMargins
+    from robustlv.report.slice_page import _full_margins_section
+
+    dataset, _, close, _, worst = toy
+    nominal = disk_margin(close(toy_build(dataset)), DENSE, name=DEMAND)
+    margins = AxisMargins(axis=PITCH, loops=(), rigid={}, loop_at_a_time=(nominal,), multiloop=nominal,
+                          worst_cases=(worst,))
+    assert margins.worst_case is worst
+    outcome = SimpleNamespace(dataset=dataset, checks=(),
+                              robustness=SimpleNamespace(axes={PITCH: SimpleNamespace(margins=margins)}))
+    html = _full_margins_section(outcome)
+    assert "Worst-case disk margin" in html
+    for figure in (nominal.alpha, worst.alpha, worst.alpha_certified, worst.rebuilt_alpha):
+        assert f"{figure:.3g}" in html
+    assert all(p.name in html for p in worst.parameters)

@@ -51,7 +51,7 @@ Two figures come out, as ``wcdiskmargin`` gives them:
   below 1 nothing is certified either. This replaces the suggested bisection
   of full mu sweeps on ``gamma``: one sweep of this channel costs about 10 s
   of CPU per loop at max-Q, the whole worst case here (search, certificate and
-  rebuilt check) 3.1 s for pitch and 4.7 s for the two lateral loops. The
+  rebuilt check) 2.5 s of CPU for pitch and 4.1 s for the two lateral loops. The
   price: the D,G bound alone, without the sweeps' branch and bound over the
   parameter box, does not certify a loop whose worst case sits on the RS peak (at
   max-Q, pitch and yaw at the LOX slosh, RS mu 0.92); the attained worst
