@@ -1,14 +1,16 @@
 """The worst-case disk margin over the uncertainty set (robustlv.analysis.worst_disk) on the toy rigid-body vehicle.
 
-The toy of test_uncertainty_ifl under the LQR state feedback of test_analysis_toy, broken at the pitch gimbal
-input of its first engine, the other gimbals closed. Independent references:
+The toy of test_uncertainty_ifl under an LQR state feedback (test_analysis_toy's, or one with low gains and a
+first-order actuator the design ignores), broken at the pitch gimbal input of its first engine, the other gimbals
+closed. Independent references:
 
 * brute force: the toy vehicle rebuilt (toy_build at dataset_at, not the LFT) on a dense grid of the parameter
   box, each loop's disk margin by python-control's ``disk_margins`` on a dense frequency grid; its minimum must lie
   between the certified bound and the attained worst case (the attained one is a point of the box, so the
   brute force, which samples the box, can reach it only to the grid's resolution);
 * with no uncertainty, python-control's ``disk_margins`` of the nominal loop;
-* python-control's ``feedback`` of the broken loop, which must give back the toy's closed loop.
+* python-control's ``feedback`` of the broken loop, which must give back the toy's closed loop, and of the
+  rebuilt loop at a destabilising worst case, which must be unstable.
 """
 
 import json
@@ -16,9 +18,10 @@ import json
 import control
 import numpy as np
 import pytest
-from test_analysis_toy import OMEGA
+from test_analysis_toy import OMEGA, toy_close_for
 from test_uncertainty_ifl import STATES, mini_t10, toy_build
 
+from robustlv.analysis import analyse_slice
 from robustlv.analysis.rebuilt import Rebuilder
 from robustlv.analysis.worst_disk import CONFIRM_RTOL, disk_system, worst_case_disk_margin
 from robustlv.mu import RealScalar, mu_sweep
@@ -39,20 +42,21 @@ STATE_WEIGHTS = np.diag([1, 1, 0.1, 1, 1, 0.1, 1, 1.0])
 CONTROL_WEIGHT = 100.0
 
 
-def lqr_gains(dataset):
-    """Low LQR gains for the toy (python-control's lqr on the nominal toy, test_analysis_toy's state weights)."""
+def lqr_gains(dataset, weight=CONTROL_WEIGHT):
+    """LQR gains for the toy (python-control's lqr on the nominal toy, test_analysis_toy's state weights; control
+    weight ``weight``, test_analysis_toy's is 0.01)."""
     nominal = toy_build(dataset)
     gimbals = [u for u in nominal.input_labels if u != "gust"]
     b = nominal.B[:, [list(nominal.input_labels).index(u) for u in gimbals]]
-    k, _, _ = control.lqr(nominal.A, b, STATE_WEIGHTS, CONTROL_WEIGHT * np.eye(len(gimbals)))
+    k, _, _ = control.lqr(nominal.A, b, STATE_WEIGHTS, weight * np.eye(len(gimbals)))
     return gimbals, k
 
 
-def toy_breaking(dataset, demand=DEMAND, lag=ACTUATOR_RAD_S):
+def toy_breaking(dataset, demand=DEMAND, lag=ACTUATOR_RAD_S, weight=CONTROL_WEIGHT):
     """``close(plant, extra_inputs, extra_outputs)``: the LQR on every gimbal but ``demand``, the loop broken at
     ``demand`` (inputs ``demand`` + extra, outputs ``<demand>_loop`` = K_demand x + extra), with a first-order
     actuator ``lag / (s + lag)`` on ``demand`` (None: none)."""
-    gimbals, k = lqr_gains(dataset)
+    gimbals, k = lqr_gains(dataset, weight)
     i = gimbals.index(demand)
     others = [g for g in gimbals if g != demand]
     k_others = np.delete(k, i, axis=0)
@@ -214,3 +218,28 @@ def test_slice_page_shows_the_worst_case_beside_the_nominal_margin(toy):
     for figure in (nominal.alpha, worst.alpha, worst.alpha_certified, worst.rebuilt_alpha):
         assert f"{figure:.3g}" in html
     assert all(p.name in html for p in worst.parameters)
+
+
+def test_a_set_that_destabilises_the_loop_has_no_disk_margin():
+    """Source: python-control's feedback of the rebuilt toy's loop at the worst-case parameters has an unstable
+    pole. test_analysis_toy's design (control weight 0.01, no actuator) with its uncertainty set scaled 8 times:
+    robust stability's lower bound exceeds 1, so the worst case is the RS one and alpha 0."""
+    dataset = mini_t10()
+    scale = 8.0
+    result = analyse_slice(dataset, build=toy_build, close=toy_close_for(dataset), omega=OMEGA, samples=0,
+                           region=False, scale_uncertainty=scale)
+    axis = result.axes[PITCH]
+    assert axis.rs_peak.lower > 1 and axis.rs_worst_case.size <= 1
+    ifl = extract_ifl(dataset, dataset.uncertainty_set.scaled(scale), build=toy_build)
+    blocks = ifl.delta_blocks(PITCH)
+    close = toy_breaking(dataset, lag=None, weight=0.01)
+    broken = close(ifl.plant, [w for b in blocks for w in b.wire_inputs], [z for b in blocks for z in b.wire_outputs])
+    rebuild = Rebuilder(dataset, ifl.parameters, build=toy_build, close=close)
+    worst = worst_case_disk_margin(broken, DEMAND, ifl, blocks, OMEGA, rebuild, rs_upper=axis.rs_peak.upper,
+                                   rs_worst_case=axis.rs_worst_case)
+    assert worst.alpha == 0.0 and worst.alpha_certified == 0.0 and worst.certified == "none"
+    assert worst.gain_db == (0.0, 0.0) and worst.phase_deg == 0.0
+    deltas = {p.name: p.delta for p in worst.parameters}
+    closed = control.feedback(close(toy_build(dataset_at(dataset, ifl.parameters, deltas))), 1)
+    assert np.linalg.eigvals(closed.A).real.max() >= 0
+    assert worst.rebuilt_alpha == 0.0 and worst.confirmed
