@@ -50,6 +50,7 @@ from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Pe
 from robustlv.analysis.region_check import with_region_checks
 from robustlv.analysis.sensitivity import peak_sensitivity
 from robustlv.analysis.worst_case import performance_gain, worst_case
+from robustlv.analysis.worst_disk import axis_worst_cases
 from robustlv.control.plant import analysis_vehicle
 from robustlv.control.slice_analysis import SliceLoops, slice_loops
 from robustlv.data.case import Case
@@ -233,7 +234,7 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
                   build: Callable[..., control.StateSpace] | None = None,
                   close: Callable[..., control.StateSpace] | None = None, loops: SliceLoops | None = None,
                   samples: int = 16, seed: int = 0, region: bool = True, margins: bool = False,
-                  sensitivity: bool = True, options: MuOptions = ANALYSIS_MU_OPTIONS,
+                  sensitivity: bool = True, worst_disk: bool = True, options: MuOptions = ANALYSIS_MU_OPTIONS,
                   **build_options: object) -> SliceRobustness:
     """Robustness of one time slice: NP, RS, RP per axis, worst cases and a sampling check.
 
@@ -266,10 +267,15 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
         (:func:`robustlv.analysis.region_check.region_check`, the axis's ``region_check``).
     margins : bool
         Add the classical and disk margins of each axis's full loops
-        (:func:`robustlv.analysis.margins.axis_margins`, on the design file's requirements).
+        (:func:`robustlv.analysis.margins.axis_margins`, on the design file's requirements) and each loop's
+        worst-case disk margin over the uncertainty set (:func:`robustlv.analysis.worst_disk.axis_worst_cases`,
+        on ``omega``, the vehicle rebuilt by ``build``).
     sensitivity : bool
         Rank the parameters driving each RS and RP peak (:func:`analyse_axis`); a gate that does not show the
         ranking can leave it out (about a tenth of a slice's time at max-Q, a quarter on stage 2).
+    worst_disk : bool
+        With ``margins``, find each loop's worst-case disk margin (``AxisMargins.worst_cases``; empty without
+        it), which no gate reads (about 7 s of CPU a slice at max-Q).
     options : MuOptions
         Effort of the sweeps; default ``ANALYSIS_MU_OPTIONS``.
     **build_options
@@ -310,7 +316,16 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
     if region:
         axes = with_region_checks(dataset, ifl, axes, rebuild, seed=seed)
     if margins:
-        axes = {axis: dataclasses.replace(result, margins=axis_margins(dataset, axis, loops=loops))
+        skew = dataset.control_design.requirements.disk_skew
+
+        def worst_cases(axis, result):
+            if not worst_disk:
+                return ()
+            return axis_worst_cases(dataset, axis, ifl, loops, omega, result, skew=skew, build=build,
+                                    **build_options)
+
+        axes = {axis: dataclasses.replace(result, margins=dataclasses.replace(
+                    axis_margins(dataset, axis, loops=loops), worst_cases=worst_cases(axis, result)))
                 for axis, result in axes.items()}
     sampling = sampling_check(ifl, axes, rebuild, samples=samples, seed=seed) if samples else None
     alone = one_at_a_time_check(ifl, rebuild)
