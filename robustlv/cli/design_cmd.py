@@ -81,9 +81,10 @@ def _format_axis(label, iteration):
 
 def mu_lines(dataset):
     """The robust stability and performance peaks of ``dataset`` per axis, as lines (a task: see
-    :func:`robustness_lines`)."""
+    :func:`robustness_lines`): the certified sweeps and their worst cases, without the region check and the
+    sensitivity ranking, which a weight iteration does not show (``robustlv check`` and the report run them)."""
     try:
-        result = analyse_slice(dataset, samples=0)
+        result = analyse_slice(dataset, samples=0, region=False, sensitivity=False)
     except RobustlvError as exc:
         return [f"  robustness: not analysed ({exc})"]
     return [f"  {axis}: RS mu {a.rs_peak.upper:.4g} at {a.rs_peak.frequency_rad_s:.3g} rad/s, "
