@@ -242,7 +242,8 @@ class _Cover:
         alternatives = self._alternatives(mp) if at_jump else ()
         box = None
         if upper[0] > self.peak and self.box_level is not None:
-            attempt = certificate_near(self.structure, mp[0], self.box_level, self.options, omega, self.partitions)
+            attempt = certificate_near(self.structure, mp[0], self.box_level, self.options, omega,
+                                       self.partitions).certificate
             if attempt.certified:
                 box = attempt
                 self.partitions.append((omega, attempt))

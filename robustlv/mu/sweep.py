@@ -22,9 +22,28 @@ good scalings) and again over every frequency evaluated. A frequency whose
 cheap bound is below a refined one cannot hold the peak, so its bound is
 left as it is (certified, looser). Last, with real blocks, the frequencies
 whose D,G bound still exceeds the best lower bound by more than
-``box_rtol`` are certified at that level by branch and bound over the
+``box_rtol`` are certified at a lower level by branch and bound over the
 real-parameter box (:mod:`robustlv.mu.upper_box`), which goes below the D,G
 bound where that is conservative.
+
+Effort of that branch and bound (``options.box_effort()``: the ``effort``
+preset, or ``box_budget`` and ``box_max``). The gap of a frequency is
+``upper / peak_lower - 1``, its upper bound over the best verified lower bound
+of the sweep. Largest gap first, the frequency with the largest upper bound is
+certified at the lowest level ``peak_lower (1 + box_rtol 2^j)``, j = 0, 1, ...,
+not below the level already reached and below its D,G bound, that the branch
+and bound reaches within ``box_max`` sub-boxes (one attempt: one frequency,
+one level); the level reached holds for every frequency after it (the peak is
+at least that level), and the new partition is tried as it is, with no new
+sub-box, on the frequencies above the level that have it as their nearest
+certified one. Every sub-box made counts against ``box_budget`` (sub-boxes of
+a partition started from are re-evaluated, not made). It stops when the gap
+at the peak is within ``box_rtol``, when the budget is spent, or when no level
+below a frequency's D,G bound is certified (that bound is then the peak). A
+poor lower bound makes the low levels fail (mu is above them); each failure
+costs at most ``box_max`` sub-boxes of the budget. The covering of the axis
+below certifies the frequencies it adds at the level reached, at most
+``box_max`` sub-boxes each, outside the budget.
 
 For a model, the certificates of every frequency evaluated then cover the
 whole axis ``[0, inf]`` (:mod:`robustlv.mu.covering`): each holds on an
@@ -54,7 +73,7 @@ from robustlv.mu.frequency_response import frequency_response, response_function
 from robustlv.mu.lower import lower_bound, verified_lower
 from robustlv.mu.lower_search import local_search
 from robustlv.mu.options import MuOptions
-from robustlv.mu.upper_box import certificate_near, partition_certified, within_reach
+from robustlv.mu.upper_box import SPLIT_ITERATIONS, certificate_near, partition_certified
 from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of
 
 _CHUNK = 64
@@ -118,6 +137,9 @@ class MuSweep:
         ``"grid"`` for frequency-response data or a covering that did not close
         within ``options.cover_points`` added frequencies: then ``peak_upper``
         bounds mu at the frequencies evaluated only.
+    box_subboxes : int
+        Sub-boxes the sweep's box branch and bound made, against
+        ``options.box_effort().budget`` (module docstring, "Effort").
     """
 
     omega: np.ndarray
@@ -134,6 +156,7 @@ class MuSweep:
     box_partitions: tuple = ()
     intervals: tuple = ()
     certified: str = "grid"
+    box_subboxes: int = 0
 
 
 def _check_stable(system):
@@ -402,9 +425,9 @@ def mu_sweep(system: control.StateSpace | ArrayLike,
             if points.upper[top] > max(points.lower) * (1 + options.gap_rtol):
                 _search_lower(points, structure, top, fast)
         _refine(points, structure, options, max(points.lower), budget)
-    certificates = {}
-    if not structure.is_complex and options.box_max:
-        certificates = _box_refine(points, structure, options)
+    certificates, box_spent = {}, 0
+    if not structure.is_complex:
+        certificates, box_spent = _box_refine(points, structure, options)
     partitions = tuple(sorted(((points.omega[i], c) for i, c in certificates.items()), key=lambda pair: pair[0]))
     covering = None
     if matrix_at is not None:
@@ -429,7 +452,7 @@ def mu_sweep(system: control.StateSpace | ArrayLike,
                    points.delta[best], peak_upper, peak_upper_omega,
                    all_omega[order], all_upper[order], all_lower[order], partitions,
                    () if covering is None else covering.intervals,
-                   "axis" if covering is not None and covering.complete else "grid")
+                   "axis" if covering is not None and covering.complete else "grid", box_subboxes=box_spent)
 
 
 def _covering(points, structure, system, certificates, partitions, options, added, final):
@@ -605,46 +628,70 @@ def _refine(points, structure, options, peak_lower, budget):
             return refines, exacts
 
 
-def _box_refine(points, structure, options):
-    """Branch and bound over the real-parameter box where the D,G bound exceeds the best lower bound.
+def box_levels(peak_lower, box_rtol, ceiling):
+    """The levels the box branch and bound tries, lowest first: ``peak_lower (1 + box_rtol 2^j)``, j = 0, 1, ...,
+    below ``ceiling`` (the D,G bound to improve on)."""
+    levels = []
+    excess = box_rtol
+    while peak_lower * (1 + excess) < ceiling:
+        levels.append(peak_lower * (1 + excess))
+        excess *= 2
+    return levels
 
-    While the largest upper bound exceeds ``(1 + box_rtol)`` times the best
-    lower bound, that frequency is certified at this level by
-    :func:`robustlv.mu.upper_box.certificate_near`, starting from the
-    partition of the nearest frequency already certified (the same parameters
-    split there), then, if that fails, from the whole box; each new partition
-    is then tried as it is on every other frequency above the level at once
-    (:func:`robustlv.mu.upper_box.partition_certified`). It stops at the
-    first frequency not certified within ``box_max`` sub-boxes or whose bound
-    is not :func:`robustlv.mu.upper_box.within_reach` of the target, whose
-    D,G bound then stands as the peak upper bound. Returns the certificate of
-    each point certified (by index).
+
+def _box_refine(points, structure, options):
+    """Branch and bound over the real-parameter box, largest gap first, within ``options.box_effort()``.
+
+    The rule (module docstring, "Effort"): the frequency with the largest upper bound (the largest gap
+    ``upper / peak_lower - 1`` to the best lower bound) is certified by
+    :func:`robustlv.mu.upper_box.certificate_near` at the lowest of the levels :func:`box_levels`, from the
+    current level up, that it reaches within ``per_attempt`` sub-boxes (and the budget left), starting from the
+    partition of the nearest frequency already certified, then from the whole box; its partition is then tried as
+    it is on every other frequency above that level at once
+    (:func:`robustlv.mu.upper_box.partition_certified`, no new sub-box). The level only rises: the peak is at
+    least the level of any frequency. It stops when no upper bound exceeds the level, the budget is spent, or
+    no level below the frequency's D,G bound is certified (that bound then stands as the peak). Returns the
+    certificate of each point certified (by index) and the sub-boxes spent.
     """
-    target = max(points.lower) * (1 + options.box_rtol)
+    effort = options.box_effort()
+    budget = effort.budget
     certificates = {}
-    if not target > 0:
-        return certificates
-    while True:
+    peak_lower = max(points.lower)
+    if not peak_lower > 0 or not effort.per_attempt:
+        return certificates, 0
+    level = peak_lower * (1 + options.box_rtol)
+    while budget >= 3:
         upper = np.array(points.upper)
         top = int(np.argmax(upper))
-        if not within_reach(upper[top], target):
-            return certificates
+        if upper[top] <= level:
+            break
         mp = structure.pad(points.matrix[top][None])[0]
-        certificate = certificate_near(structure, mp, target, options, points.omega[top],
-                                       [(points.omega[i], c) for i, c in certificates.items()])
-        if not certificate.certified:
-            return certificates
+        known = [(points.omega[i], c) for i, c in certificates.items()]
+        certificate = None
+        for candidate in [lv for lv in box_levels(peak_lower, options.box_rtol, upper[top]) if lv >= level]:
+            attempt = certificate_near(structure, mp, candidate, options, points.omega[top], known,
+                                       max_boxes=min(effort.per_attempt, budget))
+            budget -= attempt.spent
+            if attempt.certificate.certified:
+                certificate, level = attempt.certificate, candidate
+                break
+            if budget < 3:
+                break
+        if certificate is None:
+            break
         certificates[top] = certificate
-        points.upper[top] = float(target)
-        upper = np.array(points.upper)
-        rest = np.flatnonzero(within_reach(upper, target))
+        points.upper[top] = float(level)
+        upper, omega = np.array(points.upper), np.array(points.omega)
+        certified = np.array(sorted(certificates))
+        nearest = certified[np.abs(omega[:, None] - omega[certified][None, :]).argmin(axis=1)]
+        rest = np.flatnonzero((upper > level) & (nearest == top))
         if rest.size:
             passed = partition_certified(structure, structure.pad(np.stack([points.matrix[i] for i in rest])),
-                                         target, certificate, iterations=options.upper_iterations,
-                                         lmi_rtol=options.lmi_rtol)
+                                         level, certificate, iterations=SPLIT_ITERATIONS, lmi_rtol=options.lmi_rtol)
             for i in rest[passed]:
                 certificates[int(i)] = certificate
-                points.upper[i] = float(target)
+                points.upper[i] = float(level)
+    return certificates, effort.budget - budget
 
 
 def _refit(points, structure, batch, warm, iterations, lmi_rtol, level=1):
