@@ -23,6 +23,21 @@ minimiser of ``||delta||_inf`` on the linearised stability boundary), and
 polished by :func:`robustlv.mu.lower_search.local_search` (from the best ray and a few random
 interior perturbations).
 
+When it cannot find the worst perturbation: the rays find the first crossing
+along the directions tried, which are vertices (``v_i = +-1``) and the
+directions of given starts; an interior worst case (some ``|delta_i|`` below
+the others, as real mu often has) is reached only by the polish, and the
+polish is a local search at the best ray's crossing frequency (within
+``POLISH_BRACKET`` of it; at exactly that frequency when it is 0 or inf). So
+when the best vertex ray crosses at one frequency (e.g. a real eigenvalue
+through 0 at 0 rad/s) and the worst interior perturbation makes ``I - M Delta``
+singular at another (a resonance), the search returns the vertex value at the
+first frequency, below mu. On an external 14-parameter problem it gave 0.14 at
+0 rad/s where :func:`robustlv.mu.mu_sweep`, whose local search runs over
+(parameters, frequency) around its grid candidates, found 0.184. Use this
+bound as the sweep's ``known_lower`` (:func:`robustlv.analysis.nested_peaks.ray_seeded_sweep`),
+not alone.
+
 With one trailing full complex block (robust performance), closing the real
 blocks at ``s V`` (loop still stable) gives the performance channel
 ``F(s, omega) = M22 + M21 s V (I - M11 s V)^-1 M12``; its largest singular
@@ -459,6 +474,10 @@ def ray_lower_bound(system: control.StateSpace,
                     omega: ArrayLike | None = None, starts: Sequence[np.ndarray] = (), corners: int = 8,
                     seed: int = 0, stability: RayBound | None = None) -> RayBound:
     """Verified mu lower bound of a real (RS) or real + one full complex block (RP) structure.
+
+    A lower bound only, not always near mu: an interior worst case at a
+    frequency other than the best vertex ray's crossing is missed (module
+    docstring, "When it cannot find the worst perturbation").
 
     Robust stability: the smallest ``s*`` over directions ``V = diag(v_i I)``
     (``max |v_i| = 1``) at which the loop ``A + B s V (I - D s V)^-1 C`` of
