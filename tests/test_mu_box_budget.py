@@ -102,12 +102,13 @@ def _stable_under(system, deltas):
 def test_fourteen_real_parameters_gap_closed_by_the_default_budget():
     system, blocks = _fourteen_parameters()
     omega = np.logspace(-1, 1.5, 60)
-    fast = mu_sweep(system, blocks, omega, options=MuOptions(effort="fast"))
+    # The D,G bound alone (no box branch and bound: what the fixed 15 % reach left here) against the default budget.
+    dg = mu_sweep(system, blocks, omega, options=MuOptions(box_max=0))
     tight = mu_sweep(system, blocks, omega)
-    assert fast.peak_upper > 1.15 * fast.peak_lower
+    assert dg.peak_upper > 1.15 * dg.peak_lower
     assert tight.certified == "axis"
     assert tight.peak_upper <= 1.05 * tight.peak_lower
-    assert tight.peak_upper <= fast.peak_upper
+    assert 0 < tight.box_subboxes <= EFFORTS["default"].budget
     # Sound on the whole axis: inside the box |delta_i| <= 1 / peak_upper (vertices and interior points drawn at
     # random) the perturbed system stays stable; the verified lower bound's perturbation, scaled by 1.001, is
     # past the stability boundary.

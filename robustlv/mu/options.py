@@ -27,10 +27,11 @@ EFFORTS = {
     "default": BoxEffort(budget=512, per_attempt=64),
     "thorough": BoxEffort(budget=4096, per_attempt=256),
 }
-"""The ``effort`` presets of :class:`MuOptions`. ``"fast"`` is the sweep's effort before the budget rule (32
-sub-boxes at one frequency, no budget beyond); ``"default"`` closed the gap of the seeded 14-parameter problem of
-``tests/test_mu_box_budget.py`` to within ``box_rtol`` (an external 14-parameter problem needed about 30 sub-boxes
-per frequency); a sub-box of a 14-parameter problem costs about 0.05 s at 150 fast iterations."""
+"""The ``effort`` presets of :class:`MuOptions`. ``"fast"`` keeps the attempt size the sweep had before the budget
+rule (32 sub-boxes) with 64 in all: on the seeded 14-parameter problem of ``tests/test_mu_box_budget.py``, where
+the D,G bound is 23 % above the lower bound, it leaves 8 %; ``"default"`` closes it to ``box_rtol`` (2.1 %; an
+external 14-parameter problem needed about 30 sub-boxes per frequency). A sub-box of a 14-parameter problem costs
+about 0.05 s at 150 fast iterations."""
 
 
 @dataclass(frozen=True)
