@@ -43,7 +43,13 @@ below a frequency's D,G bound is certified (that bound is then the peak). A
 poor lower bound makes the low levels fail (mu is above them); each failure
 costs at most ``box_max`` sub-boxes of the budget. The covering of the axis
 below certifies the frequencies it adds at the level reached, at most
-``box_max`` sub-boxes each, outside the budget.
+``box_max`` sub-boxes each, outside the budget. The budget bounds the
+splitting, not the time: re-evaluating partitions at the other frequencies
+above the level and the covering's intervals of their sub-boxes are not
+counted, and they dominate where the gap spans a wide band (the 14-parameter
+problem of ``tests/test_mu_box_budget.py``: 48 sub-boxes made, about 400
+frequencies certified, 157 s against 5.4 s for the D,G bound alone on a
+loaded 2-core machine).
 
 For a model, the certificates of every frequency evaluated then cover the
 whole axis ``[0, inf]`` (:mod:`robustlv.mu.covering`): each holds on an
