@@ -33,15 +33,20 @@ of the sweep. Largest gap first, the frequency with the largest upper bound is
 certified at the lowest level ``peak_lower (1 + box_rtol 2^j)``, j = 0, 1, ...,
 not below the level already reached and below its D,G bound, that the branch
 and bound reaches within ``box_max`` sub-boxes (one attempt: one frequency,
-one level); the level reached holds for every frequency after it (the peak is
+one level). The first frequency tries the levels from the highest down and
+stops at the first failure (a poor lower bound puts the low levels below mu,
+where every attempt fails and would spend its sub-boxes for nothing: the
+15-real, 1-complex frequency-response sweep of ``bench_mu.py``, lower bound a
+third of mu, spent 224 sub-boxes and 17 s going up); every later frequency
+tries them from the level reached up and stops at the first success. The
+level reached holds for every frequency after it (the peak is
 at least that level), and the new partition is tried as it is, with no new
 sub-box, on the frequencies above the level that have it as their nearest
 certified one. Every sub-box made counts against ``box_budget`` (sub-boxes of
 a partition started from are re-evaluated, not made). It stops when the gap
 at the peak is within ``box_rtol``, when the budget is spent, or when no level
-below a frequency's D,G bound is certified (that bound is then the peak). A
-poor lower bound makes the low levels fail (mu is above them); each failure
-costs at most ``box_max`` sub-boxes of the budget. The covering of the axis
+below a frequency's D,G bound is certified (that bound is then the peak). Each
+failure costs at most ``box_max`` sub-boxes of the budget. The covering of the axis
 below certifies the frequencies it adds at the level reached, at most
 ``box_max`` sub-boxes each, outside the budget. The budget bounds the
 splitting, not the time: re-evaluating partitions at the other frequencies
@@ -650,9 +655,11 @@ def _box_refine(points, structure, options):
 
     The rule (module docstring, "Effort"): the frequency with the largest upper bound (the largest gap
     ``upper / peak_lower - 1`` to the best lower bound) is certified by
-    :func:`robustlv.mu.upper_box.certificate_near` at the lowest of the levels :func:`box_levels`, from the
-    current level up, that it reaches within ``per_attempt`` sub-boxes (and the budget left), starting from the
-    partition of the nearest frequency already certified, then from the whole box; its partition is then tried as
+    :func:`robustlv.mu.upper_box.certificate_near` at the lowest of the levels :func:`box_levels` that it
+    reaches within ``per_attempt`` sub-boxes (and the budget left): the first frequency from the highest level
+    down, to the first that fails; each later one from the current level up, to the first that passes. Each
+    attempt starts from the partition of the nearest frequency already certified, then from the whole box; the
+    partition is then tried as
     it is on every other frequency above that level at once
     (:func:`robustlv.mu.upper_box.partition_certified`, no new sub-box). The level only rises: the peak is at
     least the level of any frequency. It stops when no upper bound exceeds the level, the budget is spent, or
@@ -674,12 +681,18 @@ def _box_refine(points, structure, options):
         mp = structure.pad(points.matrix[top][None])[0]
         known = [(points.omega[i], c) for i, c in certificates.items()]
         certificate = None
-        for candidate in [lv for lv in box_levels(peak_lower, options.box_rtol, upper[top]) if lv >= level]:
+        first = not certificates
+        candidates = [lv for lv in box_levels(peak_lower, options.box_rtol, upper[top]) if lv >= level]
+        for candidate in (candidates[::-1] if first else candidates):
             attempt = certificate_near(structure, mp, candidate, options, points.omega[top], known,
                                        max_boxes=min(effort.per_attempt, budget))
             budget -= attempt.spent
             if attempt.certificate.certified:
                 certificate, level = attempt.certificate, candidate
+                known = known + [(points.omega[top], certificate)]
+                if not first:
+                    break
+            elif first:
                 break
             if budget < 3:
                 break
