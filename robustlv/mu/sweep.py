@@ -52,8 +52,8 @@ below certifies the frequencies it adds at the level reached, at most
 splitting, not the time: re-evaluating partitions at the other frequencies
 above the level and the covering's intervals of their sub-boxes are not
 counted, and they dominate where the gap spans a wide band (the 14-parameter
-problem of ``tests/test_mu_box_budget.py``: 48 sub-boxes made, about 400
-frequencies certified, 157 s against 5.4 s for the D,G bound alone on a
+problem of ``tests/test_mu_box_budget.py``: 75 sub-boxes made, about 400
+frequencies certified, 126 s against 7 s for the D,G bound alone on a
 loaded 2-core machine).
 
 For a model, the certificates of every frequency evaluated then cover the
