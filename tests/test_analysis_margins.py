@@ -125,12 +125,12 @@ def test_t30_pitch_margins_are_where_the_full_closed_loop_goes_unstable(t30):
     assert _max_pole(loops, "pitch", 1.0) < 0
     low = 10 ** (m.gain_low_db / 20)
     assert _max_pole(loops, "pitch", low * 1.002) < 0 < _max_pole(loops, "pitch", low * 0.998)
-    # the first bending mode's loop crosses 0 dB 20 deg from -180 (the design's 22 rad/s low-pass on the orbital
-    # vehicle; about 1 deg with the earlier vehicle and its 30 rad/s): phase-stabilised inside the Nichols diamond
+    # the first bending mode's loop crosses 0 dB 44 deg from -180 with the design retuned for the full uncertainty
+    # set (18.3 rad/s low-pass, damping 0.44; 20 deg with the earlier 22 rad/s): phase-stabilised outside the
+    # Nichols diamond, which the loop no longer enters
     flex = next(x for x in m.modes if x.name == "flex_1")
-    assert flex.stabilised == "phase" and 10 < flex.margin_deg < 30
-    assert m.nichols_entries and any(abs(e.freq_rad_s - flex.freq_rad_s) < 0.05 * flex.freq_rad_s
-                                     for e in m.nichols_entries)
+    assert flex.stabilised == "phase" and 40 < flex.margin_deg < 60
+    assert not m.nichols_entries
     # a delay just beyond the delay margin (second-order Pade) destabilises, just inside does not
     for factor, stable in ((0.95, True), (1.05, False)):
         num, den = control.pade(factor * m.delay_s, 2)

@@ -3,7 +3,8 @@
 Sources: the keys and shapes are the interface (``margins``: gain_low_db, gain_high_db, phase_deg, delay_s,
 crossover_rad_s, modes, nichols_entries; ``disk``: loop_at_a_time, multiloop (alpha, gain_db [low, high],
 phase_deg), worst_case; ``rigid_margins``); the numbers are the records' own (robustlv.analysis.axis_margins of
-the bundled T30, whose first bending mode has about 1 deg of phase margin in pitch), and the checks the verdict's.
+the bundled T30, retuned to meet its margins, and T100, whose first bending mode has 11 deg of phase margin in
+pitch), and the checks the verdict's.
 """
 
 import json
@@ -19,9 +20,8 @@ from robustlv.report.summary import AXIS_FIELDS, axis_summary
 from robustlv.report.verdict import FAIL, _margin_checks
 
 
-@pytest.fixture(scope="module")
-def t30_pitch():
-    dataset = load_case(CLASSIC_CASE).slice("T30")
+def _pitch(name):
+    dataset = load_case(CLASSIC_CASE).slice(name)
     margins = axis_margins(dataset, "pitch", loops=slice_loops(dataset))
     curve = Curve(omega=np.array([1.0]), upper=np.array([0.5]), lower=np.array([0.5]))
     peak = Peak(upper=0.5, lower=0.49, frequency_rad_s=1.0)
@@ -29,9 +29,19 @@ def t30_pitch():
                             robust_stability=curve, robust_performance=curve, np_peak=peak, rs_peak=peak,
                             rp_peak=peak, rs_worst_case=None, rp_worst_case=None, margins=margins)
     design = dataset.control_design
-    checks = _margin_checks("T30", "pitch", margins, design.requirements,
+    checks = _margin_checks(name, "pitch", margins, design.requirements,
                             lambda criterion: design.waiver_for("pitch", criterion))
     return result, checks
+
+
+@pytest.fixture(scope="module")
+def t30_pitch():
+    return _pitch("T30")
+
+
+@pytest.fixture(scope="module")
+def t100_pitch():
+    return _pitch("T100")
 
 
 def test_axis_entry_keys(t30_pitch):
@@ -54,11 +64,21 @@ def test_axis_entry_keys(t30_pitch):
     assert set(entry["rigid_margins"]) == {"gain_db", "gain_reduction_db", "phase_deg", "crossover_rad_s", "loop"}
 
 
-def test_the_weak_bending_mode_fails_and_is_named(t30_pitch):
-    result, checks = t30_pitch
+def test_the_weak_bending_mode_fails_and_is_named(t100_pitch):
+    result, checks = t100_pitch
     entry = axis_summary(result, checks)
     flex = next(m for m in entry["margins"]["modes"] if m["name"] == "flex_1")
-    # 20 deg from -180 with the T30 design's 22 rad/s low-pass on the orbital vehicle, below the 30 deg required
+    # 11 deg from a critical point with the T100 design on the orbital vehicle, below the 30 deg required
     assert flex["stabilised"] == "phase" and flex["margin_deg"] < 30
     assert entry["verdict"] == FAIL and entry["robust"] is False
     assert any("flex_1 phase-stabilised margin" in line and "pitch loop" in line for line in entry["failed"])
+
+
+def test_the_retuned_t30_meets_every_margin(t30_pitch):
+    """T30's design retuned for the full uncertainty set: every margin and disk check of the pitch loop passes
+    (first bending mode 44 deg from a critical point, LOX slosh 42 deg, disk alpha 0.69)."""
+    result, checks = t30_pitch
+    entry = axis_summary(result, checks)
+    assert not entry["failed"] and entry["robust"] is True
+    flex = next(m for m in entry["margins"]["modes"] if m["name"] == "flex_1")
+    assert flex["stabilised"] == "phase" and flex["margin_deg"] >= 30
