@@ -119,8 +119,12 @@ def test_check_on_the_bundled_case_names_every_axis_that_misses_the_gate(classic
     exit 1, 349 passed, 0 waived, 109 failed (these 24 axes), JUnit failures="109" skipped="0", no check
     certified on the grid only (T280 lateral rp, 1960 before from a level taken from ``||M(0)||``, is now
     1.065, failing on its attained lower bound 1.056). T80, at max-Q, fails
-    only on its aerodynamic gain margin inside the 8 dB Nichols zone. The retuning of the other designs is
-    open work; this test makes any change of the verdict show. Then T350 under --strict, on the analysis the
+    only on its aerodynamic gain margin inside the 8 dB Nichols zone. Since then T30, T10 and T60 were retuned
+    (measured per slice by ``robustlv check cases/classic_lv --slices S --no-cache --workers 1``): T30 passes
+    every check on pitch and fails on lateral only its rp, 0.891 certified on the grid only (35 passed, 1 failed);
+    T60 passes margins, disk, np and rs and fails rp at 0.2 rad/s (34 passed, 2 failed); T10 still fails rs and
+    rp, no longer proven (32 passed, 4 failed). The retuning of the other designs is open work; this test makes
+    any change of the verdict show. Then T350 under --strict, on the analysis the
     run left in the cache: ignoring the design's LOX-slosh waiver changes nothing there (34 passed, 0 waived,
     0 failed; before the covering closed on T350 its rs and rp failed without the waiver)."""
     junit = tmp_path / "mu.xml"
@@ -128,8 +132,10 @@ def test_check_on_the_bundled_case_names_every_axis_that_misses_the_gate(classic
     out = capsys.readouterr().out.strip().splitlines()
     passed, waived, failed = (int(word) for word in re.findall(r"(\d+) (?:passed|waived|failed)", out[-1]))
     failing_axes = out[-1].split(" failed (")[1].rstrip(")").split(", ")
-    assert failing_axes == [f"{s} {a}" for s in ("T10", "T100", "T120", "T140", "T166", "T180", "T280", "T30",
-                                                 "T420", "T490", "T60", "T80") for a in ("lateral", "pitch")]
+    assert failing_axes == [f"{s} {a}" for s in ("T10", "T100", "T120", "T140", "T166", "T180", "T280") for a in
+                            ("lateral", "pitch")] + ["T30 lateral"] + [
+                               f"{s} {a}" for s in ("T420", "T490", "T60", "T80") for a in ("lateral", "pitch")]
+    assert [line.split()[2] for line in out if line.startswith("T30") and " FAIL" in line] == ["RP"]
     assert waived == 0 and not [line for line in out if "WAIVED" in line]
     assert not [line for line in out if line.startswith("T350") and " FAIL" in line]
     assert len([line for line in out if line.startswith("T350") and "certified upper bound" in line
