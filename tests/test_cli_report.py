@@ -122,7 +122,7 @@ def test_check_on_the_bundled_case_names_every_axis_that_misses_the_gate(classic
     only on its aerodynamic gain margin inside the 8 dB Nichols zone. Since then T30, T10 and T60 were retuned
     (measured per slice by ``robustlv check cases/classic_lv --slices S --no-cache --workers 1``): T30 passes
     every check on pitch and fails on lateral only its rp, 0.891 certified on the grid only (35 passed, 1 failed);
-    T60 passes margins, disk, np and rs and fails rp at 0.2 rad/s (34 passed, 2 failed); T10 still fails rs and
+    T60 passes margins, disk, np and rs and fails rp, 1.059 at 0.2 rad/s (34 passed, 2 failed); T10 still fails rs and
     rp, no longer proven (32 passed, 4 failed). The retuning of the other designs is open work; this test makes
     any change of the verdict show. Then T350 under --strict, on the analysis the
     run left in the cache: ignoring the design's LOX-slosh waiver changes nothing there (34 passed, 0 waived,
