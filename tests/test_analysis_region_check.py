@@ -5,7 +5,8 @@ signal names (python-control interconnection through the control layer),
 against :func:`robustlv.analysis.rebuilt_closed_loop`'s one-time channel; the
 analytic Routh-Hurwitz boundary of the 1 / m toy of test_uncertainty_rational;
 and, for the bundled T30 with the nine parameters its uncertainty set held
-when the issue measured it (lightly damped mode at 18.3 rad/s), the
+when the issue measured it and its design before the retuning (lightly damped mode at 18.3 rad/s;
+conftest.classic_t30_before_retuning), the
 first-order (secant) LFT the IFL workflow used to build, whose certified
 region holds unstable vertices of the rebuilt vehicle (about 1 % inside it).
 """
@@ -14,7 +15,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from conftest import CLASSIC_CASE
+from conftest import classic_t30_before_retuning
 from test_uncertainty_rational import ROUTH_DELTA, toy_setup
 
 from robustlv.analysis import largest_pole_real, rebuilt_closed_loop, region_check
@@ -24,7 +25,6 @@ from robustlv.analysis.rebuilt import Rebuilder
 from robustlv.analysis.robustness import ANALYSIS_MU_OPTIONS, frequency_grid, with_zero
 from robustlv.analysis.worst_case import vehicle_worst_case
 from robustlv.control.plant import analysis_vehicle
-from robustlv.data import load_case
 from robustlv.errors import RobustlvError
 from robustlv.mu import RealScalar
 from robustlv.uncertainty import PITCH, augmented_plant, dataset_at, extract_ifl, lower_lft, stacked, subsystem
@@ -38,7 +38,7 @@ nine-parameter box is sampled)."""
 
 @pytest.fixture(scope="module")
 def t30():
-    t30 = load_case(CLASSIC_CASE).slice("T30")
+    t30 = classic_t30_before_retuning()
     kept = tuple(p for p in t30.uncertainty_set.parameters if p.name in MEASURED_SET)
     assert len(kept) == len(MEASURED_SET)
     return dataclasses.replace(t30, uncertainty_set=dataclasses.replace(t30.uncertainty_set, parameters=kept))

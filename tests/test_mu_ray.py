@@ -227,16 +227,16 @@ def test_bad_input_is_refused():
 
 @pytest.fixture(scope="module")
 def early_flight():
-    """T30 of the bundled case: the pitch RS system, its blocks, and what the worst-case check needs."""
-    from conftest import CLASSIC_CASE
+    """T30 of the bundled case with its design before the retuning (conftest.classic_t30_before_retuning): the
+    pitch RS system, its blocks, and what the worst-case check needs."""
+    from conftest import classic_t30_before_retuning
 
     from robustlv.analysis import control_layer_close, performance_scaling
     from robustlv.analysis.robustness import performance_system
     from robustlv.control.plant import analysis_vehicle
-    from robustlv.data import load_case
     from robustlv.uncertainty import dataset_at, extract_ifl, subsystem
 
-    dataset = load_case(CLASSIC_CASE).slice("T30")
+    dataset = classic_t30_before_retuning()
     ifl = extract_ifl(dataset, dataset.uncertainty_set, build=analysis_vehicle)
     close = control_layer_close(dataset)
     loop = close(ifl.plant, [w for p in ifl.parameters for w in p.wire_inputs],
