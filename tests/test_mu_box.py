@@ -9,7 +9,7 @@ import pytest
 from test_mu_real import _brute_force_two_complex
 
 from robustlv.mu import BlockStructure, ComplexFull, MuOptions, RealScalar, mu
-from robustlv.mu.upper_box import TIGHTEN_REACH, box_certificate, box_tightened, partition_certified
+from robustlv.mu.upper_box import BOX_REACH, box_certificate, box_tightened, partition_certified
 
 TWO_REAL = BlockStructure.from_blocks([RealScalar(1), RealScalar(1)])
 
@@ -61,7 +61,7 @@ def test_tightened_upper_bounds_stop_at_the_exact_value_and_the_reach():
     exact = _brute_force_two_complex(m)
     dg = mu(m, [RealScalar(1), RealScalar(1)]).upper
     options = MuOptions()
-    levels = [dg / 1.1, exact * 0.99, dg / (1 + 2 * TIGHTEN_REACH)]
+    levels = [dg / 1.1, exact * 0.99, dg / (1 + 2 * BOX_REACH)]
     tightened = [box_tightened(TWO_REAL, m[None], [dg], level, options)[0] for level in levels]
     assert levels[0] > exact and tightened[0] == levels[0]
     # Below the exact value no certificate exists; past the reach none is attempted.

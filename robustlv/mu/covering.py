@@ -242,8 +242,7 @@ class _Cover:
         alternatives = self._alternatives(mp) if at_jump else ()
         box = None
         if upper[0] > self.peak and self.box_level is not None:
-            attempt = certificate_near(self.structure, mp[0], self.box_level, self.options, omega,
-                                       self.partitions).certificate
+            attempt = certificate_near(self.structure, mp[0], self.box_level, self.options, omega, self.partitions)
             if attempt.certified:
                 box = attempt
                 self.partitions.append((omega, attempt))

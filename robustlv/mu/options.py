@@ -6,35 +6,6 @@ from robustlv.mu.errors import MuError
 
 
 @dataclass(frozen=True)
-class BoxEffort:
-    """What a sweep may spend on the branch and bound over the real-parameter box (:mod:`robustlv.mu.upper_box`).
-
-    Attributes
-    ----------
-    budget : int
-        Most sub-boxes the branch and bound makes in one sweep, over all its frequencies and levels
-        (the rule that spends them: :func:`robustlv.mu.sweep.mu_sweep`, "Effort").
-    per_attempt : int
-        Most sub-boxes of one attempt (one frequency at one level); 0: no branch and bound.
-    """
-
-    budget: int
-    per_attempt: int
-
-
-EFFORTS = {
-    "fast": BoxEffort(budget=64, per_attempt=32),
-    "default": BoxEffort(budget=512, per_attempt=64),
-    "thorough": BoxEffort(budget=4096, per_attempt=256),
-}
-"""The ``effort`` presets of :class:`MuOptions`. ``"fast"`` keeps the attempt size the sweep had before the budget
-rule (32 sub-boxes) with 64 in all: on the seeded 14-parameter problem of ``tests/test_mu_box_budget.py``, where
-the D,G bound is 23 % above the lower bound, it leaves 8 %; ``"default"`` closes it to ``box_rtol`` (2.1 %; an
-external 14-parameter problem needed about 30 sub-boxes per frequency). A sub-box of a 14-parameter problem costs
-about 0.05 s at 150 fast iterations."""
-
-
-@dataclass(frozen=True)
 class MuOptions:
     """Tolerances and effort for the mu bounds and sweeps.
 
@@ -87,19 +58,10 @@ class MuOptions:
     box_rtol : float
         A sweep over a structure with real blocks tightens its D,G upper
         bounds by branch and bound over the real-parameter box
-        (:mod:`robustlv.mu.upper_box`) where they exceed the best lower bound
-        by more than this (relative): to this level, or to the lowest of the
-        levels ``1 + box_rtol 2^j`` times it certified within the budget
-        (:mod:`robustlv.mu.sweep`, "Effort").
-    effort : str
-        ``"fast"``, ``"default"`` or ``"thorough"``: the budget of that branch
-        and bound (:data:`EFFORTS`, :meth:`box_effort`).
-    box_max : int or None
-        Most sub-boxes of one attempt of that branch and bound (one frequency at
-        one level; 0: none); None takes the ``effort`` preset's.
-    box_budget : int or None
-        Most sub-boxes of that branch and bound in one sweep; None takes the
-        ``effort`` preset's.
+        (:mod:`robustlv.mu.upper_box`) at every frequency whose bound exceeds
+        the best lower bound by more than this (relative), to that level.
+    box_max : int
+        Most sub-boxes per frequency in that branch and bound (0: none).
     cover_rtol : float
         The covering of the frequency axis (:mod:`robustlv.mu.covering`) is
         at the largest bound evaluated times ``1 + cover_rtol``.
@@ -133,9 +95,7 @@ class MuOptions:
     cover_rtol: float = 5e-4
     cover_points: int = 200
     box_rtol: float = 0.02
-    effort: str = "default"
-    box_max: int | None = None
-    box_budget: int | None = None
+    box_max: int = 32
 
     def __post_init__(self):
         if self.sdp not in ("gap", "never", "always"):
@@ -149,18 +109,7 @@ class MuOptions:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a number in (0, 1).")
         for name in ("max_sdp", "upper_iterations", "lower_restarts", "lower_iterations",
                      "search_max_blocks", "search_starts", "peak_candidates", "max_refine", "sdp_max_size",
-                     "box_max", "box_budget", "cover_points"):
+                     "box_max", "cover_points"):
             value = getattr(self, name)
-            if value is None and name in ("box_max", "box_budget"):
-                continue
-            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            if not isinstance(value, int) or value < 0:
                 raise MuError(f"MuOptions.{name}: found {value!r}; expected a non-negative integer.")
-        if self.effort not in EFFORTS:
-            raise MuError(f"MuOptions.effort: found {self.effort!r}; expected one of "
-                          f"{', '.join(repr(name) for name in EFFORTS)}.")
-
-    def box_effort(self) -> BoxEffort:
-        """The box branch and bound's budget: the ``effort`` preset with ``box_max`` and ``box_budget`` where set."""
-        preset = EFFORTS[self.effort]
-        return BoxEffort(budget=preset.budget if self.box_budget is None else self.box_budget,
-                         per_attempt=preset.per_attempt if self.box_max is None else self.box_max)

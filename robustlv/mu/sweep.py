@@ -22,39 +22,9 @@ good scalings) and again over every frequency evaluated. A frequency whose
 cheap bound is below a refined one cannot hold the peak, so its bound is
 left as it is (certified, looser). Last, with real blocks, the frequencies
 whose D,G bound still exceeds the best lower bound by more than
-``box_rtol`` are certified at a lower level by branch and bound over the
+``box_rtol`` are certified at that level by branch and bound over the
 real-parameter box (:mod:`robustlv.mu.upper_box`), which goes below the D,G
 bound where that is conservative.
-
-Effort of that branch and bound (``options.box_effort()``: the ``effort``
-preset, or ``box_budget`` and ``box_max``). The gap of a frequency is
-``upper / peak_lower - 1``, its upper bound over the best verified lower bound
-of the sweep. Largest gap first, the frequency with the largest upper bound is
-certified at the lowest level ``peak_lower (1 + box_rtol 2^j)``, j = 0, 1, ...,
-not below the level already reached and below its D,G bound, that the branch
-and bound reaches within ``box_max`` sub-boxes (one attempt: one frequency,
-one level). The first frequency tries the levels from the highest down and
-stops at the first failure (a poor lower bound puts the low levels below mu,
-where every attempt fails and would spend its sub-boxes for nothing: the
-15-real, 1-complex frequency-response sweep of ``bench_mu.py``, lower bound a
-third of mu, spent 224 sub-boxes and 17 s going up); every later frequency
-tries them from the level reached up and stops at the first success. The
-level reached holds for every frequency after it (the peak is
-at least that level), and the new partition is tried as it is, with no new
-sub-box, on the frequencies above the level that have it as their nearest
-certified one. Every sub-box made counts against ``box_budget`` (sub-boxes of
-a partition started from are re-evaluated, not made). It stops when the gap
-at the peak is within ``box_rtol``, when the budget is spent, or when no level
-below a frequency's D,G bound is certified (that bound is then the peak). Each
-failure costs at most ``box_max`` sub-boxes of the budget. The covering of the axis
-below certifies the frequencies it adds at the level reached, at most
-``box_max`` sub-boxes each, outside the budget. The budget bounds the
-splitting, not the time: re-evaluating partitions at the other frequencies
-above the level and the covering's intervals of their sub-boxes are not
-counted, and they dominate where the gap spans a wide band (the 14-parameter
-problem of ``tests/test_mu_box_budget.py``: 75 sub-boxes made, about 400
-frequencies certified, 126 s against 7 s for the D,G bound alone on a
-loaded 2-core machine).
 
 For a model, the certificates of every frequency evaluated then cover the
 whole axis ``[0, inf]`` (:mod:`robustlv.mu.covering`): each holds on an
@@ -76,7 +46,7 @@ from numpy.typing import ArrayLike
 
 from robustlv.mu.axis_intervals import Realisation
 from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealScalar
-from robustlv.mu.bounds import StackBounds, as_structure, exact_upper, fast_upper, search_starts, stack_bounds
+from robustlv.mu.bounds import as_structure, exact_upper, fast_upper, search_starts, stack_bounds
 from robustlv.mu.certificate import certify
 from robustlv.mu.covering import ScaledPoint, cover_axis
 from robustlv.mu.errors import MuError
@@ -84,7 +54,7 @@ from robustlv.mu.frequency_response import frequency_response, response_function
 from robustlv.mu.lower import lower_bound, verified_lower
 from robustlv.mu.lower_search import local_search
 from robustlv.mu.options import MuOptions
-from robustlv.mu.upper_box import SPLIT_ITERATIONS, certificate_near, partition_certified
+from robustlv.mu.upper_box import certificate_near, partition_certified, within_reach
 from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of
 
 _CHUNK = 64
@@ -148,9 +118,6 @@ class MuSweep:
         ``"grid"`` for frequency-response data or a covering that did not close
         within ``options.cover_points`` added frequencies: then ``peak_upper``
         bounds mu at the frequencies evaluated only.
-    box_subboxes : int
-        Sub-boxes the sweep's box branch and bound made, against
-        ``options.box_effort().budget`` (module docstring, "Effort").
     """
 
     omega: np.ndarray
@@ -167,7 +134,6 @@ class MuSweep:
     box_partitions: tuple = ()
     intervals: tuple = ()
     certified: str = "grid"
-    box_subboxes: int = 0
 
 
 def _check_stable(system):
@@ -207,17 +173,18 @@ class _Points:
         self.d, self.g, self.warm, self.level, self.seeded = [], [], [], [], []
         self.state = []
 
-    def add(self, omega, matrix, bounds: StackBounds, level):
+    def add(self, omega, matrix, bounds, level):
+        upper, lower, d, g, delta, reached, state = bounds
         for i, w in enumerate(omega):
             self.omega.append(float(w))
             self.matrix.append(matrix[i])
-            self.upper.append(float(bounds.upper[i]))
-            self.lower.append(float(bounds.lower[i]))
-            self.delta.append(bounds.delta[i])
-            self.d.append(bounds.d[i])
-            self.g.append(bounds.g[i])
-            self.warm.append(tuple(part[i] for part in bounds.reached))
-            self.state.append(tuple(part[i] for part in bounds.state))
+            self.upper.append(float(upper[i]))
+            self.lower.append(float(lower[i]))
+            self.delta.append(delta[i])
+            self.d.append(d[i])
+            self.g.append(g[i])
+            self.warm.append(tuple(part[i] for part in reached))
+            self.state.append(tuple(part[i] for part in state))
             self.level.append(level)
             self.seeded.append(False)
 
@@ -330,7 +297,7 @@ def _between(points, structure, omega, matrix, options, left, right):
         for part, new in zip(reached, r_redo):
             part[chosen] = new[better]
     lower, delta, state = lower_bound(structure, matrix, upper, options, _stacked(points.state, left))
-    points.add(omega, matrix, StackBounds(upper, lower, d, g, delta, tuple(reached), state), 0)
+    points.add(omega, matrix, (upper, lower, d, g, delta, tuple(reached), state), 0)
 
 
 def _envelope(structure, m):
@@ -435,9 +402,9 @@ def mu_sweep(system: control.StateSpace | ArrayLike,
             if points.upper[top] > max(points.lower) * (1 + options.gap_rtol):
                 _search_lower(points, structure, top, fast)
         _refine(points, structure, options, max(points.lower), budget)
-    certificates, box_spent = {}, 0
-    if not structure.is_complex:
-        certificates, box_spent = _box_refine(points, structure, options)
+    certificates = {}
+    if not structure.is_complex and options.box_max:
+        certificates = _box_refine(points, structure, options)
     partitions = tuple(sorted(((points.omega[i], c) for i, c in certificates.items()), key=lambda pair: pair[0]))
     covering = None
     if matrix_at is not None:
@@ -462,7 +429,7 @@ def mu_sweep(system: control.StateSpace | ArrayLike,
                    points.delta[best], peak_upper, peak_upper_omega,
                    all_omega[order], all_upper[order], all_lower[order], partitions,
                    () if covering is None else covering.intervals,
-                   "axis" if covering is not None and covering.complete else "grid", box_subboxes=box_spent)
+                   "axis" if covering is not None and covering.complete else "grid")
 
 
 def _covering(points, structure, system, certificates, partitions, options, added, final):
@@ -495,10 +462,10 @@ def _add_known(points, structure, matrix_at, known, options):
 def _search_lower(points, structure, i, options):
     """Power iteration and local search for a perturbation at point ``i`` (its upper bound kept)."""
     floor = max(points.lower)
-    found = stack_bounds(structure, points.matrix[i][None], options, floor=floor, warm=points.warm_of([i]),
-                         iterations=1)
-    if found.lower[0] > points.lower[i]:
-        points.lower[i], points.delta[i] = float(found.lower[0]), found.delta[0]
+    _, low, _, _, dl, _, _ = stack_bounds(structure, points.matrix[i][None], options, floor=floor,
+                                          warm=points.warm_of([i]), iterations=1)
+    if low[0] > points.lower[i]:
+        points.lower[i], points.delta[i] = float(low[0]), dl[0]
 
 
 def _searched_grid(points, structure, options):
@@ -530,8 +497,7 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
     while True:
         count = _ZOOM_POINTS_COLD if cold else _ZOOM_POINTS_WARM
         w = np.linspace(lo, hi, count)
-        found = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
-        up, low = found.upper, found.lower
+        up, low, _, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
         cold = False
         if up.max() <= known:
             return
@@ -639,78 +605,46 @@ def _refine(points, structure, options, peak_lower, budget):
             return refines, exacts
 
 
-def box_levels(peak_lower, box_rtol, ceiling):
-    """The levels the box branch and bound tries, lowest first: ``peak_lower (1 + box_rtol 2^j)``, j = 0, 1, ...,
-    below ``ceiling`` (the D,G bound to improve on)."""
-    levels = []
-    excess = box_rtol
-    while peak_lower * (1 + excess) < ceiling:
-        levels.append(peak_lower * (1 + excess))
-        excess *= 2
-    return levels
-
-
 def _box_refine(points, structure, options):
-    """Branch and bound over the real-parameter box, largest gap first, within ``options.box_effort()``.
+    """Branch and bound over the real-parameter box where the D,G bound exceeds the best lower bound.
 
-    The rule (module docstring, "Effort"): the frequency with the largest upper bound (the largest gap
-    ``upper / peak_lower - 1`` to the best lower bound) is certified by
-    :func:`robustlv.mu.upper_box.certificate_near` at the lowest of the levels :func:`box_levels` that it
-    reaches within ``per_attempt`` sub-boxes (and the budget left): the first frequency from the highest level
-    down, to the first that fails; each later one from the current level up, to the first that passes. Each
-    attempt starts from the partition of the nearest frequency already certified, then from the whole box; the
-    partition is then tried as
-    it is on every other frequency above that level at once
-    (:func:`robustlv.mu.upper_box.partition_certified`, no new sub-box). The level only rises: the peak is at
-    least the level of any frequency. It stops when no upper bound exceeds the level, the budget is spent, or
-    no level below the frequency's D,G bound is certified (that bound then stands as the peak). Returns the
-    certificate of each point certified (by index) and the sub-boxes spent.
+    While the largest upper bound exceeds ``(1 + box_rtol)`` times the best
+    lower bound, that frequency is certified at this level by
+    :func:`robustlv.mu.upper_box.certificate_near`, starting from the
+    partition of the nearest frequency already certified (the same parameters
+    split there), then, if that fails, from the whole box; each new partition
+    is then tried as it is on every other frequency above the level at once
+    (:func:`robustlv.mu.upper_box.partition_certified`). It stops at the
+    first frequency not certified within ``box_max`` sub-boxes or whose bound
+    is not :func:`robustlv.mu.upper_box.within_reach` of the target, whose
+    D,G bound then stands as the peak upper bound. Returns the certificate of
+    each point certified (by index).
     """
-    effort = options.box_effort()
-    budget = effort.budget
+    target = max(points.lower) * (1 + options.box_rtol)
     certificates = {}
-    peak_lower = max(points.lower)
-    if not peak_lower > 0 or not effort.per_attempt:
-        return certificates, 0
-    level = peak_lower * (1 + options.box_rtol)
-    while budget >= 3:
+    if not target > 0:
+        return certificates
+    while True:
         upper = np.array(points.upper)
         top = int(np.argmax(upper))
-        if upper[top] <= level:
-            break
+        if not within_reach(upper[top], target):
+            return certificates
         mp = structure.pad(points.matrix[top][None])[0]
-        known = [(points.omega[i], c) for i, c in certificates.items()]
-        certificate = None
-        first = not certificates
-        candidates = [lv for lv in box_levels(peak_lower, options.box_rtol, upper[top]) if lv >= level]
-        for candidate in (candidates[::-1] if first else candidates):
-            attempt = certificate_near(structure, mp, candidate, options, points.omega[top], known,
-                                       max_boxes=min(effort.per_attempt, budget))
-            budget -= attempt.spent
-            if attempt.certificate.certified:
-                certificate, level = attempt.certificate, candidate
-                known = known + [(points.omega[top], certificate)]
-                if not first:
-                    break
-            elif first:
-                break
-            if budget < 3:
-                break
-        if certificate is None:
-            break
+        certificate = certificate_near(structure, mp, target, options, points.omega[top],
+                                       [(points.omega[i], c) for i, c in certificates.items()])
+        if not certificate.certified:
+            return certificates
         certificates[top] = certificate
-        points.upper[top] = float(level)
-        upper, omega = np.array(points.upper), np.array(points.omega)
-        certified = np.array(sorted(certificates))
-        nearest = certified[np.abs(omega[:, None] - omega[certified][None, :]).argmin(axis=1)]
-        rest = np.flatnonzero((upper > level) & (nearest == top))
+        points.upper[top] = float(target)
+        upper = np.array(points.upper)
+        rest = np.flatnonzero(within_reach(upper, target))
         if rest.size:
             passed = partition_certified(structure, structure.pad(np.stack([points.matrix[i] for i in rest])),
-                                         level, certificate, iterations=SPLIT_ITERATIONS, lmi_rtol=options.lmi_rtol)
+                                         target, certificate, iterations=options.upper_iterations,
+                                         lmi_rtol=options.lmi_rtol)
             for i in rest[passed]:
                 certificates[int(i)] = certificate
-                points.upper[i] = float(level)
-    return certificates, effort.budget - budget
+                points.upper[i] = float(target)
 
 
 def _refit(points, structure, batch, warm, iterations, lmi_rtol, level=1):

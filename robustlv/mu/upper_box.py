@@ -33,10 +33,9 @@ BOX_CANDIDATES = 5
 """Real blocks tried for each split (ranked by self-coupling)."""
 SPLIT_ITERATIONS = 12
 """Fast-bound iterations (warm from the parent box) that rank the trial splits."""
-TIGHTEN_REACH = 0.15
-"""Default ``reach`` of :func:`box_tightened`, which has no budget: the largest excess of a D,G bound over the
-level that it attempts (one split lowered the bundled max-Q slice's bound by 5 %). A sweep does not use it: it
-spends a budget of sub-boxes by the rule of :func:`robustlv.mu.sweep.mu_sweep` ("Effort")."""
+BOX_REACH = 0.15
+"""Largest excess of the D,G bound over the level to certify that is attempted (one split lowered the bundled
+max-Q slice's bound by 5 %, so a larger gap would need more sub-boxes than a sweep allows)."""
 SINGULAR_CENTRE = 1e-10
 """Smallest singular value of ``I - M C`` below which a sub-box centre counts as singular."""
 
@@ -185,55 +184,42 @@ def partition_certified(structure, mps, beta, certificate, *, iterations, lmi_rt
     return np.all(bounds.reshape(k, leaves) < 1, axis=1)
 
 
-def within_reach(upper, level, reach=TIGHTEN_REACH):
-    """Which bounds exceed ``level`` by at most ``reach`` (relative): those :func:`box_tightened` attempts."""
+def within_reach(upper, level):
+    """Which bounds exceed ``level`` by at most ``BOX_REACH``: those the box branch and bound attempts."""
     upper = np.asarray(upper)
-    return (upper > level) & (upper <= level * (1 + reach))
+    return (upper > level) & (upper <= level * (1 + BOX_REACH))
 
 
-@dataclass(frozen=True)
-class BoxAttempt:
-    """The outcome of :func:`certificate_near`: the last partition tried and the sub-boxes it made in all (a
-    partition started from is re-evaluated, not made: its sub-boxes are not counted)."""
-
-    certificate: BoxCertificate
-    spent: int
-
-
-def certificate_near(structure, mp, beta, options, omega=None, partitions=(), max_boxes=None):
-    """:func:`box_certificate` of ``mp`` at ``beta`` (``options.upper_iterations``; at most ``max_boxes``
-    sub-boxes, by default ``options.box_effort().per_attempt``) from the partition of the frequency of
-    ``partitions`` (frequency, certificate) nearest ``omega``, then, if that fails or there is none, from the
-    whole box. Returns a :class:`BoxAttempt`."""
-    max_boxes = options.box_effort().per_attempt if max_boxes is None else max_boxes
+def certificate_near(structure, mp, beta, options, omega=None, partitions=()):
+    """:func:`box_certificate` of ``mp`` at ``beta`` (``options.upper_iterations``, ``options.box_max``) from the
+    partition of the frequency of ``partitions`` (frequency, certificate) nearest ``omega``, then, if that fails or
+    there is none, from the whole box."""
     starts = [None]
     if partitions and omega is not None:
         known = np.array([w for w, _ in partitions])
         starts.insert(0, partitions[int(np.abs(known - omega).argmin())][1])
-    spent = 0
     for start in starts:
         certificate = box_certificate(structure, mp, beta, iterations=options.upper_iterations,
-                                      max_boxes=max_boxes, start=start, lmi_rtol=options.lmi_rtol)
-        spent += len(certificate.bounds) - (0 if start is None else len(start.bounds))
+                                      max_boxes=options.box_max, start=start, lmi_rtol=options.lmi_rtol)
         if certificate.certified:
             break
-    return BoxAttempt(certificate, spent)
+    return certificate
 
 
-def box_tightened(structure, m, upper, level, options, omega=None, partitions=(), reach=TIGHTEN_REACH):
+def box_tightened(structure, m, upper, level, options, omega=None, partitions=()):
     """``upper`` lowered to ``level`` for each matrix of the stack ``m`` (original size) whose D,G bound is
-    :func:`within_reach` of it (by ``reach``) and where :func:`certificate_near` certifies ``level`` within
-    ``options.box_effort().per_attempt`` sub-boxes (structures with real blocks only).
+    :func:`within_reach` of it and where :func:`certificate_near` certifies ``level`` within ``options.box_max``
+    sub-boxes (structures with real blocks only).
 
     ``partitions`` (a sweep's ``box_partitions``: frequency and certificate) and ``omega`` (the frequency of
     each matrix) start each attempt from the partition of the nearest frequency.
     """
     upper = np.array(upper, dtype=float)
-    if structure.is_complex or not options.box_effort().per_attempt or not level > 0:
+    if structure.is_complex or not options.box_max or not level > 0:
         return upper
     mp = structure.pad(m)
-    for i in np.flatnonzero(within_reach(upper, level, reach)):
+    for i in np.flatnonzero(within_reach(upper, level)):
         if certificate_near(structure, mp[i], level, options, None if omega is None else omega[i],
-                            partitions).certificate.certified:
+                            partitions).certified:
             upper[i] = level
     return upper
