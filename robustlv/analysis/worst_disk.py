@@ -16,7 +16,7 @@ The worst-case margin over the unit box is ``alpha_wc = 1 / gamma_wc``,
 when some combination destabilises the loop): a worst-case gain. By the main
 loop theorem (Packard and Doyle 1993), adding a complex scalar block
 ``delta_p`` on the channel (the disk's own perturbation) and scaling the
-channel by ``1 / gamma``,
+channel by ``1 / gamma``::
 
     mu_{Delta, delta_p}(diag(I, 1 / gamma) N(j w)) <= beta < 1
       =>  |F_u(N(j w), Delta)| <= gamma beta  for every Delta of the box
@@ -59,11 +59,11 @@ Two figures come out, as ``wcdiskmargin`` gives them:
 
 When the RS lower bound is at least 1 (a destabilising combination inside
 the box) the worst case is that combination, ``alpha`` 0: the rebuilt
-vehicle's own (:func:`robustlv.analysis.worst_case.vehicle_worst_case`) when
+vehicle's own (``robustlv.analysis.worst_case.vehicle_worst_case``) when
 its size is inside the box, otherwise the RS lower bound's.
 
 The combination is mapped back to the parameters
-(:func:`robustlv.analysis.worst_case.block_deltas`) and checked on the
+(``robustlv.analysis.worst_case.block_deltas``) and checked on the
 rebuilt vehicle like the RS worst case: the vehicle rebuilt at the deltas and
 the nominal flight control system, broken at the same demand, give
 ``rebuilt_alpha = 1 / ||S + c||_inf`` (0 when that loop closes unstably), the
