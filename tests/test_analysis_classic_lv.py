@@ -98,8 +98,10 @@ def test_max_q_worst_cases_on_the_rebuilt_vehicle(max_q, axis):
     and its own worst case, searched from there, destabilises it. The robust-performance worst case lies next to
     a stability crossing (a mode at 4.34 rad/s with damping 3.4e-4 on the rebuilt vehicle): the rebuilt
     vehicle's scaled peak gain there is 0.76 against mu_lower 0.91, and it loses stability 1.6 % further out
-    along the ray; not confirmed within 0.5 %, and said so. The peak gain is checked against a dense grid
-    around the mode (independent of ab13dd)."""
+    along the ray; not confirmed within 0.5 %, and said so. Since the slosh frequencies scale from standard
+    gravity the lateral RP worst case lies at 4.19 rad/s, where the rebuilt vehicle's peak gain is 0.30 and it
+    loses stability 8.1 % further out (measured): still not confirmed, and said so. The peak gain is checked
+    against a dense grid around the mode (independent of ab13dd)."""
     result = max_q.axes[axis]
     rs, rp = result.rs_worst_case, result.rp_worst_case
     dataset = load_case(CLASSIC_CASE).slice("T80")
@@ -112,7 +114,7 @@ def test_max_q_worst_cases_on_the_rebuilt_vehicle(max_q, axis):
     assert largest_pole_real(rebuilt_closed_loop(dataset, vehicle)) >= 0.0
 
     assert rp is not None and rp.rebuilt_pole_real < 0.0
-    assert rp.destabilising_scale is not None and abs(rp.destabilising_scale - 1.0) < 0.05
+    assert rp.destabilising_scale is not None and 1.0 < rp.destabilising_scale < 1.1
     assert rp.verified == (rp.performance_gain >= result.rp_peak.lower * (1 - 0.005)
                            or rp.destabilising_scale <= 1.005)
     rebuilt = rebuilt_closed_loop(dataset, {p.name: p.delta for p in rp.parameters})

@@ -111,43 +111,40 @@ def classic_case(tmp_path):
 
 def test_check_on_the_bundled_case_names_every_axis_that_misses_the_gate(classic_case, tmp_path, capsys):
     """The gate as a design review reads it (mu with whole-axis certificates, full-model and disk margins, the
-    rebuilt vehicle): on the orbital classic_lv every axis but T350's fails a check, each on a figure it names.
-    T350 passes every check on its own figures, its rs and rp on covered whole-axis bounds (pitch 0.9289 and
-    0.9771, lateral 0.9289 and 0.9289), so its design's waiver is not used and nothing is waived; before the
-    covering closed on T350 (near-integrator, box partitions) those four were certified on the grid only and
-    waived. Measured at the commit that fixed the covering by ``robustlv check cases/classic_lv --workers 2``:
-    exit 1, 349 passed, 0 waived, 109 failed (these 24 axes), JUnit failures="109" skipped="0", no check
-    certified on the grid only (T280 lateral rp, 1960 before from a level taken from ``||M(0)||``, is now
-    1.065, failing on its attained lower bound 1.056). T80, at max-Q, fails
-    only on its aerodynamic gain margin inside the 8 dB Nichols zone. Since then T30, T10 and T60 were retuned
-    (measured per slice by ``robustlv check cases/classic_lv --slices S --no-cache --workers 1``): T30 passes
-    every check on pitch and fails on lateral only its rp, 0.891 certified on the grid only (35 passed, 1 failed);
-    T60 passes margins, disk, np and rs and fails rp, 1.059 at 0.2 rad/s (34 passed, 2 failed); T10 still fails rs and
-    rp, no longer proven (32 passed, 4 failed). The retuning of the other designs is open work; this test makes
-    any change of the verdict show. Then T350 under --strict, on the analysis the
-    run left in the cache: ignoring the design's LOX-slosh waiver changes nothing there (34 passed, 0 waived,
-    0 failed; before the covering closed on T350 its rs and rp failed without the waiver)."""
+    rebuilt vehicle): on the orbital classic_lv, with the slosh frequencies scaled from standard gravity and
+    T10, T30 and T60 retuned for the full uncertainty sets, two slices pass. Measured at the commit that made
+    this test by ``robustlv check cases/classic_lv --workers 2``: exit 1, 362 passed, 1 waived, 95 failed
+    (these 22 axes), JUnit failures="95" skipped="1".
+
+    - T30 passes every check on both axes (its retuned design; it failed rs, rp, margins and disk before).
+    - T350 passes every check but its pitch rp, which straddles 1 (lower 0.9450, upper 1.0095: the LOX slosh,
+      4.95 rad/s, 2.9 % lower in frequency since the slosh scaling was corrected) and is waived by its design:
+      the LOX slosh mode is unstable in the linear model and is accepted by the non-linear pendulum-slosh
+      simulation with a 200 deg/s spin (``tests/test_sim_t350_slosh.py``, in the default suite). Under
+      --strict, on the analysis the run left in the cache, that check fails.
+    - T80, at max-Q, fails only its margins (the aerodynamic gain margin inside the 8 dB Nichols zone; the
+      design file records why raising the crossover out of it costs robust stability).
+
+    The retuning of the other designs is open work; this test makes any change of the verdict show."""
     junit = tmp_path / "mu.xml"
     assert main(["check", str(classic_case), "--junit", str(junit)]) == 1
     out = capsys.readouterr().out.strip().splitlines()
     passed, waived, failed = (int(word) for word in re.findall(r"(\d+) (?:passed|waived|failed)", out[-1]))
     failing_axes = out[-1].split(" failed (")[1].rstrip(")").split(", ")
-    assert failing_axes == [f"{s} {a}" for s in ("T10", "T100", "T120", "T140", "T166", "T180", "T280") for a in
-                            ("lateral", "pitch")] + ["T30 lateral"] + [
-                               f"{s} {a}" for s in ("T420", "T490", "T60", "T80") for a in ("lateral", "pitch")]
-    assert [line.split()[2] for line in out if line.startswith("T30") and " FAIL" in line] == ["RP"]
-    assert waived == 0 and not [line for line in out if "WAIVED" in line]
-    assert not [line for line in out if line.startswith("T350") and " FAIL" in line]
-    assert len([line for line in out if line.startswith("T350") and "certified upper bound" in line
-                and "at every frequency" in line]) == 6
+    assert failing_axes == [f"{s} {a}" for s in ("T10", "T100", "T120", "T140", "T166", "T180", "T280", "T420",
+                                                 "T490", "T60", "T80") for a in ("lateral", "pitch")]
+    assert not [line for line in out if line.startswith(("T30 ", "T350")) and " FAIL" in line]
+    waived_lines = [line for line in out if "WAIVED" in line]
+    assert waived == 1 and len(waived_lines) == 1
+    assert waived_lines[0].split()[:3] == ["T350", "pitch", "RP"] and "neither proven" in waived_lines[0]
     assert {line.split()[2] for line in out if line.startswith("T80") and " FAIL" in line} == {"MARGINS"}
-    assert f'failures="{failed}"' in junit.read_text() and 'skipped="0"' in junit.read_text()
+    assert f'failures="{failed}"' in junit.read_text() and f'skipped="{waived}"' in junit.read_text()
     assert passed > 0 and failed > 0
 
-    assert main(["check", str(classic_case), "--slices", "T350", "--strict"]) == 0
+    assert main(["check", str(classic_case), "--slices", "T350", "--strict"]) == 1
     out = capsys.readouterr().out.strip().splitlines()
-    assert out[-1] == "34 passed, 0 waived, 0 failed; T350 from the cache"
-    assert not [line for line in out[:-1] if " FAIL" in line or "WAIVED" in line]
+    assert out[-1] == "33 passed, 0 waived, 1 failed (T350 pitch); T350 from the cache"
+    assert [line.split()[:3] for line in out[:-1] if " FAIL" in line] == [["T350", "pitch", "RP"]]
 
 
 def test_check_fails_when_the_max_q_uncertainty_is_scaled_up(classic_case, capsys):
