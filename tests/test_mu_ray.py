@@ -25,6 +25,7 @@ from robustlv.mu import (
     ray_lower_bound,
 )
 from robustlv.mu.blocks import BlockStructure
+from robustlv.mu.bounds import exact_upper, fast_upper
 
 
 def oscillator(w, zeta, damping_gain=0.0, stiffness_gain=0.0, performance_gain=None):
@@ -253,13 +254,21 @@ def early_flight():
 
 
 def test_bundled_t30_pitch_robust_stability_ray_bound_is_tight(early_flight):
-    """Source: the exact D,G-scaling LMI (robustlv.mu.mu, sdp="always", cvxpy + Clarabel) at the ray's
-    frequency: the ray bound within 0.1 % of it."""
+    """Source: the exact D,G-scaling LMI (cvxpy + Clarabel, robustlv.mu.upper_lmi) at the ray's frequency, one
+    solve at 0.05 % above the ray bound: feasible there, its scalings certify (eigenvalue check) an upper bound
+    within 0.1 % of the ray bound (measured 0.013 %). A solve costs about 40 s here (a 41x41 complex LMI with 190
+    unknowns), so the test asks for the one that proves the claim rather than bisecting to the LMI's optimum."""
     system, blocks, ifl, loop, rebuild = early_flight
-    structure = [RealScalar(b.size) for b in blocks]
-    bound = ray_lower_bound(system, structure, omega=np.concatenate([[0.0], np.logspace(-1, np.log10(200), 60)]))
-    exact = mu(frequency_response(system, [bound.omega])[0], structure, options=MuOptions(sdp="always"))
-    assert exact.upper * (1 - 1e-3) <= bound.lower <= exact.upper * (1 + 1e-9)
+    structure = BlockStructure.from_blocks([RealScalar(b.size) for b in blocks])
+    bound = ray_lower_bound(system, structure.blocks,
+                            omega=np.concatenate([[0.0], np.logspace(-1, np.log10(200), 60)]))
+    mp = structure.pad(frequency_response(system, [bound.omega]))
+    options = MuOptions()
+    fast, d, g, _ = fast_upper(structure, mp, options.upper_iterations, None, options.lmi_rtol)
+    target = min(bound.lower * (1 + 5e-4), fast[0] * (1 - 1e-4))  # the fast bound is 0.07 % above the ray bound
+    exact, _, _ = exact_upper(structure, mp[0], d[0], g[0], bound.lower, fast[0], 1 - target / fast[0],
+                              options.lmi_rtol, max_solves=1)
+    assert exact * (1 - 1e-3) <= bound.lower <= exact * (1 + 1e-9)
 
 
 @pytest.mark.xfail(strict=True, reason="on the orbital classic_lv the rebuilt T30 vehicle is not unstable along the "

@@ -96,7 +96,7 @@ def fast_upper(structure, mp, iterations, warm=None, lmi_rtol=1e-9):
     return certify(mp, d, g, beta, lmi_rtol), d, g, reached
 
 
-def exact_upper(structure, mp, d, g, lower, upper, sdp_rtol, lmi_rtol):
+def exact_upper(structure, mp, d, g, lower, upper, sdp_rtol, lmi_rtol, max_solves=12):
     """The exact LMI for one padded matrix, solved on ``M`` scaled by its fast ``D``.
 
     With ``D = L L^H`` (block-diagonal, so commuting with Delta) the LMI for
@@ -104,7 +104,8 @@ def exact_upper(structure, mp, d, g, lower, upper, sdp_rtol, lmi_rtol):
     original one congruence-transformed by ``L^-1``: same feasible ``beta``,
     but the optimum is near ``Dt = I`` and the solver starts well
     conditioned. The bisection on ``beta`` starts from the fast bound
-    ``upper`` (already certified, with ``d``, ``g``) and ``lower``.
+    ``upper`` (already certified, with ``d``, ``g``) and ``lower``, for at
+    most ``max_solves`` SDP solves (:func:`robustlv.mu.upper_lmi.upper_bound_lmi`).
 
     Returns
     -------
@@ -114,7 +115,7 @@ def exact_upper(structure, mp, d, g, lower, upper, sdp_rtol, lmi_rtol):
     chol = np.linalg.cholesky(0.5 * (d + d.conj().T))
     chol_inv = np.linalg.inv(chol)
     mt = chol.conj().T @ mp @ chol_inv.conj().T
-    beta, d_t, g_t = upper_bound_lmi(structure, mt, lower, upper, sdp_rtol)
+    beta, d_t, g_t = upper_bound_lmi(structure, mt, lower, upper, sdp_rtol, max_solves)
     if d_t is None:
         return upper, d, g
     d_new = chol @ d_t @ chol.conj().T
