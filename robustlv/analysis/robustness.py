@@ -235,7 +235,7 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
                   close: Callable[..., control.StateSpace] | None = None, loops: SliceLoops | None = None,
                   samples: int = 16, seed: int = 0, region: bool = True, margins: bool = False,
                   sensitivity: bool = True, worst_disk: bool = True, options: MuOptions = ANALYSIS_MU_OPTIONS,
-                  **build_options: object) -> SliceRobustness:
+                  axes: Sequence[str] = AXES, **build_options: object) -> SliceRobustness:
     """Robustness of one time slice: NP, RS, RP per axis, worst cases and a sampling check.
 
     Parameters
@@ -278,6 +278,10 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
         it), which no gate reads (about 7 s of CPU a slice at max-Q).
     options : MuOptions
         Effort of the sweeps; default ``ANALYSIS_MU_OPTIONS``.
+    axes : sequence of {"pitch", "lateral"}
+        The axes analysed (default both; ``SliceRobustness.axes`` holds these). Each axis's sweeps, worst cases,
+        region check and margins depend on that axis alone, so an axis analysed alone gives the figures it has in
+        the analysis of both; the sampling check draws the parameters of the axes analysed.
     **build_options
         Passed to ``build`` (``slosh``, ``flex``, ``twd``, ``n_modes``).
 
@@ -290,6 +294,10 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
     RobustlvError
         If the slice has no uncertainty set or its nominal closed loop is unstable.
     """
+    unknown = [axis for axis in axes if axis not in AXES]
+    if unknown or not axes:
+        raise RobustlvError(f"slice {dataset.name}: found axes {list(axes)}; expected one or more of "
+                            f"{', '.join(AXES)}.")
     build = analysis_vehicle if build is None else build
     if loops is None and (close is None or margins):
         loops = slice_loops(dataset)
@@ -312,7 +320,7 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
 
     rebuild = Rebuilder(dataset, ifl.parameters, build=build, close=close, **build_options)
     axes = {axis: analyse_axis(axis, loop, ifl, scaling, omega, rebuild, options=options, sensitivity=sensitivity)
-            for axis in AXES}
+            for axis in axes}
     if region:
         axes = with_region_checks(dataset, ifl, axes, rebuild, seed=seed)
     if margins:

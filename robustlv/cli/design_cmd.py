@@ -79,24 +79,28 @@ def _format_axis(label, iteration):
     return lines
 
 
-def mu_lines(dataset):
-    """The robust stability and performance peaks of ``dataset`` per axis, as lines (a task: see
+def mu_lines(dataset, axis):
+    """The robust stability and performance peaks of one axis of ``dataset``, as a line (a task: see
     :func:`robustness_lines`): the certified sweeps and their worst cases, without the region check and the
     sensitivity ranking, which a weight iteration does not show (``robustlv check`` and the report run them)."""
     try:
-        result = analyse_slice(dataset, samples=0, region=False, sensitivity=False)
+        result = analyse_slice(dataset, samples=0, region=False, sensitivity=False, axes=(axis,))
     except RobustlvError as exc:
-        return [f"  robustness: not analysed ({exc})"]
-    return [f"  {axis}: RS mu {a.rs_peak.upper:.4g} at {a.rs_peak.frequency_rad_s:.3g} rad/s, "
-            f"RP mu {a.rp_peak.upper:.4g} at {a.rp_peak.frequency_rad_s:.3g} rad/s" for axis, a in result.axes.items()]
+        return f"  {axis}: not analysed ({exc})"
+    a = result.axes[axis]
+    return (f"  {axis}: RS mu {a.rs_peak.upper:.4g} at {a.rs_peak.frequency_rad_s:.3g} rad/s, "
+            f"RP mu {a.rp_peak.upper:.4g} at {a.rp_peak.frequency_rad_s:.3g} rad/s")
 
 
 def robustness_lines(before, after, args):
-    """:func:`mu_lines` of the ``before`` and ``after`` datasets, run as two tasks (in parallel, cached)."""
-    tasks = [Task(label=label, function=mu_lines, args=(dataset,), key=content_key("design.mu_lines", dataset))
-             for label, dataset in (("before", before), ("after", after))]
-    before, after = (o.value for o in run_tasks(tasks, unit="designs", **run_options(args)))
-    return ["robustness before:"] + before + ["robustness after:"] + after
+    """:func:`mu_lines` of each axis of the ``before`` and ``after`` datasets, run as four tasks (in parallel,
+    cached): with ``before`` from the cache, the two axes of ``after`` run side by side."""
+    runs = [(label, dataset, axis) for label, dataset in (("before", before), ("after", after)) for axis in AXES]
+    tasks = [Task(label=f"{label} {axis}", function=mu_lines, args=(dataset, axis),
+                  key=content_key("design.mu_lines", dataset, axis)) for label, dataset, axis in runs]
+    lines = {o.label: o.value for o in run_tasks(tasks, unit="designs", **run_options(args))}
+    return [text for label in ("before", "after")
+            for text in [f"robustness {label}:"] + [lines[f"{label} {axis}"] for axis in AXES]]
 
 
 def run(args):
