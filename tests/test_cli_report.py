@@ -148,10 +148,12 @@ def test_check_on_the_bundled_case_names_every_axis_that_misses_the_gate(classic
 
 
 def test_check_fails_when_the_max_q_uncertainty_is_scaled_up(classic_case, capsys):
-    assert main(["check", str(classic_case), "--slices", "T80", "--criteria", "rs",
+    """``--axes pitch`` analyses the pitch axis only: every line judged is a pitch line."""
+    assert main(["check", str(classic_case), "--slices", "T80", "--axes", "pitch", "--criteria", "rs",
                  "--scale-uncertainty", "2"]) == 1
-    summary_line = capsys.readouterr().out.strip().splitlines()[-1]
-    assert "failed (T80" in summary_line and ("pitch" in summary_line or "lateral" in summary_line)
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out[-1].endswith("failed (T80 pitch)")
+    assert {line.split()[1] for line in out[:-1]} == {"pitch"} and {line.split()[2] for line in out[:-1]} == {"RS"}
 
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")

@@ -56,6 +56,7 @@ def test_an_option_or_the_version_changes_the_key(mini_case, monkeypatch):
     assert t10_key(mini_case, scale_uncertainty=2.0) != before
     assert t10_key(mini_case, points=POINTS + 1) != before
     assert t10_key(mini_case, with_pages=True) != before
+    assert t10_key(mini_case, axes=("pitch",)) != before
     monkeypatch.setattr(robustlv, "__version__", "99.0")
     assert t10_key(mini_case) != before
 

@@ -61,7 +61,7 @@ def run(args):
     names = select_slices(case, args.slices)
     checks, lines = [], []
     runs = slice_runs(case, names, scale_uncertainty=args.scale_uncertainty, with_pages=False, points=args.points,
-                      **run_options(args))
+                      axes=tuple(a for a in AXES if a in args.axes), **run_options(args))
     for result in (run.value for run in runs):
         if result.error:
             lines.append(f"{result.name:<6} not analysed: {result.error}  FAIL")

@@ -19,6 +19,7 @@ from robustlv.control.slice_analysis import (
     slice_loops,
     write_slice_plots,
 )
+from robustlv.data.design import AXES
 from robustlv.errors import RobustlvError
 from robustlv.mu.errors import MuError
 from robustlv.report.verdict import axis_verdict, checks_of, robust
@@ -73,9 +74,10 @@ class SliceOutcome:
         return self.error is None and robust(self.checks)
 
 
-def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True, points=REPORT_POINTS, options=ANALYSIS_MU_OPTIONS):
-    """Analyse one slice for the report (see :class:`SliceOutcome`) on ``points`` frequencies; with ``plots``
-    (the slice page), also the loop plots, the parameters' ranking by their effect on the peaks and the
+def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True, points=REPORT_POINTS, options=ANALYSIS_MU_OPTIONS,
+                   axes=AXES):
+    """Analyse the ``axes`` of one slice for the report (see :class:`SliceOutcome`) on ``points`` frequencies; with
+    ``plots`` (the slice page), also the loop plots, the parameters' ranking by their effect on the peaks and the
     worst-case disk margins, which ``robustlv check`` neither shows nor gates."""
     loops, loop_plots, size = None, {}, {}
     try:
@@ -91,7 +93,7 @@ def evaluate_slice(dataset, *, scale_uncertainty=1.0, plots=True, points=REPORT_
         omega = frequency_grid(dataset, points=points)
         robustness = analyse_slice(dataset, scale_uncertainty=scale_uncertainty, omega=omega, options=options,
                                    loops=built, margins=True, sensitivity=plots,
-                                   worst_disk=plots)
+                                   worst_disk=plots, axes=axes)
     except (RobustlvError, MuError) as exc:
         return SliceOutcome(dataset=dataset, robustness=None, loops=loops, loop_plots=loop_plots,
                             model_size=size, error=str(exc))

@@ -2,6 +2,7 @@
 
 import dataclasses
 
+from robustlv.data.design import AXES
 from robustlv.report.evaluate import REPORT_POINTS, evaluate_slice
 from robustlv.report.slice_page import slice_page
 from robustlv.report.summary import slice_summary
@@ -31,10 +32,11 @@ class SliceResult:
         return self.error is None and robust(self.checks)
 
 
-def slice_job(dataset, case_name, scale_uncertainty, with_page, points, montecarlo=None):
-    """Evaluate one slice (a task, run by a worker): its :class:`SliceResult`; ``montecarlo`` is the slice's
-    entry of a ``montecarlo.json`` to show on its page."""
-    outcome = evaluate_slice(dataset, scale_uncertainty=scale_uncertainty, plots=with_page, points=points)
+def slice_job(dataset, case_name, scale_uncertainty, with_page, points, axes, montecarlo=None):
+    """Evaluate the ``axes`` of one slice (a task, run by a worker): its :class:`SliceResult`; ``montecarlo`` is the
+    slice's entry of a ``montecarlo.json`` to show on its page."""
+    outcome = evaluate_slice(dataset, scale_uncertainty=scale_uncertainty, plots=with_page, points=points,
+                             axes=axes)
     return SliceResult(name=dataset.name, checks=outcome.checks, summary=slice_summary(outcome),
                        error=outcome.error, html=slice_page(outcome, case_name, montecarlo) if with_page else None)
 
@@ -50,13 +52,15 @@ def longest_first(case, names):
     return sorted(names, key=parameters, reverse=True)
 
 
-def slice_tasks(case, names, *, scale_uncertainty=1.0, with_pages=True, points=REPORT_POINTS, montecarlo=None):
+def slice_tasks(case, names, *, scale_uncertainty=1.0, with_pages=True, points=REPORT_POINTS, montecarlo=None,
+                axes=AXES):
     """One :class:`~robustlv.runner.Task` per slice of ``names``, longest first, each carrying the slice's
     dataset as loaded (includes, flex modes, uncertainty set and design) and keyed by it and the options
-    (``montecarlo``: slice name to its ``montecarlo.json`` entry, shown on its page)."""
+    (``montecarlo``: slice name to its ``montecarlo.json`` entry, shown on its page; ``axes``: the axes
+    analysed)."""
     tasks = []
     for name in longest_first(case, names):
-        args = (case.slice(name), case.name, float(scale_uncertainty), bool(with_pages), int(points))
+        args = (case.slice(name), case.name, float(scale_uncertainty), bool(with_pages), int(points), tuple(axes))
         if montecarlo is not None and with_pages:
             args += (montecarlo.get(name),)
         tasks.append(Task(label=name, function=slice_job, args=args, key=content_key("report.slice_job", *args)))
@@ -64,11 +68,12 @@ def slice_tasks(case, names, *, scale_uncertainty=1.0, with_pages=True, points=R
 
 
 def slice_runs(case, names, *, scale_uncertainty=1.0, with_pages=True, workers=None, points=REPORT_POINTS,
-               scheduler=None, cache=None, montecarlo=None):
+               scheduler=None, cache=None, montecarlo=None, axes=AXES):
     """:func:`run_slices` with each result's origin: :class:`~robustlv.runner.Outcome` records in the order of
-    ``names`` (``from_cache`` says which slices came from the cache); ``montecarlo`` as :func:`slice_tasks`."""
+    ``names`` (``from_cache`` says which slices came from the cache); ``montecarlo`` and ``axes`` as
+    :func:`slice_tasks`."""
     tasks = slice_tasks(case, names, scale_uncertainty=scale_uncertainty, with_pages=with_pages, points=points,
-                        montecarlo=montecarlo)
+                        montecarlo=montecarlo, axes=axes)
     outcomes = {o.label: o for o in run_tasks(tasks, scheduler=scheduler, workers=workers, cache=cache)}
     return [outcomes[name] for name in names]
 
