@@ -125,7 +125,34 @@ def exact_upper(structure, mp, d, g, lower, upper, sdp_rtol, lmi_rtol):
     return upper, d, g
 
 
-def stack_bounds(structure, m, options, warm=None, floor=0.0, iterations=None, lower_warm=None):
+@dataclass(frozen=True)
+class StackBounds:
+    """Certified bounds of a stack of k matrices with what a sweep reuses (:func:`stack_bounds`).
+
+    Attributes
+    ----------
+    upper, lower : ndarray (k,)
+        Certified upper bound and verified lower bound of each matrix.
+    d, g : ndarray (k, N, N)
+        Padded ``D`` and ``G`` certifying ``upper`` (see :class:`MuBounds`).
+    delta : ndarray (k, sum rows, sum cols)
+        Perturbation attaining ``lower``.
+    reached : tuple of ndarray
+        Warm start of the fast upper bound reached (:func:`robustlv.mu.upper_fast.upper_bound_fast`).
+    state : tuple of ndarray
+        State of the power iteration (:func:`robustlv.mu.lower.lower_bound`).
+    """
+
+    upper: np.ndarray
+    lower: np.ndarray
+    d: np.ndarray
+    g: np.ndarray
+    delta: np.ndarray
+    reached: tuple
+    state: tuple
+
+
+def stack_bounds(structure, m, options, warm=None, floor=0.0, iterations=None, lower_warm=None) -> StackBounds:
     """Bounds for a stack (k, n, m) of original-size matrices; see :func:`mu`.
 
     ``warm`` is a warm start of the fast upper bound, ``iterations`` its
@@ -133,9 +160,7 @@ def stack_bounds(structure, m, options, warm=None, floor=0.0, iterations=None, l
     the power iteration (see :func:`robustlv.mu.lower.lower_bound`). The real-parameter search and the exact LMI
     run only where the gap exceeds ``options.gap_rtol`` and the fast upper
     bound exceeds ``floor`` (in a sweep, the best lower bound so far:
-    elsewhere the peak cannot be). Returns the bounds, padded ``D``, ``G``,
-    the perturbations, the upper bound's warm start reached and the power
-    iteration's state.
+    elsewhere the peak cannot be).
     """
     mp = structure.pad(m)
     iterations = options.upper_iterations if iterations is None else iterations
@@ -157,7 +182,7 @@ def stack_bounds(structure, m, options, warm=None, floor=0.0, iterations=None, l
         for i in order:
             upper[i], d[i], g[i] = exact_upper(structure, mp[i], d[i], g[i], lower[i], upper[i],
                                                options.sdp_rtol, options.lmi_rtol)
-    return upper, lower, d, g, delta, reached, state
+    return StackBounds(upper, lower, d, g, delta, reached, state)
 
 
 def mu(matrix: ArrayLike, blocks: BlockStructure | Sequence[RealScalar | ComplexScalar | ComplexFull] | ArrayLike, *,
@@ -211,9 +236,9 @@ def mu(matrix: ArrayLike, blocks: BlockStructure | Sequence[RealScalar | Complex
     stack = array[None] if single else array
     if stack.shape[0] == 0:
         raise MuError("M: found an empty stack (k = 0); expected at least one matrix.")
-    upper, lower, d, g, delta, _, _ = stack_bounds(structure, stack, options)
-    d_left, d_right, g_orig = structure.unpad_scalings(d, g)
+    bounds = stack_bounds(structure, stack, options)
+    d_left, d_right, g_orig = structure.unpad_scalings(bounds.d, bounds.g)
     if single:
-        return MuBounds(float(upper[0]), float(lower[0]), d_left[0], d_right[0], g_orig[0],
-                        delta[0], structure)
-    return MuBounds(upper, lower, d_left, d_right, g_orig, delta, structure)
+        return MuBounds(float(bounds.upper[0]), float(bounds.lower[0]), d_left[0], d_right[0], g_orig[0],
+                        bounds.delta[0], structure)
+    return MuBounds(bounds.upper, bounds.lower, d_left, d_right, g_orig, bounds.delta, structure)

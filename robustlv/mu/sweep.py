@@ -46,7 +46,7 @@ from numpy.typing import ArrayLike
 
 from robustlv.mu.axis_intervals import Realisation
 from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealScalar
-from robustlv.mu.bounds import as_structure, exact_upper, fast_upper, search_starts, stack_bounds
+from robustlv.mu.bounds import StackBounds, as_structure, exact_upper, fast_upper, search_starts, stack_bounds
 from robustlv.mu.certificate import certify
 from robustlv.mu.covering import ScaledPoint, cover_axis
 from robustlv.mu.errors import MuError
@@ -173,18 +173,17 @@ class _Points:
         self.d, self.g, self.warm, self.level, self.seeded = [], [], [], [], []
         self.state = []
 
-    def add(self, omega, matrix, bounds, level):
-        upper, lower, d, g, delta, reached, state = bounds
+    def add(self, omega, matrix, bounds: StackBounds, level):
         for i, w in enumerate(omega):
             self.omega.append(float(w))
             self.matrix.append(matrix[i])
-            self.upper.append(float(upper[i]))
-            self.lower.append(float(lower[i]))
-            self.delta.append(delta[i])
-            self.d.append(d[i])
-            self.g.append(g[i])
-            self.warm.append(tuple(part[i] for part in reached))
-            self.state.append(tuple(part[i] for part in state))
+            self.upper.append(float(bounds.upper[i]))
+            self.lower.append(float(bounds.lower[i]))
+            self.delta.append(bounds.delta[i])
+            self.d.append(bounds.d[i])
+            self.g.append(bounds.g[i])
+            self.warm.append(tuple(part[i] for part in bounds.reached))
+            self.state.append(tuple(part[i] for part in bounds.state))
             self.level.append(level)
             self.seeded.append(False)
 
@@ -297,7 +296,7 @@ def _between(points, structure, omega, matrix, options, left, right):
         for part, new in zip(reached, r_redo):
             part[chosen] = new[better]
     lower, delta, state = lower_bound(structure, matrix, upper, options, _stacked(points.state, left))
-    points.add(omega, matrix, (upper, lower, d, g, delta, tuple(reached), state), 0)
+    points.add(omega, matrix, StackBounds(upper, lower, d, g, delta, tuple(reached), state), 0)
 
 
 def _envelope(structure, m):
@@ -462,10 +461,10 @@ def _add_known(points, structure, matrix_at, known, options):
 def _search_lower(points, structure, i, options):
     """Power iteration and local search for a perturbation at point ``i`` (its upper bound kept)."""
     floor = max(points.lower)
-    _, low, _, _, dl, _, _ = stack_bounds(structure, points.matrix[i][None], options, floor=floor,
-                                          warm=points.warm_of([i]), iterations=1)
-    if low[0] > points.lower[i]:
-        points.lower[i], points.delta[i] = float(low[0]), dl[0]
+    found = stack_bounds(structure, points.matrix[i][None], options, floor=floor, warm=points.warm_of([i]),
+                         iterations=1)
+    if found.lower[0] > points.lower[i]:
+        points.lower[i], points.delta[i] = float(found.lower[0]), found.delta[0]
 
 
 def _searched_grid(points, structure, options):
@@ -497,7 +496,8 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
     while True:
         count = _ZOOM_POINTS_COLD if cold else _ZOOM_POINTS_WARM
         w = np.linspace(lo, hi, count)
-        up, low, _, _, _, _, _ = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
+        found = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
+        up, low = found.upper, found.lower
         cold = False
         if up.max() <= known:
             return
