@@ -33,6 +33,13 @@ a bound above every one known (a peak the grid and the search missed) the
 peak is zoomed in on there and the covering runs again (at most
 ``COVER_ROUNDS`` times). 0 rad/s is evaluated with the grid, as the covering
 starts there.
+
+:func:`mu_sweep` runs these as stages over one record per frequency evaluated
+(:class:`robustlv.mu.evaluated.EvaluatedFrequencies`): the grid bounds
+(``_grid_bounds``), the branch and bound over frequency
+(:func:`robustlv.mu.refine.refine_upper`), the peak search around the grid's
+candidates (``_peak_search``), the box refinement (``_box_refine``) and the
+covering (``_cover``).
 """
 
 from __future__ import annotations
@@ -46,26 +53,24 @@ from numpy.typing import ArrayLike
 
 from robustlv.mu.axis_intervals import Realisation
 from robustlv.mu.blocks import BlockStructure, ComplexFull, ComplexScalar, RealScalar
-from robustlv.mu.bounds import StackBounds, as_structure, exact_upper, fast_upper, search_starts, stack_bounds
+from robustlv.mu.bounds import StackBounds, as_structure, fast_upper, search_starts, stack_bounds
 from robustlv.mu.certificate import certify
 from robustlv.mu.covering import ScaledPoint, cover_axis
 from robustlv.mu.errors import MuError
+from robustlv.mu.evaluated import EvaluatedFrequencies
 from robustlv.mu.frequency_response import frequency_response, response_function
 from robustlv.mu.lower import lower_bound, verified_lower
 from robustlv.mu.lower_search import local_search
 from robustlv.mu.options import MuOptions
+from robustlv.mu.refine import RefineBudget, refine_upper
 from robustlv.mu.upper_box import certificate_near, partition_certified, within_reach
-from robustlv.mu.upper_fast import osborne_scaling, scaled_bound, warm_start_of
+from robustlv.mu.upper_fast import osborne_scaling, scaled_bound
 
 _CHUNK = 64
 _COLD_STRIDE_FINE = 32
 _COLD_STRIDE_COARSE = 8
 _ZOOM_POINTS_COLD = 17
 _ZOOM_POINTS_WARM = 9
-_REFINE_BATCH = 8
-_SEED_BATCH = 32
-_SEED_RTOL = 1e-2
-_DEEP = 10
 BETWEEN_SPAN = 1.05
 """Largest ratio of the two neighbours' frequencies for which a grid point takes their scalings as they are
 (``_between``; the analysis grid's is 1.04)."""
@@ -160,66 +165,18 @@ def _check_omega(omega):
     return omega
 
 
-class _Points:
-    """Every frequency a sweep evaluated: matrix, bounds, scalings, warm start, effort.
-
-    ``level`` is the effort spent on the upper bound: 0 cheap, 1 the full fast
-    optimisation (cold, or from a nearby exact solution: then ``seeded``), 2
-    the exact LMI (or, above ``sdp_max_size``, ten times the fast iterations).
-    """
-
-    def __init__(self):
-        self.omega, self.matrix, self.upper, self.lower, self.delta = [], [], [], [], []
-        self.d, self.g, self.warm, self.level, self.seeded = [], [], [], [], []
-        self.state = []
-
-    def add(self, omega, matrix, bounds: StackBounds, level):
-        for i, w in enumerate(omega):
-            self.omega.append(float(w))
-            self.matrix.append(matrix[i])
-            self.upper.append(float(bounds.upper[i]))
-            self.lower.append(float(bounds.lower[i]))
-            self.delta.append(bounds.delta[i])
-            self.d.append(bounds.d[i])
-            self.g.append(bounds.g[i])
-            self.warm.append(tuple(part[i] for part in bounds.reached))
-            self.state.append(tuple(part[i] for part in bounds.state))
-            self.level.append(level)
-            self.seeded.append(False)
-
-    def warm_near(self, omega):
-        """Warm starts (upper bound, power iteration) of each frequency from the nearest one evaluated."""
-        known = np.array(self.omega)
-        nearest = np.abs(known[None, :] - np.asarray(omega)[:, None]).argmin(axis=1)
-        return self.warm_of(nearest), _stacked(self.state, nearest)
-
-    def warm_of(self, index):
-        return _stacked(self.warm, index)
-
-    def improve(self, i, upper, d, g, warm, level):
-        """Keep the smaller of two certified bounds at point ``i``."""
-        if upper < self.upper[i]:
-            self.upper[i], self.d[i], self.g[i], self.warm[i] = float(upper), d, g, warm
-        self.level[i] = max(self.level[i], level)
-
-
-def _stacked(per_point, index):
-    return tuple(np.stack([per_point[i][j] for i in index]) for j in range(len(per_point[0])))
-
-
 def _cheap_iterations(options):
     return max(1, round(options.grid_effort * options.upper_iterations))
 
 
 def _evaluate(points, structure, omega, matrix, options, floor=np.inf, cold=False):
-    """Bounds at new frequencies: cheap, warm started from their nearest neighbours
-    (``cold``: the full fast optimisation from Osborne balancing)."""
-    warm, state = (None, None) if cold or not points.omega else points.warm_near(omega)
+    """Records of new frequencies: bounds warm started from their nearest neighbours, cheap (``cold``: the full
+    fast optimisation from Osborne balancing); returns their indices."""
+    warm, state = (None, None) if cold or not len(points) else points.warm_near(omega)
     iterations = options.upper_iterations if warm is None else _cheap_iterations(options)
     bounds = stack_bounds(structure, matrix, options, warm=warm, floor=floor, iterations=iterations,
                           lower_warm=state)
-    points.add(omega, matrix, bounds, 0)
-    return bounds
+    return points.add(omega, matrix, bounds)
 
 
 def _grid_bounds(points, structure, omega, m, options, progress):
@@ -230,9 +187,8 @@ def _grid_bounds(points, structure, omega, m, options, progress):
     evaluated, warm started from their nearest neighbour, so a warm start is
     never more than the current stride away; the last pass (every other
     frequency) takes the better of its two neighbours' scalings as they are
-    (``_between``). Returns the index in ``points`` of each grid
-    frequency. The real-parameter search is left to :func:`_searched_grid`
-    (``floor`` inf).
+    (``_between``). Returns the index of each grid frequency's record. The
+    real-parameter search is left to :func:`_searched_grid` (``floor`` inf).
     """
     k = m.shape[0]
     position = np.full(k, -1)
@@ -250,12 +206,10 @@ def _grid_bounds(points, structure, omega, m, options, progress):
                 fine[inside] = omega[idx[inside] + 1] <= BETWEEN_SPAN * omega[idx[inside] - 1]
             between, rest = idx[fine], idx[~fine]
             if between.size:
-                _between(points, structure, omega[between], m[between], options, position[between - 1],
-                         position[between + 1])
-                position[between] = len(points.omega) - between.size + np.arange(between.size)
+                position[between] = _between(points, structure, omega[between], m[between], options,
+                                             position[between - 1], position[between + 1])
             if rest.size:
-                _evaluate(points, structure, omega[rest], m[rest], options, cold=stride == first)
-                position[rest] = len(points.omega) - rest.size + np.arange(rest.size)
+                position[rest] = _evaluate(points, structure, omega[rest], m[rest], options, cold=stride == first)
             if progress is not None:
                 progress(int((position >= 0).sum()), k)
         stride = max(stride // 2, 1)
@@ -263,7 +217,7 @@ def _grid_bounds(points, structure, omega, m, options, progress):
 
 
 def _between(points, structure, omega, matrix, options, left, right):
-    """Bounds between evaluated frequencies ``left`` and ``right`` (indices in ``points``).
+    """Records between evaluated frequencies ``left`` and ``right`` (record indices); returns their indices.
 
     The upper bound is first the LMI's at the better of the two neighbours'
     scalings, with no optimisation: over one step of a fine grid the optimal
@@ -272,7 +226,7 @@ def _between(points, structure, omega, matrix, options, left, right):
     kept where it exceeds the larger neighbour's bound by at most
     ``BETWEEN_RTOL``; above that (a peak between the neighbours, or scalings
     that moved) the warm-started optimisation runs from there. Either way the
-    bound is certified, and :func:`_refine` refits it where it could hold the
+    bound is certified, and :func:`robustlv.mu.refine.refine_upper` refits it where it could hold the
     peak. The power iteration starts from the left neighbour's state.
     """
     mp = structure.pad(matrix)
@@ -285,7 +239,7 @@ def _between(points, structure, omega, matrix, options, left, right):
     reached = [np.where(take.reshape((-1,) + (1,) * (a.ndim - 1)), b, a)
                for a, b in zip(points.warm_of(left), points.warm_of(right))]
     upper = certify(mp, d, g, beta, options.lmi_rtol)
-    known = np.array(points.upper)
+    known = points.upper()
     redo = np.flatnonzero(upper > np.maximum(known[left], known[right]) * (1 + BETWEEN_RTOL))
     if redo.size:
         up, d_redo, g_redo, r_redo = fast_upper(structure, mp[redo], _cheap_iterations(options),
@@ -295,8 +249,8 @@ def _between(points, structure, omega, matrix, options, left, right):
         upper[chosen], d[chosen], g[chosen] = up[better], d_redo[better], g_redo[better]
         for part, new in zip(reached, r_redo):
             part[chosen] = new[better]
-    lower, delta, state = lower_bound(structure, matrix, upper, options, _stacked(points.state, left))
-    points.add(omega, matrix, StackBounds(upper, lower, d, g, delta, tuple(reached), state), 0)
+    lower, delta, state = lower_bound(structure, matrix, upper, options, points.state_of(left))
+    return points.add(omega, matrix, StackBounds(upper, lower, d, g, delta, tuple(reached), state))
 
 
 def _envelope(structure, m):
@@ -362,7 +316,7 @@ def mu_sweep(system: control.StateSpace | ArrayLike,
         matrix_at = None
     m = structure.check_matrix(m, "frequency response")
     fast = replace(options, sdp="never")
-    points = _Points()
+    points = EvaluatedFrequencies()
     grid = _grid_bounds(points, structure, omega, m, fast, progress)
     if matrix_at is not None and omega[0] > 0:
         # The covering starts at 0 rad/s: the peak search sees that frequency too.
@@ -372,104 +326,120 @@ def mu_sweep(system: control.StateSpace | ArrayLike,
     searched = not structure.is_complex and len(structure.blocks) <= options.search_max_blocks
     if searched:
         _searched_grid(points, structure, fast)
-
     # The grid's peak first (half the exact solves): its solutions warm-start the zoom.
-    exacts = options.max_sdp if options.sdp != "never" else None
-    budget = _refine(points, structure, options, max(points.lower),
-                     (options.max_refine, None if exacts is None else exacts // 2))
-    budget = (budget[0], None if exacts is None else budget[1] + exacts - exacts // 2)
+    budget = refine_upper(points, structure, options, points.best_lower(), _grid_budget(options))
+    budget = budget.with_more_exact_solves(options.max_sdp - options.max_sdp // 2)
     if matrix_at is not None:
-        upper, lower = np.array(points.upper)[grid], np.array(points.lower)[grid]
-        count = options.peak_candidates
-        picks = set(_candidates(upper, count)) | set(_candidates(lower, count))
-        if not structure.is_complex:
-            picks |= set(_candidates(_envelope(structure, m), count))
-        for i in sorted(picks):
-            lo = omega[max(i - 1, 0)]
-            hi = omega[min(i + 1, omega.size - 1)]
-            if structure.is_real and searched:
-                value, attaining, w_star = _spike(structure, matrix_at, lo, hi, omega[i], options)
-                if value > max(points.lower):
-                    w = np.array([w_star])
-                    _evaluate(points, structure, w, matrix_at(w), fast)
-                    if value > points.lower[-1]:
-                        points.lower[-1], points.delta[-1] = value, attaining
-            _zoom(points, structure, matrix_at, lo, hi, fast, options.peak_rtol)
-        budget = _refine(points, structure, options, max(points.lower), budget)
-        if searched and count > 0:
-            top = int(np.argmax(points.upper))
-            if points.upper[top] > max(points.lower) * (1 + options.gap_rtol):
-                _search_lower(points, structure, top, fast)
-        _refine(points, structure, options, max(points.lower), budget)
-    certificates = {}
+        _peak_search(points, structure, omega, m, grid, matrix_at, options, searched, budget)
     if not structure.is_complex and options.box_max:
-        certificates = _box_refine(points, structure, options)
-    partitions = tuple(sorted(((points.omega[i], c) for i, c in certificates.items()), key=lambda pair: pair[0]))
-    covering = None
-    if matrix_at is not None:
-        added = ()
-        for round_ in range(COVER_ROUNDS):
-            covering = _covering(points, structure, system, certificates, partitions, options, added,
-                                 final=round_ == COVER_ROUNDS - 1)
-            added += covering.added
-            if covering.rise is None:
-                break
-            low, high = covering.rise
-            _zoom(points, structure, matrix_at, low, min(high, 2 * low + 1.0), fast, options.peak_rtol)
-            _refine(points, structure, options, max(points.lower), (options.max_refine, None))
-    all_omega, all_upper, all_lower = (np.array(x) for x in (points.omega, points.upper, points.lower))
+        _box_refine(points, structure, options)
+    covering = None if matrix_at is None else _cover(points, structure, system, matrix_at, options)
+    return _result(omega, grid, points, covering)
+
+
+def _grid_budget(options):
+    """The effort of the first :func:`robustlv.mu.refine.refine_upper`, on the grid: every refinement and half
+    the exact solves (none when ``options.sdp`` is ``"never"``)."""
+    if options.sdp == "never":
+        return RefineBudget.fast_only(options.max_refine)
+    return RefineBudget(options.max_refine, options.max_sdp // 2)
+
+
+def _peak_search(points, structure, omega, m, grid, matrix_at, options, searched, budget):
+    """The peak between grid points (models only): around each candidate of the grid (the ``peak_candidates``
+    largest upper bounds, lower bounds and, with real blocks, balanced ``sigma_max``), the local search over
+    (real parameters, frequency) for purely real structures (``_spike``), then nested dense grids (``_zoom``);
+    the upper bounds refined with the rest of ``budget``, with a last search for a perturbation at the largest
+    upper bound between two refinements."""
+    fast = replace(options, sdp="never")
+    upper, lower = points.upper()[grid], points.lower()[grid]
+    count = options.peak_candidates
+    picks = set(_candidates(upper, count)) | set(_candidates(lower, count))
+    if not structure.is_complex:
+        picks |= set(_candidates(_envelope(structure, m), count))
+    for i in sorted(picks):
+        lo = omega[max(i - 1, 0)]
+        hi = omega[min(i + 1, omega.size - 1)]
+        if structure.is_real and searched:
+            value, attaining, w_star = _spike(structure, matrix_at, lo, hi, omega[i], options)
+            if value > points.best_lower():
+                w = np.array([w_star])
+                new = _evaluate(points, structure, w, matrix_at(w), fast)
+                points.raise_lower(new[0], value, attaining)
+        _zoom(points, structure, matrix_at, lo, hi, fast, options.peak_rtol)
+    budget = refine_upper(points, structure, options, points.best_lower(), budget)
+    if searched and count > 0:
+        top = int(np.argmax(points.upper()))
+        if points[top].upper > points.best_lower() * (1 + options.gap_rtol):
+            _search_lower(points, structure, top, fast)
+    refine_upper(points, structure, options, points.best_lower(), budget)
+
+
+def _cover(points, structure, system, matrix_at, options):
+    """The covering of the whole axis (models only): at most ``COVER_ROUNDS`` rounds of
+    :func:`robustlv.mu.covering.cover_axis`, each one that stops at a peak the frequencies evaluated missed
+    followed by a zoom there and a refinement of the fast bounds. Returns the last covering."""
+    fast = replace(options, sdp="never")
+    partitions = points.box_partitions()
+    added = ()
+    for round_ in range(COVER_ROUNDS):
+        covering = _covering(points, structure, system, partitions, options, added,
+                             final=round_ == COVER_ROUNDS - 1)
+        added += covering.added
+        if covering.rise is None:
+            break
+        low, high = covering.rise
+        _zoom(points, structure, matrix_at, low, min(high, 2 * low + 1.0), fast, options.peak_rtol)
+        refine_upper(points, structure, options, points.best_lower(), RefineBudget.fast_only(options.max_refine))
+    return covering
+
+
+def _result(omega, grid, points, covering):
+    """The :class:`MuSweep` of the records ``points`` (``grid``: the record of each grid frequency)."""
+    all_omega, all_upper, all_lower = points.omega(), points.upper(), points.lower()
     best = int(np.argmax(all_lower))
     top = int(np.argmax(all_upper))
     order = np.argsort(all_omega, kind="stable")
-    peak_upper, peak_upper_omega = float(all_upper[top]), float(all_omega[top])
-    if covering is not None and covering.complete:
-        peak_upper = covering.upper
+    complete = covering is not None and covering.complete
+    peak_upper = covering.upper if complete else float(all_upper[top])
     return MuSweep(omega, all_upper[grid], all_lower[grid], float(all_lower[best]), float(all_omega[best]),
-                   points.delta[best], peak_upper, peak_upper_omega,
-                   all_omega[order], all_upper[order], all_lower[order], partitions,
-                   () if covering is None else covering.intervals,
-                   "axis" if covering is not None and covering.complete else "grid")
+                   points[best].delta, peak_upper, float(all_omega[top]),
+                   all_omega[order], all_upper[order], all_lower[order], points.box_partitions(),
+                   () if covering is None else covering.intervals, "axis" if complete else "grid")
 
 
-def _covering(points, structure, system, certificates, partitions, options, added, final):
+def _covering(points, structure, system, partitions, options, added, final):
     """:func:`robustlv.mu.covering.cover_axis` from every frequency evaluated (its D,G scalings, or its box
     partition where the box branch and bound certified it) and those an earlier covering ``added``."""
     realisation = Realisation.padded(structure, system.A, system.B, system.C, system.D)
-    scaled = []
-    for i, w in enumerate(points.omega):
-        mp = structure.pad(points.matrix[i][None])[0]
-        scaled.append(ScaledPoint(w, mp, points.upper[i], points.d[i], points.g[i], points.warm[i],
-                                  certificates.get(i)))
-    box_level = None
-    if certificates:
-        box_level = max(points.upper[i] for i in certificates)
+    scaled = [ScaledPoint(r.omega, structure.pad(r.matrix[None])[0], r.upper, r.d, r.g, r.warm, r.box)
+              for r in points]
+    certified = points.box_certified()
+    box_level = max(points[i].upper for i in certified) if certified else None
     return cover_axis(structure, realisation, scaled + list(added), options, options.cover_points, box_level,
                       partitions, final)
 
 
 def _add_known(points, structure, matrix_at, known, options):
-    """Bounds at the known perturbation's frequency, with its verified lower bound where that is larger."""
+    """A record at the known perturbation's frequency, with its verified lower bound where that is larger."""
     _, w_known, delta = known
     w = np.array([float(w_known)])
     matrix = matrix_at(w)
-    _evaluate(points, structure, w, matrix, options)
+    new = _evaluate(points, structure, w, matrix, options)
     value, attaining = verified_lower(structure, matrix, np.asarray(delta, dtype=complex)[None])
-    if value[0] > points.lower[-1]:
-        points.lower[-1], points.delta[-1] = float(value[0]), attaining[0]
+    points.raise_lower(new[0], value[0], attaining[0])
 
 
 def _search_lower(points, structure, i, options):
-    """Power iteration and local search for a perturbation at point ``i`` (its upper bound kept)."""
-    floor = max(points.lower)
-    found = stack_bounds(structure, points.matrix[i][None], options, floor=floor, warm=points.warm_of([i]),
-                         iterations=1)
-    if found.lower[0] > points.lower[i]:
-        points.lower[i], points.delta[i] = float(found.lower[0]), found.delta[0]
+    """Power iteration and local search for a perturbation at record ``i`` (its upper bound kept)."""
+    found = stack_bounds(structure, points[i].matrix[None], options, floor=points.best_lower(),
+                         warm=points.warm_of([i]), iterations=1)
+    points.raise_lower(i, found.lower[0], found.delta[0])
 
 
 def _searched_grid(points, structure, options):
     """Local search at the grid points whose upper bound could hold the peak."""
-    upper, lower = np.array(points.upper), np.array(points.lower)
+    upper, lower = points.upper(), points.lower()
     for i in np.argsort(-upper)[:options.peak_candidates]:
         if upper[i] <= lower.max() * (1 + options.gap_rtol):
             break
@@ -480,7 +450,7 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
     """Nested dense grids on [lo, hi] around the largest lower (then upper) bound.
 
     Each point starts from its nearest neighbour already evaluated (cheap;
-    :func:`_refine` then refits those that could hold the peak), on
+    :func:`robustlv.mu.refine.refine_upper` then refits those that could hold the peak), on
     ``_ZOOM_POINTS_WARM`` points a level; but the first grid starts cold, on
     ``_ZOOM_POINTS_COLD`` points, when the interval is wider than
     ``BETWEEN_SPAN`` (the scalings of a coarse grid's neighbours are too far
@@ -491,13 +461,13 @@ def _zoom(points, structure, matrix_at, lo, hi, options, rtol):
     the peak.
     """
     cold = hi > BETWEEN_SPAN * lo
-    known = max(points.lower)
+    known = points.best_lower()
     scale = hi
     while True:
         count = _ZOOM_POINTS_COLD if cold else _ZOOM_POINTS_WARM
         w = np.linspace(lo, hi, count)
-        found = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
-        up, low = found.upper, found.lower
+        new = _evaluate(points, structure, w, matrix_at(w), options, cold=cold)
+        up, low = points.upper()[new], points.lower()[new]
         cold = False
         if up.max() <= known:
             return
@@ -540,71 +510,6 @@ def _spike(structure, matrix_at, lo, hi, centre, options):
                         omega_bracket=(lo, hi), omega_start=centre)
 
 
-def _refine(points, structure, options, peak_lower, budget):
-    """Branch and bound over frequency on the upper bound.
-
-    Repeatedly takes the frequency with the largest upper bound while it
-    exceeds the best lower bound by more than ``gap_rtol``. Near an exact
-    solution (within ``_SEED_RTOL`` in frequency) it and the other bounds
-    above the exact ones are refined from the scalings of that solution (the
-    fast optimisation can stall at a kink the exact solve got past). The
-    first exact LMI goes to the largest bound, later ones to refined bounds. A
-    cheap bound is refined, with every cheap bound above the largest refined
-    one (highest first, in batches), by the full fast optimisation from a
-    cold start (a warm start from a neighbour whose worst direction differs
-    can stall). Above ``options.sdp_max_size`` the exact LMI is replaced by
-    ``_DEEP`` times the iterations from a cold start
-    (the solver's time grows too fast with the size), counted as a
-    refinement. It stops when the largest bound has had all the effort
-    available: ``budget`` ``(refinements, exact solves)``, of which the rest
-    is returned; ``exact solves`` None is the fast bound only.
-    """
-    full = options.upper_iterations
-    refines, exacts = budget
-    floor = peak_lower * (1 + options.gap_rtol)
-    while True:
-        upper, level = np.array(points.upper), np.array(points.level)
-        seeded = np.array(points.seeded)
-        top = int(np.argmax(upper))
-        if upper[top] <= floor:
-            return refines, exacts
-        exact = np.flatnonzero(level == 2)
-        omega = np.array(points.omega)
-        near = np.zeros(level.size, dtype=bool)
-        nearest = np.zeros(level.size, dtype=int)
-        if exact.size:
-            distance = np.abs(omega[:, None] - omega[exact][None, :])
-            nearest = exact[distance.argmin(axis=1)]
-            near = distance.min(axis=1) <= _SEED_RTOL * omega[nearest]
-        if near[top] and not seeded[top] and level[top] < 2 and refines > 0:
-            batch = np.flatnonzero((level < 2) & ~seeded & near & (upper > upper[exact].max()))
-            batch = batch[np.argsort(-upper[batch])][:min(_SEED_BATCH, refines)]
-            refines -= batch.size
-            _refit(points, structure, batch, points.warm_of(nearest[batch]), full, options.lmi_rtol)
-            for i in batch:
-                points.seeded[i] = True
-        elif level[top] < 2 and structure.padded_size > options.sdp_max_size and refines > 0 \
-                and exacts is not None:
-            refines -= 1
-            _refit(points, structure, [top], None, _DEEP * full, options.lmi_rtol, 2)
-        elif level[top] < 2 and exacts and structure.padded_size <= options.sdp_max_size \
-                and (level[top] == 1 or exact.size == 0 or refines == 0):
-            exacts -= 1
-            mp = structure.pad(points.matrix[top][None])[0]
-            up, d, g = exact_upper(structure, mp, points.d[top], points.g[top], peak_lower, upper[top],
-                                   options.sweep_sdp_rtol, options.lmi_rtol)
-            warm = tuple(part[0] for part in warm_start_of(structure, d[None], g[None]))
-            points.improve(top, up, d, g, warm, 2)
-        elif level[top] == 0 and refines > 0:
-            settled = upper[level > 0].max(initial=floor)
-            batch = np.flatnonzero((level == 0) & (upper > settled))
-            batch = batch[np.argsort(-upper[batch])][:min(_REFINE_BATCH, refines)]
-            refines -= batch.size
-            _refit(points, structure, batch, None, full, options.lmi_rtol)
-        else:
-            return refines, exacts
-
-
 def _box_refine(points, structure, options):
     """Branch and bound over the real-parameter box where the D,G bound exceeds the best lower bound.
 
@@ -617,39 +522,28 @@ def _box_refine(points, structure, options):
     (:func:`robustlv.mu.upper_box.partition_certified`). It stops at the
     first frequency not certified within ``box_max`` sub-boxes or whose bound
     is not :func:`robustlv.mu.upper_box.within_reach` of the target, whose
-    D,G bound then stands as the peak upper bound. Returns the certificate of
-    each point certified (by index).
+    D,G bound then stands as the peak upper bound. Each record certified
+    keeps its partition (:meth:`robustlv.mu.evaluated.EvaluatedFrequencies.certify_box`).
     """
-    target = max(points.lower) * (1 + options.box_rtol)
-    certificates = {}
+    target = points.best_lower() * (1 + options.box_rtol)
     if not target > 0:
-        return certificates
+        return
     while True:
-        upper = np.array(points.upper)
+        upper = points.upper()
         top = int(np.argmax(upper))
         if not within_reach(upper[top], target):
-            return certificates
-        mp = structure.pad(points.matrix[top][None])[0]
-        certificate = certificate_near(structure, mp, target, options, points.omega[top],
-                                       [(points.omega[i], c) for i, c in certificates.items()])
+            return
+        record = points[top]
+        mp = structure.pad(record.matrix[None])[0]
+        certificate = certificate_near(structure, mp, target, options, record.omega,
+                                       [(points[i].omega, points[i].box) for i in points.box_certified()])
         if not certificate.certified:
-            return certificates
-        certificates[top] = certificate
-        points.upper[top] = float(target)
-        upper = np.array(points.upper)
-        rest = np.flatnonzero(within_reach(upper, target))
+            return
+        points.certify_box(top, target, certificate)
+        rest = np.flatnonzero(within_reach(points.upper(), target))
         if rest.size:
-            passed = partition_certified(structure, structure.pad(np.stack([points.matrix[i] for i in rest])),
+            passed = partition_certified(structure, structure.pad(points.matrices(rest)),
                                          target, certificate, iterations=options.upper_iterations,
                                          lmi_rtol=options.lmi_rtol)
             for i in rest[passed]:
-                certificates[int(i)] = certificate
-                points.upper[i] = float(target)
-
-
-def _refit(points, structure, batch, warm, iterations, lmi_rtol, level=1):
-    """The fast optimisation at points ``batch`` from ``warm`` (None: cold); keeps the better bounds."""
-    mp = structure.pad(np.stack([points.matrix[i] for i in batch]))
-    up, d, g, reached = fast_upper(structure, mp, iterations, warm, lmi_rtol)
-    for j, i in enumerate(batch):
-        points.improve(i, up[j], d[j], g[j], tuple(r[j] for r in reached), level)
+                points.certify_box(i, target, certificate)
