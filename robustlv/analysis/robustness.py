@@ -56,7 +56,7 @@ from robustlv.control.slice_analysis import SliceLoops, slice_loops
 from robustlv.data.case import Case
 from robustlv.data.slice import SliceDataset
 from robustlv.errors import RobustlvError
-from robustlv.mu import BlockStructure, ComplexFull, MuOptions, MuSweep, RealScalar, mu_sweep
+from robustlv.mu import BlockStructure, ComplexFull, MuOptions, MuSweep, RealScalar, mu_sweep, unstable_poles
 from robustlv.uncertainty import AXES, REPEATED, IflModel, extract_ifl, scaled_channels, subsystem
 
 GRID_POINTS = 400
@@ -288,7 +288,8 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
     Raises
     ------
     RobustlvError
-        If the slice has no uncertainty set or its nominal closed loop is unstable.
+        If the slice has no uncertainty set or its nominal closed loop is unstable (:func:`robustlv.mu.unstable_poles`,
+        the test the mu sweeps apply).
     """
     build = analysis_vehicle if build is None else build
     if loops is None and (close is None or margins):
@@ -304,7 +305,7 @@ def analyse_slice(dataset: SliceDataset, *, omega: ArrayLike | None = None, scal
     zp = [z for p in ifl.parameters for z in p.wire_outputs]
     loop = close(ifl.plant, wp, zp)
     nominal_pole = largest_pole_real(loop)
-    if nominal_pole >= 0:
+    if unstable_poles(loop).size:
         raise RobustlvError(f"slice {dataset.name}: found a nominal closed loop with a pole of real part "
                             f"{nominal_pole:.4g}; expected a stable nominal loop (robustness is analysed about "
                             "a stabilising design).")

@@ -10,11 +10,12 @@ from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response
 from robustlv.mu.lower_ray import RayBound, ray_lower_bound
 from robustlv.mu.options import MuOptions
+from robustlv.mu.stability import unstable_poles
 from robustlv.mu.sweep import MuSweep, mu_sweep
 from robustlv.mu.upper_box import BoxCertificate, box_certificate
 
 __all__ = [
     "BlockStructure", "ComplexFull", "ComplexScalar", "RealScalar",
     "MuBounds", "mu", "MuError", "frequency_response", "MuOptions", "MuSweep", "mu_sweep",
-    "RayBound", "ray_lower_bound", "BoxCertificate", "box_certificate",
+    "RayBound", "ray_lower_bound", "BoxCertificate", "box_certificate", "unstable_poles",
 ]

@@ -30,6 +30,7 @@ from robustlv.mu.lower_ray_stability import (
     real_bound,
     real_directions,
 )
+from robustlv.mu.stability import unstable_poles
 
 __all__ = ["RayBound", "ray_lower_bound"]
 
@@ -53,11 +54,10 @@ def _check_system(system, structure):
         raise MuError(f"ray lower bound: found a system with {system.noutputs} outputs and {system.ninputs} "
                       f"inputs; expected {structure.matrix_shape[0]} outputs and {structure.matrix_shape[1]} "
                       f"inputs for the block structure {structure.to_mussv().tolist()}.")
-    poles = np.linalg.eigvals(np.asarray(system.A)) if system.nstates else np.array([])
-    if np.any(poles.real >= 0):
-        raise MuError(f"ray lower bound: found {int(np.sum(poles.real >= 0))} pole(s) of M with non-negative "
-                      f"real part (largest {poles.real.max():.6g}); expected a stable M(s), the nominal loop "
-                      "that the rays start from.")
+    bad = unstable_poles(system)
+    if bad.size:
+        raise MuError(f"ray lower bound: found {bad.size} pole(s) of M with non-negative real part (largest "
+                      f"{bad.real.max():.6g}); expected a stable M(s), the nominal loop that the rays start from.")
 
 
 def _matrix_function(system):

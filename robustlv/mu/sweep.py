@@ -63,6 +63,7 @@ from robustlv.mu.lower import lower_bound, verified_lower
 from robustlv.mu.lower_search import local_search
 from robustlv.mu.options import MuOptions
 from robustlv.mu.refine import RefineBudget, refine_upper
+from robustlv.mu.stability import unstable_poles
 from robustlv.mu.upper_box import certificate_near, partition_certified, within_reach
 from robustlv.mu.upper_fast import osborne_scaling, scaled_bound
 
@@ -142,8 +143,7 @@ class MuSweep:
 
 
 def _check_stable(system):
-    poles = np.linalg.eigvals(np.asarray(system.A)) if system.nstates else np.array([])
-    bad = poles[poles.real >= -1e-12 * np.maximum(1.0, np.abs(poles))]
+    bad = unstable_poles(system)
     if bad.size:
         listed = ", ".join(f"{p.real:.6g}{p.imag:+.6g}j" for p in bad[:8])
         more = f" (and {bad.size - 8} more)" if bad.size > 8 else ""
