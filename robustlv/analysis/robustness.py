@@ -43,7 +43,6 @@ from numpy.typing import ArrayLike
 
 from robustlv.analysis.loop import control_layer_close, largest_pole_real
 from robustlv.analysis.margins import axis_margins
-from robustlv.analysis.nested_peaks import nested_sweeps, padded_delta, ray_seeded_sweep
 from robustlv.analysis.performance import GUST_INPUT, LOAD_OUTPUT, PerformanceScaling, performance_scaling
 from robustlv.analysis.rebuilt import Rebuilder
 from robustlv.analysis.records import AxisRobustness, Curve, OneAtATimeCheck, Peak, SamplingCheck, SliceRobustness
@@ -56,7 +55,18 @@ from robustlv.control.slice_analysis import SliceLoops, slice_loops
 from robustlv.data.case import Case
 from robustlv.data.slice import SliceDataset
 from robustlv.errors import RobustlvError
-from robustlv.mu import BlockStructure, ComplexFull, MuOptions, MuSweep, RealScalar, mu_sweep, unstable_poles
+from robustlv.mu import (
+    BlockStructure,
+    ComplexFull,
+    MuOptions,
+    MuSweep,
+    RealScalar,
+    mu_sweep,
+    nested_sweeps,
+    padded_delta,
+    ray_seeded_sweep,
+    unstable_poles,
+)
 from robustlv.uncertainty import AXES, REPEATED, IflModel, extract_ifl, scaled_channels, subsystem
 
 GRID_POINTS = 400
@@ -72,7 +82,7 @@ iterations away from the peak, where only a certified bound below it is needed),
 frequency where they could hold the peak, then by branch and bound over the parameter box down to 2 % above the best
 lower bound (the default ``box_rtol``; at max-Q robust stability 0.86 against 0.843, where the D,G bound alone gave
 0.91); the lower bound from the ray search of the state-space model
-(:func:`robustlv.analysis.nested_peaks.ray_seeded_sweep`), then, around the grid's largest upper bound, lower bound
+(:func:`robustlv.mu.ray_seeded_sweep`), then, around the grid's largest upper bound, lower bound
 and balanced sigma_max, the sweep's local search over (parameters, frequency) and its zoom between grid points
 (peak frequency to 0.1 %). The ray search alone misses real-mu peaks whose worst perturbation is interior (not a
 vertex): on the bundled T180 it gave robust stability 0.226 where the sweep's search finds 0.383 at 3.0 rad/s,

@@ -9,6 +9,7 @@ from robustlv.mu.bounds import MuBounds, mu
 from robustlv.mu.errors import MuError
 from robustlv.mu.frequency_response import frequency_response
 from robustlv.mu.lower_ray import RayBound, ray_lower_bound
+from robustlv.mu.nested import nested_sweeps, padded_delta, ray_seeded_sweep, with_frequencies
 from robustlv.mu.options import MuOptions
 from robustlv.mu.stability import unstable_poles
 from robustlv.mu.sweep import MuSweep, mu_sweep
@@ -18,4 +19,5 @@ __all__ = [
     "BlockStructure", "ComplexFull", "ComplexScalar", "RealScalar",
     "MuBounds", "mu", "MuError", "frequency_response", "MuOptions", "MuSweep", "mu_sweep",
     "RayBound", "ray_lower_bound", "BoxCertificate", "box_certificate", "unstable_poles",
+    "nested_sweeps", "padded_delta", "ray_seeded_sweep", "with_frequencies",
 ]

@@ -36,7 +36,7 @@ singular at another (a resonance), the search returns the vertex value at the
 first frequency, below mu. On an external 14-parameter problem it gave 0.14 at
 0 rad/s where :func:`robustlv.mu.mu_sweep`, whose local search runs over
 (parameters, frequency) around its grid candidates, found 0.184. Use this
-bound as the sweep's ``known_lower`` (:func:`robustlv.analysis.nested_peaks.ray_seeded_sweep`),
+bound as the sweep's ``known_lower`` (:func:`robustlv.mu.ray_seeded_sweep`),
 not alone.
 """
 

@@ -141,6 +141,11 @@ class MuSweep:
     intervals: tuple = ()
     certified: str = "grid"
 
+    def with_peak_lower(self, lower: float, omega: float, delta: np.ndarray) -> MuSweep:
+        """This sweep with the peak lower bound ``lower`` at ``omega`` (rad/s), attained by ``delta``
+        (``det(I - M(j omega) delta) = 0``, ``||delta|| = 1 / lower``, verified by the caller)."""
+        return replace(self, peak_lower=float(lower), peak_omega=float(omega), peak_delta=delta)
+
 
 def _check_stable(system):
     bad = unstable_poles(system)

@@ -1,4 +1,4 @@
-"""RS and RP sweeps made consistent (robustlv.analysis.nested_peaks).
+"""RS and RP sweeps made consistent (robustlv.mu.nested).
 
 Source of the expected values: a lightly damped mode ``x'' + 2 zeta w0 (1 + w delta) x' + w0^2 x``
 loses stability exactly when its damping vanishes, at ``delta = -1/w`` and ``omega = w0``
@@ -11,8 +11,15 @@ import dataclasses
 import control
 import numpy as np
 
-from robustlv.analysis.nested_peaks import nested_sweeps, ray_seeded_sweep
-from robustlv.mu import ComplexFull, MuOptions, RealScalar, frequency_response, mu_sweep
+from robustlv.mu import (
+    ComplexFull,
+    MuOptions,
+    RealScalar,
+    frequency_response,
+    mu_sweep,
+    nested_sweeps,
+    ray_seeded_sweep,
+)
 
 W0, ZETA, WEIGHT, EPS = 5.0, 0.002, 0.5, 1e-3
 OPTIONS = MuOptions(sdp="never", upper_iterations=30, peak_candidates=1, peak_rtol=1e-3)
