@@ -40,8 +40,8 @@ class RefineBudget:
         Exact LMI solves left.
     exact : bool
         Whether the exact bound may run at all: the LMI, or above ``options.sdp_max_size`` ``_DEEP`` times the
-        fast iterations in its place. False (:meth:`fast_only`) when ``options.sdp`` is ``"never"``, and for
-        the zoom after a covering.
+        fast iterations in its place. False (:meth:`RefineBudget.fast_only`) when ``options.sdp`` is
+        ``"never"``, and for the zoom after a covering.
     """
 
     refinements: int
@@ -162,10 +162,12 @@ def refine_upper(points: EvaluatedFrequencies, structure, options, peak_lower: f
     refinement (``_next_step``): near an exact solution (within
     ``_SEED_RTOL`` in frequency), it and the other bounds above the exact ones
     are refitted from the scalings of that solution; the first exact LMI goes
-    to the largest bound, later ones to refined bounds; a cheap bound is
-    refined, with every cheap bound above the largest refined one, by the full
-    fast optimisation from a cold start. It stops when the largest bound has
-    had all the effort ``budget`` allows.
+    to the largest bound, later ones to refined bounds (above
+    ``options.sdp_max_size``, ``_DEEP`` times the fast iterations from a cold
+    start replace it, counted as a refinement); a cheap bound is refined, with
+    every cheap bound above the largest refined one, by the full fast
+    optimisation from a cold start. It stops when the largest bound has had all
+    the effort ``budget`` allows.
     """
     floor = peak_lower * (1 + options.gap_rtol)
     oversized = structure.padded_size > options.sdp_max_size

@@ -1,9 +1,9 @@
 """Nominal stability of the system a mu analysis starts from.
 
-Robust stability by mu assumes the nominal loop ``M(s)`` is stable: the loop
-closed by ``Delta`` is stable for every ``||Delta|| <= 1`` if and only if
-``mu(M(j omega)) < 1`` at every frequency holds for a stable ``M`` (the small-mu
-theorem, Packard and Doyle 1993). A pole ``p`` of ``M`` counts as unstable when
+Robust stability by mu assumes the nominal loop ``M(s)`` is stable: for a
+stable ``M``, the loop closed by ``Delta`` is stable for every ``Delta`` of the
+structure with ``||Delta|| <= 1`` if and only if ``mu(M(j omega)) < 1`` at
+every frequency (the small-mu theorem, Packard and Doyle 1993). A pole ``p`` of ``M`` counts as unstable when::
 
     Re p >= -STABILITY_RTOL * max(1, |p|),
 
