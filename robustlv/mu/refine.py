@@ -40,7 +40,7 @@ class RefineBudget:
         Exact LMI solves left.
     exact : bool
         Whether the exact bound may run at all: the LMI, or above ``options.sdp_max_size`` ``_DEEP`` times the
-        fast iterations in its place. False (:meth:`RefineBudget.fast_only`) when ``options.sdp`` is
+        fast iterations in its place. False (``RefineBudget.fast_only``) when ``options.sdp`` is
         ``"never"``, and for the zoom after a covering.
     """
 
