@@ -145,7 +145,7 @@ def test_max_q_set_scaled_past_robust_stability_destabilises_rebuilt_vehicle(max
     """Source: the rebuilt vehicle at the worst case of the set scaled to 1.5 / mu_upper of pitch RS."""
     factor = 1.5 / max_q.axes["pitch"].rs_peak.upper
     scaled = analyse_slice(load_case(CLASSIC_CASE).slice("T80"), omega=OMEGA, samples=0, scale_uncertainty=factor,
-                           region=False, sensitivity=False)
+                           region=False, sensitivity=False, axes=("pitch",))
     pitch = scaled.axes["pitch"]
     assert pitch.rs_peak.lower > 1.0
     worst = pitch.rs_worst_case
