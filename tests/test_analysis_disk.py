@@ -78,3 +78,25 @@ def test_mimo_maximum_over_a_grid_matches_ab13md_everywhere():
 def test_no_disk_guarantees_nothing():
     """alpha 0 (a loop that an arbitrarily small change destabilises): the gain range is [0, 0] dB and the phase 0."""
     assert disk_range(0.0) == (0.0, 0.0, 0.0)
+
+
+def test_two_loop_mu_in_closed_form_matches_ab13md_and_brute_force():
+    """The closed-form mu of 2x2 matrices over two complex scalars: within 1e-6 of slycot ab13md's upper bound
+    (never above it, which is an upper bound), triangular and nearly triangular matrices included, and within 1e-6 of
+    a brute-force minimum of sigma_max(D M D^-1) over a dense grid of D = diag(d, 1)."""
+    from slycot import ab13md
+
+    from robustlv.analysis.disk import two_scalar_mu
+    rng = np.random.default_rng(7)
+    matrices = rng.normal(size=(80, 2, 2)) + 1j * rng.normal(size=(80, 2, 2))
+    matrices[:10, 0, 1] = 0.0
+    matrices[10:20, 1, 0] *= 1e-6
+    ours = two_scalar_mu(matrices)
+    reference = np.array([ab13md(m, np.ones(2, dtype=int), np.full(2, 2, dtype=int))[0] for m in matrices])
+    assert np.all(ours <= reference * (1 + 1e-12))
+    np.testing.assert_allclose(ours, reference, rtol=1e-6)
+    scales = np.logspace(-4, 4, 40001)
+    for m in matrices[20:30]:
+        scaled = np.array([[m[0, 0] + 0 * scales, m[0, 1] * scales], [m[1, 0] / scales, m[1, 1] + 0 * scales]])
+        brute = np.linalg.norm(np.moveaxis(scaled, -1, 0), ord=2, axis=(1, 2)).min()
+        assert two_scalar_mu(m) == pytest.approx(brute, rel=1e-6)

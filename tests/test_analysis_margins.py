@@ -25,7 +25,8 @@ from robustlv.analysis.margins import (
     mode_margin,
 )
 from robustlv.control.loops import join
-from robustlv.control.margins import Crossing, frequency_response, loop_crossings
+from robustlv.control.margins import Crossing, loop_crossings
+from robustlv.control.modal import frequency_response
 from robustlv.control.plant import analysis_vehicle
 from robustlv.control.slice_analysis import COMMANDS, slice_loops
 from robustlv.data import load_case
@@ -84,7 +85,7 @@ def test_delay_margin_of_an_integrator():
 def test_every_crossing_of_the_t30_pitch_loop_matches_python_control(t30):
     """python-control's stability_margins (returnall) on a dense response of the same loop finds the same crossings:
     each of ours within 0.2 % in frequency and 0.05 dB / 0.1 deg of one of python-control's. The dense response
-    is the modal one (robustlv.control.margins.frequency_response), checked against python-control's own on every
+    is the modal one (robustlv.control.modal.frequency_response), checked against python-control's own on every
     100th point."""
     dataset, loops = t30
     loop = loops.broken_loop("pitch")

@@ -90,7 +90,7 @@ def test_nichols_diamond():
 def test_the_modal_form_is_computed_once_per_system_and_again_for_another():
     """The same A, B, C are served from the cache (the very arrays, read-only); a changed A is decomposed
     again; the response equals python-control's ``frequency_response`` either way."""
-    from robustlv.control.margins import frequency_response, modal_form
+    from robustlv.control.modal import frequency_response, modal_form
 
     sys1 = control.ss(control.tf([1.0, 3.0], [1.0, 0.4, 4.0]) * control.tf([2.0], [1.0, 5.0]))
     first, again = modal_form(sys1.A, sys1.B, sys1.C), modal_form(sys1.A.copy(), sys1.B.copy(), sys1.C.copy())

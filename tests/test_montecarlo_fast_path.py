@@ -3,7 +3,7 @@
 The fast path (:class:`robustlv.montecarlo.sample.SampleEvaluator`) breaks the loops once per slice with a
 matrix channel and closes it around each rebuilt vehicle as an upper LFT (:mod:`robustlv.montecarlo.loops`),
 reads the rigid figures only (:func:`robustlv.analysis.margins.rigid_figures`) and evaluates ill-conditioned
-loops from their Schur form (:func:`robustlv.control.margins.schur_response`). The straightforward path assembles
+loops from their block-modal form (:func:`robustlv.control.modal.block_modal_form`). The straightforward path assembles
 the rebuilt vehicle with the nominal mixing and actuators, breaks it by signal names
 (:func:`robustlv.montecarlo.sample.flown_by_nominal_fcs`) and takes :func:`robustlv.analysis.axis_margins`.
 
@@ -19,7 +19,7 @@ from conftest import CLASSIC_CASE
 
 from robustlv.analysis import axis_margins
 from robustlv.analysis.margins import MARGIN_GRID
-from robustlv.control.margins import frequency_response, modal_form
+from robustlv.control.modal import block_modal_form, frequency_response, modal_form
 from robustlv.control.plant import analysis_vehicle
 from robustlv.data import load_case
 from robustlv.montecarlo.sample import SampleEvaluator, flown_by_nominal_fcs
@@ -65,23 +65,24 @@ def test_a_fast_sample_equals_the_straightforward_one(evaluator, index):
 
 @pytest.mark.parametrize("index", SAMPLES[:1])
 def test_the_lft_loops_respond_as_python_control_on_the_straightforward_loops(evaluator, index):
-    """Each loop of the fast path (LFT around the nominal channel; modal or Schur response) against
+    """Each loop of the fast path (LFT around the nominal channel; modal or block-modal response) against
     python-control's frequency_response of the loop broken by names, on MARGIN_GRID: within 1e-6 of the largest
-    gain over the grid (the ill-conditioned rigid roll loop, with eigenvector condition above 1e8, included)."""
+    gain over the grid (the ill-conditioned rigid roll loop, with eigenvector condition above 1e8 from its double
+    integrator, evaluated in block-modal form, included)."""
     perturbed, loops, _ = straightforward(evaluator, index)
     fast = evaluator.broken.at(analysis_vehicle(perturbed), analysis_vehicle(perturbed, slosh=False, flex=False))
     pairs = [(fast.loops[d], loops.broken_loop(d)) for d in fast.loops]
     pairs += [(fast.rigid[d], loops.broken_loop(d, rigid=True)) for d in fast.rigid]
     pairs.append((fast.multiloop, loops.broken_loops(list(fast.loops))))
-    schur = 0
+    blocks = 0
     for ours, reference in pairs:
-        schur += modal_form(ours.A, ours.B, ours.C) is None
+        blocks += modal_form(ours.A, ours.B, ours.C) is None and block_modal_form(ours.A, ours.B, ours.C) is not None
         expected = np.moveaxis(np.asarray(control.frequency_response(reference, MARGIN_GRID).complex).reshape(
             reference.noutputs, reference.ninputs, -1), -1, 0)
         got = frequency_response(ours, MARGIN_GRID)
         assert np.max(np.abs(got - expected)) <= 1e-6 * np.max(np.abs(expected))
     if evaluator.axis == "lateral":
-        assert schur >= 1, "the lateral axis no longer exercises the Schur path"
+        assert blocks >= 1, "the lateral axis no longer exercises the block-modal path"
 
 
 def test_pitch_margins_against_python_control(t80):

@@ -15,10 +15,11 @@ keeps the closed loop stable; the disk meets the real axis at
 Packard and Gahinet, "An introduction to disk margins", IEEE Control
 Systems Magazine 40(5), 2020. The sweep is python-control's ``disk_margins``
 computed on the modal frequency response of the loop
-(:func:`robustlv.control.margins.frequency_response`: one eigen-decomposition
+(:func:`robustlv.control.modal.frequency_response`: one eigen-decomposition
 for the whole grid instead of python-control's solve per frequency), the
-multi-loop mu bounded by slycot's ab13md as python-control does; the tests
-check it against ``control.disk_margins`` itself.
+mu of two loops in closed form (:func:`two_scalar_mu`), of more loops
+bounded by slycot's ab13md as python-control does; the tests check it
+against ``control.disk_margins`` itself and against ab13md.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from slycot import ab13md
 
-from robustlv.control.margins import frequency_response
+from robustlv.control.modal import frequency_response
 
 MARGIN_REFINE_POINTS = 81
 
@@ -89,7 +90,27 @@ def disk_alphas(loop, omega, skew=0.0):
     balanced = np.linalg.inv(eye[None] + response) + 0.5 * (skew - 1.0) * eye[None]
     if n == 1:
         return 1.0 / np.abs(balanced[:, 0, 0])
+    if n == 2:
+        return 1.0 / two_scalar_mu(balanced)
     return 1.0 / _largest_mu(balanced)
+
+
+def two_scalar_mu(matrices):
+    """mu of 2x2 matrices ``M`` (shape ``(..., 2, 2)``) over two complex scalars, in closed form.
+
+    With two complex scalar blocks mu equals its upper bound ``inf_D sigma_max(D M D^-1)``, ``D = diag(d, 1)``
+    (Doyle, "Analysis of feedback systems with structured uncertainties", IEE Proc. D 129 (1982) 242: equality
+    for ``2 S + F <= 3`` blocks; Packard and Doyle, Automatica 29 (1993) 71, sec. 9). For a 2x2 matrix
+    ``sigma_max^2 = (|N|_F^2 + sqrt(|N|_F^4 - 4 |det N|^2)) / 2``, increasing in ``|N|_F`` at fixed ``det N``;
+    ``det`` does not depend on ``d`` and ``|D M D^-1|_F^2 = |m11|^2 + |m22|^2 + d^2 |m12|^2 + |m21|^2 / d^2`` is
+    least at ``d^2 = |m21| / |m12|``, so
+
+        mu(M) = sqrt((F + sqrt(F^2 - 4 |det M|^2)) / 2),   F = |m11|^2 + |m22|^2 + 2 |m12| |m21|.
+    """
+    m11, m12, m21, m22 = (matrices[..., i, j] for i, j in ((0, 0), (0, 1), (1, 0), (1, 1)))
+    frobenius = np.abs(m11) ** 2 + np.abs(m22) ** 2 + 2.0 * np.abs(m12) * np.abs(m21)
+    determinant = np.abs(m11 * m22 - m12 * m21)
+    return np.sqrt(0.5 * (frobenius + np.sqrt(np.maximum(frobenius ** 2 - 4.0 * determinant ** 2, 0.0))))
 
 
 def _largest_mu(matrices):

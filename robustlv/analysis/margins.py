@@ -45,13 +45,13 @@ import numpy as np
 from robustlv.analysis.disk import DiskMargin, disk_margin
 from robustlv.analysis.records import WorstCaseDiskMargin
 from robustlv.control.margins import (
-    eigen,
     frequency_grid,
     loop_crossings,
     loop_margins,
     loop_response,
     nichols_coordinates,
 )
+from robustlv.control.modal import eigen
 from robustlv.control.modes import mode_frequencies
 from robustlv.control.slice_analysis import SliceLoops, slice_loops
 from robustlv.data.design import MarginRequirements

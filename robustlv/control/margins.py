@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
-import functools
 
 import control
 import numpy as np
-import scipy.linalg
 from numpy.typing import ArrayLike
 
 from robustlv.control.errors import ControlError
+from robustlv.control.modal import frequency_response
 
 NICHOLS_ZONE_DEG = 40.0
 NICHOLS_ZONE_DB = 8.0
@@ -59,105 +58,9 @@ class LoopMargins:
                 and abs(self.phase_margin_deg) >= phase_deg and self.phase_margin_deg > 0)
 
 
-MODAL_CONDITION_MAX = 1e8
-"""Largest condition number of the eigenvector matrix for which :func:`frequency_response` uses the modal form."""
-MODAL_CACHE_SIZE = 32
-"""Modal forms kept by :func:`modal_form` (a loop's margins evaluate its response a dozen times)."""
-
-
-@functools.lru_cache(maxsize=MODAL_CACHE_SIZE)
-def _eigen(shape, a):
-    values, vectors = np.linalg.eig(np.frombuffer(a, float).reshape(shape))
-    for array in (values, vectors):
-        array.flags.writeable = False
-    return values, vectors
-
-
-def eigen(a):
-    """``(lambda, V)`` of ``numpy.linalg.eig(a)``, kept for the last ``MODAL_CACHE_SIZE`` matrices keyed by their
-    bytes (read-only arrays): the modal form of a loop and the search for its modes share one decomposition."""
-    a = np.ascontiguousarray(a, float)
-    return _eigen(a.shape, a.tobytes())
-
-
-@functools.lru_cache(maxsize=MODAL_CACHE_SIZE)
-def _modal_form(shapes, a, b, c):
-    a, b, c = (np.frombuffer(m, float).reshape(s) for m, s in zip((a, b, c), shapes))
-    values, vectors = eigen(a)
-    if not np.linalg.cond(vectors) < MODAL_CONDITION_MAX:
-        return None
-    out = values, c @ vectors, np.linalg.solve(vectors, b)
-    for array in out:
-        array.flags.writeable = False
-    return out
-
-
-def modal_form(a, b, c):
-    """``(lambda, C V, V^-1 B)`` of ``A = V diag(lambda) V^-1``, None when ``V``'s condition number is not below
-    ``MODAL_CONDITION_MAX``. Kept for the last ``MODAL_CACHE_SIZE`` systems, keyed by the bytes of ``A, B, C``:
-    the same matrices give the same arrays (read-only), computed once."""
-    a, b, c = (np.ascontiguousarray(m, float) for m in (a, b, c))
-    return _modal_form((a.shape, b.shape, c.shape), a.tobytes(), b.tobytes(), c.tobytes())
-
-
-@functools.lru_cache(maxsize=MODAL_CACHE_SIZE)
-def _schur_form(shapes, a, b, c):
-    a, b, c = (np.frombuffer(m, float).reshape(s) for m, s in zip((a, b, c), shapes))
-    t, z = scipy.linalg.schur(a, output="complex")
-    out = t, z.conj().T @ b, c @ z
-    for array in out:
-        array.flags.writeable = False
-    return out
-
-
-def schur_form(a, b, c):
-    """``(T, Z^H B, C Z)`` of the complex Schur form ``A = Z T Z^H`` (``Z`` unitary, ``T`` upper triangular), kept
-    as :func:`modal_form` keeps its forms."""
-    a, b, c = (np.ascontiguousarray(m, float) for m in (a, b, c))
-    return _schur_form((a.shape, b.shape, c.shape), a.tobytes(), b.tobytes(), c.tobytes())
-
-
-def schur_response(t, zb, cz, omega):
-    """``(C Z) (j w I - T)^-1 (Z^H B)`` on ``omega``, shape ``(len(omega), outputs, inputs)``: one back-substitution
-    for the whole grid, row by row from the last, ``x_i = (r_i + T[i, i+1:] x[i+1:]) / (j w - T[i, i])``
-    (Golub and Van Loan, Matrix Computations, 4th ed., sec. 3.1.2 and 7.6; Laub, IEEE TAC 26 (1981) 407, solves
-    the same system from the Hessenberg form)."""
-    n, s = t.shape[0], 1j * omega
-    x = np.empty((n, omega.size, zb.shape[1]), complex)
-    for i in range(n - 1, -1, -1):
-        r = zb[i][None, :] + np.tensordot(t[i, i + 1:], x[i + 1:], axes=1) if i < n - 1 else \
-            np.broadcast_to(zb[i], (omega.size, zb.shape[1]))
-        x[i] = r / (s - t[i, i])[:, None]
-    return np.einsum("oj,jki->koi", cz, x)
-
-
-def frequency_response(system, omega):
-    """Complex frequency response ``H(j w)`` of a StateSpace, shape ``(len(omega), outputs, inputs)``.
-
-    In modal form when ``A`` is diagonalisable with well-conditioned
-    eigenvectors (``A = V diag(lambda) V^-1``, condition of ``V`` below
-    ``MODAL_CONDITION_MAX``): ``H(j w) = (C V) diag(1 / (j w - lambda)) (V^-1 B) + D``,
-    one decomposition for the whole grid (and for every grid of the same system: :func:`modal_form`);
-    otherwise from the complex Schur form ``A = Z T Z^H`` (:func:`schur_form`, a unitary reduction, backward
-    stable whatever the eigenvectors): ``H(j w) = (C Z) (j w I - T)^-1 (Z^H B) + D`` by one triangular
-    back-substitution over the whole grid (:func:`schur_response`), where python-control solves the Hessenberg
-    form once per frequency (slycot ``tb05ad``).
-    """
-    omega = np.asarray(omega, float).reshape(-1)
-    a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
-    if a.shape[0]:
-        modal = modal_form(a, b, c)
-        if modal is not None:
-            values, left, right = modal
-            resolvent = 1.0 / (1j * omega[:, None] - values[None, :])
-            weights = (left.T[:, :, None] * right[:, None, :]).reshape(values.size, -1)  # (C V)_on (V^-1 B)_ni
-            return (resolvent @ weights).reshape(omega.size, *d.shape) + d[None]
-        return schur_response(*schur_form(a, b, c), omega) + d[None]
-    return np.broadcast_to(d, (omega.size, *d.shape)).astype(complex)
-
-
 def loop_response(loop, omega):
-    """Complex frequency response L(j w) of a SISO StateSpace on the grid ``omega`` (:func:`frequency_response`)."""
+    """Complex frequency response L(j w) of a SISO StateSpace on the grid ``omega``
+    (:func:`robustlv.control.modal.frequency_response`)."""
     if loop.ninputs != 1 or loop.noutputs != 1:
         raise ControlError(f"loop {loop.name}", f"{loop.noutputs} outputs and {loop.ninputs} inputs",
                            "a single-input single-output broken loop")
