@@ -87,12 +87,19 @@ def disk_alphas(loop, omega, skew=0.0):
     if response.shape[2] != n:
         raise ValueError(f"disk margin: found a {n}x{response.shape[2]} loop; expected a square loop transfer")
     eye = np.eye(n)
-    balanced = np.linalg.inv(eye[None] + response) + 0.5 * (skew - 1.0) * eye[None]
+    shift = 0.5 * (skew - 1.0)
     if n == 1:
-        return 1.0 / np.abs(balanced[:, 0, 0])
+        return 1.0 / np.abs(1.0 / (1.0 + response[:, 0, 0]) + shift)
     if n == 2:
-        return 1.0 / two_scalar_mu(balanced)
-    return 1.0 / _largest_mu(balanced)
+        return 1.0 / two_scalar_mu(_inverse_2x2(eye[None] + response) + shift * eye[None])
+    return 1.0 / _largest_mu(np.linalg.inv(eye[None] + response) + shift * eye[None])
+
+
+def _inverse_2x2(m):
+    """``[[d, -b], [-c, a]] / (a d - b c)`` of each 2x2 matrix ``[[a, b], [c, d]]`` of ``m`` (shape ``(..., 2, 2)``)."""
+    a, b, c, d = m[..., 0, 0], m[..., 0, 1], m[..., 1, 0], m[..., 1, 1]
+    determinant = a * d - b * c
+    return np.stack([np.stack([d, -b], axis=-1), np.stack([-c, a], axis=-1)], axis=-2) / determinant[..., None, None]
 
 
 def two_scalar_mu(matrices):

@@ -35,7 +35,7 @@ import functools
 
 import numpy as np
 import scipy.linalg
-from scipy.linalg.lapack import dtrsen, dtrsyl
+from scipy.linalg.lapack import dtrsen, dtrsyl, zgecon
 
 MODAL_CONDITION_MAX = 1e8
 """Largest condition number of the similarity (eigenvectors, or block-diagonalising transform) for which
@@ -123,19 +123,30 @@ class PartialFractions:
         return real + 1j * imag
 
 
+def solved_if_conditioned(vectors, b, factor=1.0):
+    """``V^-1 B`` when ``factor`` times the condition number of ``V`` is below ``MODAL_CONDITION_MAX``, else None
+    (``factor``: the condition of a similarity applied before ``V``). The condition is
+    LAPACK's 1-norm estimate ``|V|_1 / rcond`` (``zgecon``, Higham's estimator; Golub and Van Loan, sec. 3.5.4)
+    from the LU factors that also give the solve, where an SVD would cost more than the solve."""
+    factors = scipy.linalg.lu_factor(vectors, check_finite=False)
+    rcond, info = zgecon(factors[0], np.linalg.norm(vectors, 1), norm="1")
+    if info != 0 or not rcond * MODAL_CONDITION_MAX > factor:
+        return None
+    return scipy.linalg.lu_solve(factors, b.astype(complex), check_finite=False)
+
+
 @functools.lru_cache(maxsize=MODAL_CACHE_SIZE)
 def _modal_form(shapes, a, b, c):
     a, b, c = _unkeyed(shapes, a, b, c)
     values, vectors = eigen(a)
-    if not np.linalg.cond(vectors) < MODAL_CONDITION_MAX:
-        return None
-    return _read_only(values, c @ vectors, np.linalg.solve(vectors, b))
+    right = solved_if_conditioned(vectors, b)
+    return None if right is None else _read_only(values, c @ vectors, right)
 
 
 def modal_form(a, b, c):
-    """``(lambda, C V, V^-1 B)`` of ``A = V diag(lambda) V^-1``, None when ``V``'s condition number is not below
-    ``MODAL_CONDITION_MAX``. Kept for the last ``MODAL_CACHE_SIZE`` systems, keyed by the bytes of ``A, B, C``:
-    the same matrices give the same arrays (read-only), computed once."""
+    """``(lambda, C V, V^-1 B)`` of ``A = V diag(lambda) V^-1``, None when ``V``'s condition number
+    (:func:`solved_if_conditioned`) is not below ``MODAL_CONDITION_MAX``. Kept for the last ``MODAL_CACHE_SIZE``
+    systems, keyed by the bytes of ``A, B, C``: the same matrices give the same arrays (read-only), computed once."""
     return _modal_form(*_keyed(a, b, c))
 
 
@@ -189,10 +200,13 @@ def clustered(values, centres, tolerance=CLUSTER_TOLERANCE):
 
 
 def _schur_eigenvalues(t):
-    """Eigenvalues of a real Schur form, one per diagonal position (the pair of each 2x2 block on its two rows)."""
+    """Eigenvalues of a real Schur form, one per diagonal position: the pair of each 2x2 block ``[a b; c d]`` on its
+    two rows, ``(a + d) / 2 +- sqrt(((a - d) / 2)^2 + b c)``."""
     values = np.diag(t).astype(complex)
-    for i in np.flatnonzero(np.diag(t, -1)):
-        values[i:i + 2] = np.linalg.eigvals(t[i:i + 2, i:i + 2])
+    i = np.flatnonzero(np.diag(t, -1))
+    a, b, c, d = t[i, i], t[i, i + 1], t[i + 1, i], t[i + 1, i + 1]
+    mean, root = (a + d) / 2.0, np.sqrt(((a - d) / 2.0) ** 2 + b * c + 0j)
+    values[i], values[i + 1] = mean + root, mean - root
     return values
 
 
@@ -223,9 +237,10 @@ def _block_modal_form(shapes, a, b, c):
     b1, b2 = qb[:k] - x @ qb[k:], qb[k:]
     c1, c2 = cq[:, :k], cq[:, :k] @ x + cq[:, k:]
     values, vectors = np.linalg.eig(t[k:, k:])
-    if not decoupling_condition(x) * np.linalg.cond(vectors) < MODAL_CONDITION_MAX:
+    right = solved_if_conditioned(vectors, b2, decoupling_condition(x))
+    if right is None:
         return None
-    rest = PartialFractions.of_modes(values, c2 @ vectors, np.linalg.solve(vectors, b2))
+    rest = PartialFractions.of_modes(values, c2 @ vectors, right)
     r, u = scipy.linalg.schur(t[:k, :k], output="complex")
     return BlockModalForm(cluster=r, cluster_b=u.conj().T @ b1, cluster_c=c1 @ u, rest=rest, outputs=c.shape[0],
                           inputs=b.shape[1])

@@ -9,10 +9,10 @@ the loop of a rebuilt vehicle is the exact upper LFT
 
     L(rebuilt) = F_u(L_with_channel, dP)
 
-(:func:`robustlv.uncertainty.upper_lft`): the same matrices, to rounding, as assembling the rebuilt vehicle with
-the nominal mixing and actuators and breaking it again (:func:`robustlv.montecarlo.sample.flown_by_nominal_fcs`),
-with the same state names. The rigid loops (without slosh and flex) get their own channel around the nominal rigid
-vehicle.
+(:func:`robustlv.uncertainty.upper_lft`, partitioned once per loop: :class:`robustlv.uncertainty.lft.UpperLft`):
+the same matrices, to rounding, as assembling the rebuilt vehicle with the nominal mixing and actuators and breaking
+it again (:func:`robustlv.montecarlo.sample.flown_by_nominal_fcs`), with the same state names. The rigid loops
+(without slosh and flex) get their own channel around the nominal rigid vehicle.
 """
 
 import dataclasses
@@ -23,7 +23,8 @@ from robustlv.analysis.margins import AXIS_DEMANDS
 from robustlv.analysis.rebuilt import with_channel
 from robustlv.control.loops import break_loops
 from robustlv.control.plant import analysis_vehicle, assemble_plant
-from robustlv.uncertainty import stacked, upper_lft
+from robustlv.uncertainty import stacked
+from robustlv.uncertainty.lft import UpperLft
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -50,12 +51,13 @@ class _Channelled:
         self.nominal = stacked(nominal)
         plant, self.w, self.z = with_channel(nominal)
         plant = assemble_plant(plant, loops.mixing, loops.actuators)
-        self.broken = {group: break_loops(plant, loops.fcs, list(group), name=f"{'+'.join(group)}_loop",
-                                          extra_inputs=self.w, extra_outputs=self.z) for group in groups}
+        self.broken = {group: UpperLft(break_loops(plant, loops.fcs, list(group), name=f"{'+'.join(group)}_loop",
+                                                   extra_inputs=self.w, extra_outputs=self.z), self.w, self.z)
+                       for group in groups}
 
     def at(self, model):
         change = stacked(model) - self.nominal
-        return {group: upper_lft(loop, change, self.w, self.z) for group, loop in self.broken.items()}
+        return {group: loop(change) for group, loop in self.broken.items()}
 
 
 class PerturbedLoops:
