@@ -9,7 +9,8 @@ first of these forms that is well conditioned:
   ``R / (s - p)``, a conjugate pair ``lambda, conj(lambda)`` with residue ``R`` at ``lambda`` (``conj(R)`` at its
   partner) the second-order section ``(alpha s + beta) / (s^2 + a1 s + a0)``, ``alpha = 2 Re R``,
   ``beta = -2 Re(R conj(lambda))``, ``a1 = -2 Re lambda``, ``a0 = |lambda|^2``: one real division per pair and
-  frequency where the sum over single poles takes two complex ones;
+  frequency where the sum over single poles takes two complex ones, summed by a compiled loop
+  (:mod:`robustlv.control.sections`);
 * the block-modal form (:func:`block_modal_form`): when ``A`` has clusters of nearly equal eigenvalues (a double
   integrator or another nearly defective eigenvalue, whose eigenvectors are nearly parallel: eigenvalues of
   condition number at least ``CLUSTER_CONDITION`` and those near them) the real Schur form ``A = Q T Q^T`` is
@@ -36,6 +37,8 @@ import functools
 import numpy as np
 import scipy.linalg
 from scipy.linalg.lapack import dtrsen, dtrsyl, zgecon
+
+from robustlv.control.sections import sections_response
 
 MODAL_CONDITION_MAX = 1e8
 """Largest condition number of the similarity (eigenvectors, or block-diagonalising transform) for which
@@ -104,23 +107,17 @@ class PartialFractions:
         weights = (left.T[:, :, None] * right[:, None, :]).reshape(values.size, -1)  # (C V)_on (V^-1 B)_ni
         real, upper = values.imag == 0, values.imag > 0
         pair, residue = values[upper], weights[upper]
-        return cls(poles=values.real[real], residues=weights[real].real, a0=np.abs(pair) ** 2, a1=-2.0 * pair.real,
-                   alpha=2.0 * residue.real, beta=-2.0 * (residue * pair.conj()[:, None]).real)
+        arrays = {"poles": values.real[real], "residues": weights[real].real, "a0": np.abs(pair) ** 2,
+                  "a1": -2.0 * pair.real, "alpha": 2.0 * residue.real,
+                  "beta": -2.0 * (residue * pair.conj()[:, None]).real}
+        return cls(**{name: np.ascontiguousarray(array, float) for name, array in arrays.items()})
 
     def response(self, omega):
         """``H(j w) - D`` on ``omega``, shape ``(len(omega), outputs * inputs)``: with ``d = a0 - w^2 + j a1 w``,
-        ``(beta + j alpha w) / d`` per section, and ``(-p - j w) R / (p^2 + w^2)`` per real pole."""
-        w = omega[:, None]
-        dr, di = self.a0[None, :] - w * w, self.a1[None, :] * w
-        inverse = 1.0 / (dr * dr + di * di)
-        u, v = dr * inverse, di * inverse
-        real = u @ self.beta + w * (v @ self.alpha)
-        imag = w * (u @ self.alpha) - v @ self.beta
-        if self.poles.size:
-            inverse = 1.0 / (self.poles[None, :] ** 2 + w * w)
-            real -= (self.poles[None, :] * inverse) @ self.residues
-            imag -= w * (inverse @ self.residues)
-        return real + 1j * imag
+        ``(beta + j alpha w) / d`` per section, and ``(-p - j w) R / (p^2 + w^2)`` per real pole
+        (:func:`robustlv.control.sections.sections_response`, compiled)."""
+        return sections_response(np.ascontiguousarray(omega, float), self.a0, self.a1, self.alpha, self.beta,
+                                 self.poles, self.residues)
 
 
 def solved_if_conditioned(vectors, b, factor=1.0):
