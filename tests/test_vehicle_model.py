@@ -154,3 +154,24 @@ def test_gust_gives_alpha_equal_to_gust_over_v_with_rotation_held(t10):
     c = sys.C[sys.output_labels.index("qalpha"), keep]
     dq = sys.D[sys.output_labels.index("qalpha"), sys.input_labels.index("gust")]
     assert abs(c @ x + dq) < 1e-12
+
+
+@pytest.mark.parametrize("twd", [False, True])
+@pytest.mark.parametrize("external_slosh", [False, True])
+@pytest.mark.parametrize("slosh,flex", [(True, True), (False, False), (True, False)])
+def test_signal_names_are_the_models_and_follow_the_effector_loads(t10, slosh, flex, twd, external_slosh):
+    """signal_names lists the built model's states, inputs and outputs; the inputs are the effector loads of
+    robustlv.vehicle.effectors in order (gimbals, gimbal accelerations with twd, throttles, RCS) then the gust, and
+    with twd one load-torque output ``torque_<plane>_<i>`` per gimbal acceleration ``dd<plane>_<i>``."""
+    from robustlv.vehicle.effectors import gimbal_loads, rcs_loads, tail_wags_dog_loads, throttle_loads
+    from robustlv.vehicle.model import signal_names
+
+    model = build_model(t10, slosh=slosh, flex=flex, twd=twd, external_slosh=external_slosh)
+    states, inputs, outputs = signal_names(t10, slosh=slosh, flex=flex, twd=twd, external_slosh=external_slosh)
+    assert (list(model.state_labels), list(model.input_labels), list(model.output_labels)) == (states, inputs,
+                                                                                               outputs)
+    accelerations = [ld.name for ld in tail_wags_dog_loads(t10)] if twd else []
+    loads = [ld.name for ld in gimbal_loads(t10)] + accelerations + [ld.name for ld in throttle_loads(t10)]
+    loads += [ld.name for ld in rcs_loads(t10)]
+    assert inputs[:len(loads) + 1] == loads + ["gust"]
+    assert [o for o in outputs if o.startswith("torque_")] == [f"torque_{n[2:]}" for n in accelerations]

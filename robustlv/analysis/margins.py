@@ -235,7 +235,8 @@ def loop_modes(loop, dataset, demand):
             point = flex[name].points.get("imu")
             if point is not None and int(np.argmax(np.abs(point.slope))) != DEMAND_SLOPE_AXIS[demand]:
                 continue
-        rows = [i for i, s in enumerate(states) if s.startswith(_mode_states(name, demand))]
+        prefixes = _mode_states(name, demand)
+        rows = [i for i, s in enumerate(states) if s.startswith(prefixes)]
         if not rows or not upper.size:
             continue
         k = upper[int(np.argmax(np.linalg.norm(weight[np.ix_(rows, upper)], axis=0)))]

@@ -189,7 +189,7 @@ def _levels(kind, gain_db, phase_deg):
 def _resampled(loop, brackets, phase_left):
     """Frequencies, gain (dB) and phase (deg) at ``CROSSING_REFINE_POINTS`` points across each bracket, the phase
     unwrapped continuously from its value ``phase_left`` at the bracket's left end."""
-    grid = np.stack([np.linspace(a, b, CROSSING_REFINE_POINTS) for a, b in brackets])
+    grid = np.linspace(brackets[:, 0], brackets[:, 1], CROSSING_REFINE_POINTS, axis=1)
     response = loop_response(loop, grid.reshape(-1)).reshape(grid.shape)
     phase = np.degrees(np.unwrap(np.angle(response), axis=1))
     phase += 360.0 * np.round((phase_left[:, None] - phase[:, :1]) / 360.0)

@@ -122,29 +122,36 @@ def model_modes(dataset: SliceDataset, flex: bool = True, n_modes: int | None = 
     return modes[:n_modes]
 
 
-def signal_names(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True, twd: bool = False,
-                 n_modes: int | None = None, external_slosh: bool = False) -> tuple[list[str], list[str], list[str]]:
-    """States, inputs and outputs of :func:`build_model` with the same switches, in its order."""
-    modes = model_modes(dataset, flex, n_modes)
-    internal = dataset.slosh if slosh and not external_slosh else ()
-    external = dataset.slosh if external_slosh else ()
+def model_loads(dataset: SliceDataset, twd: bool):
+    """The effector loads of :func:`build_model`, in the order of its inputs: gimbals, tail-wags-dog (with
+    ``twd``), throttles, RCS jets (:mod:`robustlv.vehicle.effectors`)."""
+    return (gimbal_loads(dataset) + (tail_wags_dog_loads(dataset) if twd else []) + throttle_loads(dataset)
+            + rcs_loads(dataset))
+
+
+def _names(modes, internal, external, loads):
     states = list(RIGID_STATES)
     for t in internal:
         states += [f"slosh_{t.name}_y", f"slosh_{t.name}_ydot", f"slosh_{t.name}_z", f"slosh_{t.name}_zdot"]
     for m in modes:
         states += [f"eta_{m.number}", f"eta_{m.number}_dot"]
-    inputs = [ld.name for ld in gimbal_loads(dataset)]
-    inputs += [ld.name for ld in tail_wags_dog_loads(dataset)] if twd else []
-    inputs += [ld.name for ld in throttle_loads(dataset)] + [ld.name for ld in rcs_loads(dataset)] + ["gust"]
+    inputs = [ld.name for ld in loads] + ["gust"]
     for t in external:
         inputs += [f"fslosh_{t.name}_y", f"fslosh_{t.name}_z", f"mslosh_{t.name}_y", f"mslosh_{t.name}_z"]
     outputs = list(RIGID_STATES) + ["phi_imu", "theta_imu", "psi_imu", "p_imu", "q_imu", "r_imu",
                                     "acc_y", "acc_z", "qalpha", "qbeta"]
     for t in external:
         outputs += [f"aslosh_{t.name}_y", f"aslosh_{t.name}_z"]
-    if twd:
-        outputs += [ld.name.replace("dd", "torque_", 1) for ld in tail_wags_dog_loads(dataset)]
+    outputs += [ld.name.replace("dd", "torque_", 1) for ld in loads if ld.name.startswith("dd")]
     return states, inputs, outputs
+
+
+def signal_names(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True, twd: bool = False,
+                 n_modes: int | None = None, external_slosh: bool = False) -> tuple[list[str], list[str], list[str]]:
+    """States, inputs and outputs of :func:`build_model` with the same switches, in its order."""
+    internal = dataset.slosh if slosh and not external_slosh else ()
+    external = dataset.slosh if external_slosh else ()
+    return _names(model_modes(dataset, flex, n_modes), internal, external, model_loads(dataset, twd))
 
 
 def build_model(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True, twd: bool = False,
@@ -184,8 +191,9 @@ def build_model(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True,
     modes = model_modes(dataset, flex, n_modes)
     tanks = dataset.slosh if (slosh or external_slosh) else ()
     check_model_inputs(dataset, slosh=bool(tanks), modes=modes)
-    states, inputs, outputs = signal_names(dataset, slosh=slosh, flex=flex, twd=twd, n_modes=n_modes,
-                                           external_slosh=external_slosh)
+    loads = model_loads(dataset, twd)
+    states, inputs, outputs = _names(modes, dataset.slosh if slosh and not external_slosh else (),
+                                     dataset.slosh if external_slosh else (), loads)
     ns, n = len(states), len(states) + len(inputs)
     col = {name: i for i, name in enumerate(states + inputs)}
     flight, mass, aero = dataset.flight, dataset.mass, dataset.aero
@@ -194,8 +202,10 @@ def build_model(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True,
     nm = len(modes)
     # per location: (shapes, slopes), each n_modes x 3
     names = set().union(*(m.points for m in modes)) if modes else set()
-    points = {name: tuple(np.array([mode_point(m, name)[j] for m in modes]).reshape(nm, 3) for j in (0, 1))
-              for name in names}
+    points = {}
+    for name in names:
+        shapes, slopes = zip(*(mode_point(m, name) for m in modes))
+        points[name] = (np.array(shapes).reshape(nm, 3), np.array(slopes).reshape(nm, 3))
     force, moment, gen = np.zeros((3, n)), np.zeros((3, n)), np.zeros((nm, n))
 
     def unit(name):
@@ -233,8 +243,6 @@ def build_model(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True,
         gen += np.outer(points["gust"][0] @ f_gust, unit("gust"))
 
     # effectors
-    loads = gimbal_loads(dataset) + (tail_wags_dog_loads(dataset) if twd else [])
-    loads += throttle_loads(dataset) + rcs_loads(dataset)
     for ld in loads:
         point_load(ld.point, ld.position_ft, ld.force, ld.couple, col[ld.name])
     # thrust following the structure at the gimbal: mode k rotates the thrust by its slope (force
