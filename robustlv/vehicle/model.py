@@ -242,9 +242,15 @@ def build_model(dataset: SliceDataset, *, slosh: bool = True, flex: bool = True,
     if nm:
         gen += np.outer(points["gust"][0] @ f_gust, unit("gust"))
 
-    # effectors
-    for ld in loads:
-        point_load(ld.point, ld.position_ft, ld.force, ld.couple, col[ld.name])
+    # effectors, one column each: the loads of point_load at once
+    if loads:
+        columns = [col[ld.name] for ld in loads]
+        forces, couples = np.array([ld.force for ld in loads]), np.array([ld.couple for ld in loads])
+        force[:, columns] += forces.T
+        moment[:, columns] += (cross_rows(np.array([ld.position_ft for ld in loads]) - cg, forces) + couples).T
+        if nm:
+            gen[:, columns] += np.array([points[ld.point][0] @ ld.force + points[ld.point][1] @ ld.couple
+                                         for ld in loads]).T
     # thrust following the structure at the gimbal: mode k rotates the thrust by its slope (force
     # slope_k x T at the gimbal) and moves its line of action by its shape (couple shape_k x T)
     etas = [col[f"eta_{mode.number}"] for mode in modes]
