@@ -18,7 +18,9 @@ first of these forms that is well conditioned:
   equation ``T11 X - X T22 = -T12`` (``dtrsyl``) into ``diag(T11, T22)`` (Bavely and Stewart, "An algorithm for
   computing reducing subspaces by block diagonalization", SIAM J. Numer. Anal. 16 (1979) 359; Golub and Van Loan,
   Matrix Computations, 4th ed., sec. 7.6.3), the small cluster block ``T11`` by a back-substitution over its
-  complex Schur form (:func:`schur_response`) and ``T22``, without the clusters, in modal form. The similarity
+  complex Schur form (:func:`schur_response`) and ``T22``, without the clusters, in modal form: its eigenvectors
+  are those of ``A`` for the other eigenvalues, ``x = Q [I X; 0 I] [0; y]``, so ``y`` is the bottom of
+  ``Q^T x`` (no second eigen-decomposition). The similarity
   ``Q [I X; 0 I] diag(I, V2)`` must have a condition number below ``MODAL_CONDITION_MAX``
   (:func:`decoupling_condition` times that of ``V2``); a cluster takes every eigenvalue within
   ``CLUSTER_TOLERANCE`` of a centre, so that a nearby eigenvalue does not make ``X`` large;
@@ -233,7 +235,10 @@ def _block_modal_form(shapes, a, b, c):
     qb, cq = q.T @ b, c @ q
     b1, b2 = qb[:k] - x @ qb[k:], qb[k:]
     c1, c2 = cq[:, :k], cq[:, :k] @ x + cq[:, k:]
-    values, vectors = np.linalg.eig(t[k:, k:])
+    rest = ~clustered(values, centres)
+    if np.count_nonzero(rest) != a.shape[0] - k:
+        return None
+    values, vectors = values[rest], (q.T @ vectors[:, rest])[k:]
     right = solved_if_conditioned(vectors, b2, decoupling_condition(x))
     if right is None:
         return None
