@@ -19,10 +19,17 @@ from robustlv.uncertainty.named import indices, named_ss
 
 
 class UpperLft:
-    """The upper LFT of one named plant, partitioned once for many ``Delta``: ``UpperLft(system, wire_inputs,
-    wire_outputs)(delta)`` is :func:`upper_lft`'s result (the same expressions), the wires located by name, the
-    matrices partitioned and the signal names of the result made once. Without direct feedthrough from the wire
-    inputs to the wire outputs (``D11 = 0``) the loop ``I - D11 Delta`` is the identity and ``E = Delta``."""
+    """:func:`upper_lft` of one named plant for many ``Delta``: ``UpperLft(system, wire_inputs, wire_outputs)(delta)``
+    equals ``upper_lft(system, delta, wire_inputs, wire_outputs)`` to rounding, with the wires located by name, the
+    matrices partitioned and the signal names of the result made once.
+
+    ``E = Delta (I - D11 Delta)^-1`` is formed by the push-through identity: with ``U = D11[:, K]`` the columns of
+    ``D11`` that are not zero and ``V = Delta[K, :]`` (so ``D11 Delta = U V``),
+    ``(I - U V)^-1 = I + U (I - V U)^-1 V`` (Henderson and Searle, SIAM Review 23 (1981) 53, eq. (1); Golub and Van
+    Loan, sec. 2.1.4), hence ``E = Delta + (Delta U) (I - V U)^-1 V``: an inverse of the size of ``K`` instead of
+    the number of wire outputs. ``I - U V`` is singular exactly when ``I - V U`` is (Sylvester's determinant
+    identity), which is checked instead.
+    """
 
     def __init__(self, system: control.StateSpace, wire_inputs: Sequence[str], wire_outputs: Sequence[str]):
         w = indices(system.input_labels, wire_inputs, "upper_lft wire inputs")
@@ -33,8 +40,10 @@ class UpperLft:
         a, b, c, d = system.A, system.B, system.C, system.D
         self.real = np.isrealobj(a)
         self.a, self.b1, self.b2, self.c1, self.c2 = a, b[:, w], b[:, u], c[z, :], c[y, :]
-        self.d11, self.d12, self.d21, self.d22 = d[np.ix_(z, w)], d[np.ix_(z, u)], d[np.ix_(y, w)], d[np.ix_(y, u)]
-        self.feedthrough = bool(np.any(self.d11 != 0))
+        self.d12, self.d21, self.d22 = d[np.ix_(z, u)], d[np.ix_(y, w)], d[np.ix_(y, u)]
+        d11 = d[np.ix_(z, w)]
+        self.feedthrough = np.flatnonzero(np.any(d11 != 0, axis=0))
+        self.u = d11[:, self.feedthrough]
         self.shape = (len(w), len(z))
         self.labels = {"states": list(system.state_labels), "inputs": [system.input_labels[k] for k in u],
                        "outputs": [system.output_labels[k] for k in y]}
@@ -45,12 +54,13 @@ class UpperLft:
             raise RobustlvError(f"upper_lft: found a Delta of shape {delta.shape}; expected {self.shape}, wire "
                                 "inputs by wire outputs.")
         e = delta
-        if self.feedthrough:
-            loop = np.eye(self.shape[1]) - self.d11 @ delta
+        if self.feedthrough.size:
+            v = delta[self.feedthrough, :]
+            loop = np.eye(self.feedthrough.size) - v @ self.u
             if np.linalg.cond(loop) > 1e12:
                 raise RobustlvError("upper_lft: found I - D11 Delta singular (the wires form an algebraic loop "
                                     "that Delta closes exactly); expected a well-posed interconnection.")
-            e = delta @ np.linalg.inv(loop)
+            e = delta + (delta @ self.u) @ np.linalg.solve(loop, v)
         if self.real and np.isrealobj(e):
             e = e.real
         a2 = self.a + self.b1 @ e @ self.c1
@@ -85,9 +95,30 @@ def upper_lft(system: control.StateSpace, delta: ArrayLike, wire_inputs: Sequenc
     -------
     control.StateSpace
         The plant without the wires; states, remaining inputs and outputs
-        keep their names (:class:`UpperLft` evaluates it for many ``delta``).
+        keep their names.
     """
-    return UpperLft(system, wire_inputs, wire_outputs)(delta)
+    delta = np.atleast_2d(np.asarray(delta))
+    if delta.shape != (len(wire_inputs), len(wire_outputs)):
+        raise RobustlvError(f"upper_lft: found a Delta of shape {delta.shape}; expected "
+                            f"({len(wire_inputs)}, {len(wire_outputs)}), wire inputs by wire outputs.")
+    w = indices(system.input_labels, wire_inputs, "upper_lft wire inputs")
+    z = indices(system.output_labels, wire_outputs, "upper_lft wire outputs")
+    u = [k for k in range(system.ninputs) if k not in set(w)]
+    y = [k for k in range(system.noutputs) if k not in set(z)]
+    a, b, c, d = system.A, system.B, system.C, system.D
+    loop = np.eye(len(z)) - d[np.ix_(z, w)] @ delta
+    if np.linalg.cond(loop) > 1e12:
+        raise RobustlvError("upper_lft: found I - D11 Delta singular (the wires form an algebraic loop "
+                            "that Delta closes exactly); expected a well-posed interconnection.")
+    e = delta @ np.linalg.inv(loop)
+    if np.isrealobj(system.A) and np.isrealobj(e):
+        e = e.real
+    a2 = a + b[:, w] @ e @ c[z, :]
+    b2 = b[:, u] + b[:, w] @ e @ d[np.ix_(z, u)]
+    c2 = c[y, :] + d[np.ix_(y, w)] @ e @ c[z, :]
+    d2 = d[np.ix_(y, u)] + d[np.ix_(y, w)] @ e @ d[np.ix_(z, u)]
+    return named_ss(a2, b2, c2, d2, states=system.state_labels,
+                    inputs=[system.input_labels[k] for k in u], outputs=[system.output_labels[k] for k in y])
 
 
 def lower_lft(plant: control.StateSpace, controller: control.StateSpace, *,
