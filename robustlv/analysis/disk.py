@@ -110,7 +110,7 @@ def two_scalar_mu(matrices):
     for ``2 S + F <= 3`` blocks; Packard and Doyle, Automatica 29 (1993) 71, sec. 9). For a 2x2 matrix
     ``sigma_max^2 = (|N|_F^2 + sqrt(|N|_F^4 - 4 |det N|^2)) / 2``, increasing in ``|N|_F`` at fixed ``det N``;
     ``det`` does not depend on ``d`` and ``|D M D^-1|_F^2 = |m11|^2 + |m22|^2 + d^2 |m12|^2 + |m21|^2 / d^2`` is
-    least at ``d^2 = |m21| / |m12|``, so
+    least at ``d^2 = |m21| / |m12|``, so::
 
         mu(M) = sqrt((F + sqrt(F^2 - 4 |det M|^2)) / 2),   F = |m11|^2 + |m22|^2 + 2 |m12| |m21|.
     """
