@@ -223,28 +223,25 @@ def loop_crossings(loop, omega, *, passes=2):
     response = loop_response(loop, omega)
     gain = 20.0 * np.log10(np.abs(response))
     phase = np.degrees(np.unwrap(np.angle(response)))
-    found = []
-    for kind in ("gain", "phase"):
-        index = np.flatnonzero(np.diff(_levels(kind, gain, phase)) != 0)
-        if not index.size:
-            continue
-        brackets, left = np.stack([omega[index], omega[index + 1]], axis=1), phase[index]
-        rows = np.arange(index.size)
-        for _ in range(passes + 1):
-            grid, g, p = _resampled(loop, brackets, left)
-            levels = _levels(kind, g, p)
-            i = _first_change(levels)
-            brackets, left = np.stack([grid[rows, i], grid[rows, i + 1]], axis=1), p[rows, i]
-        if kind == "gain":
-            values, target = g, np.zeros(index.size)
-        else:
-            values, target = p, -180.0 + 360.0 * np.maximum(levels[rows, i], levels[rows, i + 1])
-        low, high = values[rows, i], values[rows, i + 1]
-        t = np.clip(np.divide(target - low, high - low, out=np.full(index.size, 0.5), where=high != low), 0.0, 1.0)
-        w = grid[rows, i] + t * (grid[rows, i + 1] - grid[rows, i])
-        at_gain = g[rows, i] + t * (g[rows, i + 1] - g[rows, i])
-        at_phase = p[rows, i] + t * (p[rows, i + 1] - p[rows, i])
-        for k in rows:
-            found.append(Crossing(kind, float(w[k]), 0.0 if kind == "gain" else float(at_gain[k]),
-                                  float(-((-at_phase[k]) % 360.0)) if kind == "gain" else -180.0))
+    # the brackets of both kinds, gain crossings first, refined together (each row on its own grid)
+    starts = [np.flatnonzero(np.diff(_levels(kind, gain, phase)) != 0) for kind in ("gain", "phase")]
+    index = np.concatenate(starts)
+    if not index.size:
+        return ()
+    is_gain, rows = np.arange(index.size) < starts[0].size, np.arange(index.size)
+    brackets, left = np.stack([omega[index], omega[index + 1]], axis=1), phase[index]
+    for _ in range(passes + 1):
+        grid, g, p = _resampled(loop, brackets, left)
+        levels = np.where(is_gain[:, None], _levels("gain", g, p), _levels("phase", g, p))
+        i = _first_change(levels)
+        brackets, left = np.stack([grid[rows, i], grid[rows, i + 1]], axis=1), p[rows, i]
+    values = np.where(is_gain[:, None], g, p)
+    target = np.where(is_gain, 0.0, -180.0 + 360.0 * np.maximum(levels[rows, i], levels[rows, i + 1]))
+    low, high = values[rows, i], values[rows, i + 1]
+    t = np.clip(np.divide(target - low, high - low, out=np.full(index.size, 0.5), where=high != low), 0.0, 1.0)
+    w = grid[rows, i] + t * (grid[rows, i + 1] - grid[rows, i])
+    at_gain = g[rows, i] + t * (g[rows, i + 1] - g[rows, i])
+    at_phase = p[rows, i] + t * (p[rows, i + 1] - p[rows, i])
+    found = [Crossing("gain", float(w[k]), 0.0, float(-((-at_phase[k]) % 360.0))) if is_gain[k] else
+             Crossing("phase", float(w[k]), float(at_gain[k]), -180.0) for k in rows]
     return tuple(sorted(found, key=lambda c: c.frequency_rad_s))
