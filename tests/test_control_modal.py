@@ -106,3 +106,13 @@ def test_decoupling_condition_is_numpys():
     x = np.random.default_rng(6).standard_normal((3, 5)) * 40
     s = np.block([[np.eye(3), x], [np.zeros((5, 3)), np.eye(5)]])
     assert decoupling_condition(x) == pytest.approx(np.linalg.cond(s), rel=1e-9)
+
+
+def test_a_system_with_real_poles_only_responds_as_python_control():
+    """Real eigenvalues only (numpy returns real eigenvectors): no second-order section, the real poles alone."""
+    system = control.ss(control.tf([2.0, 1.0], [1.0, 6.0, 11.0, 6.0]))  # poles -1, -2, -3
+    values, _, _ = modal_form(system.A, system.B, system.C)
+    assert np.all(values.imag == 0)
+    got = frequency_response(system, OMEGA)
+    reference = python_control_response(system, OMEGA)
+    assert np.max(np.abs(got - reference)) <= 1e-12 * np.max(np.abs(reference))

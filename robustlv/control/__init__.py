@@ -6,7 +6,9 @@ analysis-phase flight control system (:mod:`~robustlv.control.fcs`,
 :mod:`~robustlv.control.analysis_law`, :mod:`~robustlv.control.estimators`,
 :mod:`~robustlv.control.filters`); plant and loop assembly by signal names
 (:mod:`~robustlv.control.plant`, :mod:`~robustlv.control.loops`); margins
-(:mod:`~robustlv.control.margins`), slosh and flex modes in the loop
+(:mod:`~robustlv.control.margins`) on frequency responses from a decomposition
+made once per system (:mod:`~robustlv.control.modal`,
+:mod:`~robustlv.control.sections`), slosh and flex modes in the loop
 (:mod:`~robustlv.control.modes`), gust sensitivity, time responses, plots and
 the whole-slice analysis (:mod:`~robustlv.control.slice_analysis`).
 """
