@@ -66,9 +66,10 @@ def test_a_fast_sample_equals_the_straightforward_one(evaluator, index):
 @pytest.mark.parametrize("index", SAMPLES[:1])
 def test_the_lft_loops_respond_as_python_control_on_the_straightforward_loops(evaluator, index):
     """Each loop of the fast path (LFT around the nominal channel; modal or block-modal response) against
-    python-control's frequency_response of the loop broken by names, on MARGIN_GRID: within 1e-6 of the largest
-    gain over the grid (the ill-conditioned rigid roll loop, with eigenvector condition above 1e8 from its double
-    integrator, evaluated in block-modal form, included)."""
+    python-control's frequency_response of the loop broken by names, on MARGIN_GRID, and the multi-loop response
+    derived from the first loop's closure (robustlv.montecarlo.loops.loops_from_one_closure) against the loops
+    broken together by names: within 1e-6 of the largest gain over the grid (the ill-conditioned rigid roll loop,
+    with eigenvector condition above 1e8 from its double integrator, evaluated in block-modal form, included)."""
     perturbed, loops, _ = straightforward(evaluator, index)
     fast = evaluator.broken.at(analysis_vehicle(perturbed), analysis_vehicle(perturbed, slosh=False, flex=False))
     pairs = [(fast.loops[d], loops.broken_loop(d)) for d in fast.loops]
@@ -81,6 +82,11 @@ def test_the_lft_loops_respond_as_python_control_on_the_straightforward_loops(ev
             reference.noutputs, reference.ninputs, -1), -1, 0)
         got = frequency_response(ours, MARGIN_GRID)
         assert np.max(np.abs(got - expected)) <= 1e-6 * np.max(np.abs(expected))
+    reference = loops.broken_loops(list(fast.loops))
+    expected = np.moveaxis(np.asarray(control.frequency_response(reference, MARGIN_GRID).complex).reshape(
+        reference.noutputs, reference.ninputs, -1), -1, 0)
+    got = fast.multiloop_response(MARGIN_GRID)
+    assert np.max(np.abs(got - expected)) <= 1e-6 * np.max(np.abs(expected))
     if evaluator.axis == "lateral":
         assert blocks >= 1, "the lateral axis no longer exercises the block-modal path"
 

@@ -25,6 +25,7 @@ against ``control.disk_margins`` itself and against ab13md.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 
 import control
 import numpy as np
@@ -82,7 +83,11 @@ def disk_range(alpha, skew=0.0):
 
 def disk_alphas(loop, omega, skew=0.0):
     """alpha(w) = 1 / mu(S(j w) + (skew - 1) / 2 I) on ``omega`` (one complex scalar per loop)."""
-    response = frequency_response(loop, omega)
+    return response_alphas(frequency_response(loop, omega), skew)
+
+
+def response_alphas(response, skew=0.0):
+    """:func:`disk_alphas` of a loop's frequency response ``L(j w)``, shape ``(len(omega), loops, loops)``."""
     n = response.shape[1]
     if response.shape[2] != n:
         raise ValueError(f"disk margin: found a {n}x{response.shape[2]} loop; expected a square loop transfer")
@@ -155,15 +160,22 @@ def disk_margin(loop: control.StateSpace, omega: ArrayLike, *, skew: float = 0.0
     name : str, optional
         Default: the loop's inputs joined by ``+``.
     """
+    return response_disk_margin(lambda w: frequency_response(loop, w), omega, skew=skew,
+                                name=name or "+".join(loop.input_labels))
+
+
+def response_disk_margin(response: Callable[[np.ndarray], np.ndarray], omega: ArrayLike, *, skew: float = 0.0,
+                         name: str) -> DiskMargin:
+    """:func:`disk_margin` of the loop whose frequency response ``response(omega)`` gives, shape
+    ``(len(omega), loops, loops)``, refined around its minimum the same way."""
     omega = np.unique(np.asarray(omega, float))
-    alpha = disk_alphas(loop, omega, skew)
+    alpha = response_alphas(response(omega), skew)
     i = int(np.argmin(alpha))
     near = np.linspace(omega[max(i - 1, 0)], omega[min(i + 1, omega.size - 1)], MARGIN_REFINE_POINTS)
-    fine = disk_alphas(loop, near, skew)
+    fine = response_alphas(response(near), skew)
     if fine.min() < alpha[i]:
         w, a = float(near[np.argmin(fine)]), float(fine.min())
     else:
         w, a = float(omega[i]), float(alpha[i])
     low, high, phase = disk_range(a, skew)
-    return DiskMargin(loop=name or "+".join(loop.input_labels), alpha=a, skew=float(skew), freq_rad_s=w,
-                      gain_db=(low, high), phase_deg=phase)
+    return DiskMargin(loop=name, alpha=a, skew=float(skew), freq_rad_s=w, gain_db=(low, high), phase_deg=phase)

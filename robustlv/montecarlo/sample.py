@@ -18,7 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from robustlv.analysis.disk import disk_margin
+from robustlv.analysis.disk import response_disk_margin
 from robustlv.analysis.loop import control_layer_close
 from robustlv.analysis.margins import rigid_figures
 from robustlv.analysis.rebuilt import Rebuilder
@@ -104,8 +104,8 @@ def sample_margins(loops: AxisLoops, dataset: SliceDataset, requirements: Margin
     of the vehicle of ``dataset``, without what a sample does not keep (mode margins, Nichols entries, delay margin,
     loop-at-a-time disk margins of a multi-loop axis)."""
     figures = [rigid_figures(loops.loops[d], loops.rigid[d], dataset, d) for d in loops.loops]
-    disk = disk_margin(loops.multiloop, np.unique(np.concatenate([f.omega for f in figures])),
-                       skew=requirements.disk_skew)
+    disk = response_disk_margin(loops.multiloop_response, np.unique(np.concatenate([f.omega for f in figures])),
+                                skew=requirements.disk_skew, name="+".join(loops.loops))
     return SampleMargins(gain_low_db=max(f.gain_low_db for f in figures),
                          gain_high_db=min(f.gain_high_db for f in figures),
                          phase_deg=min(f.phase_deg for f in figures), disk_alpha=disk.alpha,
