@@ -15,22 +15,24 @@ keeps the closed loop stable; the disk meets the real axis at
 Packard and Gahinet, "An introduction to disk margins", IEEE Control
 Systems Magazine 40(5), 2020. The sweep is python-control's ``disk_margins``
 computed on the modal frequency response of the loop
-(:func:`robustlv.control.margins.frequency_response`: one eigen-decomposition
+(:func:`robustlv.control.modal.frequency_response`: one eigen-decomposition
 for the whole grid instead of python-control's solve per frequency), the
-multi-loop mu bounded by slycot's ab13md as python-control does; the tests
-check it against ``control.disk_margins`` itself.
+mu of two loops in closed form (:func:`two_scalar_mu`), of more loops
+bounded by slycot's ab13md as python-control does; the tests check it
+against ``control.disk_margins`` itself and against ab13md.
 """
 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 
 import control
 import numpy as np
 from numpy.typing import ArrayLike
 from slycot import ab13md
 
-from robustlv.control.margins import frequency_response
+from robustlv.control.modal import frequency_response
 
 MARGIN_REFINE_POINTS = 81
 
@@ -81,15 +83,46 @@ def disk_range(alpha, skew=0.0):
 
 def disk_alphas(loop, omega, skew=0.0):
     """alpha(w) = 1 / mu(S(j w) + (skew - 1) / 2 I) on ``omega`` (one complex scalar per loop)."""
-    response = frequency_response(loop, omega)
+    return response_alphas(frequency_response(loop, omega), skew)
+
+
+def response_alphas(response, skew=0.0):
+    """:func:`disk_alphas` of a loop's frequency response ``L(j w)``, shape ``(len(omega), loops, loops)``."""
     n = response.shape[1]
     if response.shape[2] != n:
         raise ValueError(f"disk margin: found a {n}x{response.shape[2]} loop; expected a square loop transfer")
     eye = np.eye(n)
-    balanced = np.linalg.inv(eye[None] + response) + 0.5 * (skew - 1.0) * eye[None]
+    shift = 0.5 * (skew - 1.0)
     if n == 1:
-        return 1.0 / np.abs(balanced[:, 0, 0])
-    return 1.0 / _largest_mu(balanced)
+        return 1.0 / np.abs(1.0 / (1.0 + response[:, 0, 0]) + shift)
+    if n == 2:
+        return 1.0 / two_scalar_mu(_inverse_2x2(eye[None] + response) + shift * eye[None])
+    return 1.0 / _largest_mu(np.linalg.inv(eye[None] + response) + shift * eye[None])
+
+
+def _inverse_2x2(m):
+    """``[[d, -b], [-c, a]] / (a d - b c)`` of each 2x2 matrix ``[[a, b], [c, d]]`` of ``m`` (shape ``(..., 2, 2)``)."""
+    a, b, c, d = m[..., 0, 0], m[..., 0, 1], m[..., 1, 0], m[..., 1, 1]
+    determinant = a * d - b * c
+    return np.stack([np.stack([d, -b], axis=-1), np.stack([-c, a], axis=-1)], axis=-2) / determinant[..., None, None]
+
+
+def two_scalar_mu(matrices):
+    """mu of 2x2 matrices ``M`` (shape ``(..., 2, 2)``) over two complex scalars, in closed form.
+
+    With two complex scalar blocks mu equals its upper bound ``inf_D sigma_max(D M D^-1)``, ``D = diag(d, 1)``
+    (Doyle, "Analysis of feedback systems with structured uncertainties", IEE Proc. D 129 (1982) 242: equality
+    for ``2 S + F <= 3`` blocks; Packard and Doyle, Automatica 29 (1993) 71, sec. 9). For a 2x2 matrix
+    ``sigma_max^2 = (|N|_F^2 + sqrt(|N|_F^4 - 4 |det N|^2)) / 2``, increasing in ``|N|_F`` at fixed ``det N``;
+    ``det`` does not depend on ``d`` and ``|D M D^-1|_F^2 = |m11|^2 + |m22|^2 + d^2 |m12|^2 + |m21|^2 / d^2`` is
+    least at ``d^2 = |m21| / |m12|``, so::
+
+        mu(M) = sqrt((F + sqrt(F^2 - 4 |det M|^2)) / 2),   F = |m11|^2 + |m22|^2 + 2 |m12| |m21|.
+    """
+    m11, m12, m21, m22 = (matrices[..., i, j] for i, j in ((0, 0), (0, 1), (1, 0), (1, 1)))
+    frobenius = np.abs(m11) ** 2 + np.abs(m22) ** 2 + 2.0 * np.abs(m12) * np.abs(m21)
+    determinant = np.abs(m11 * m22 - m12 * m21)
+    return np.sqrt(0.5 * (frobenius + np.sqrt(np.maximum(frobenius ** 2 - 4.0 * determinant ** 2, 0.0))))
 
 
 def _largest_mu(matrices):
@@ -127,15 +160,22 @@ def disk_margin(loop: control.StateSpace, omega: ArrayLike, *, skew: float = 0.0
     name : str, optional
         Default: the loop's inputs joined by ``+``.
     """
+    return response_disk_margin(lambda w: frequency_response(loop, w), omega, skew=skew,
+                                name=name or "+".join(loop.input_labels))
+
+
+def response_disk_margin(response: Callable[[np.ndarray], np.ndarray], omega: ArrayLike, *, skew: float = 0.0,
+                         name: str) -> DiskMargin:
+    """:func:`disk_margin` of the loop whose frequency response ``response(omega)`` gives, shape
+    ``(len(omega), loops, loops)``, refined around its minimum the same way."""
     omega = np.unique(np.asarray(omega, float))
-    alpha = disk_alphas(loop, omega, skew)
+    alpha = response_alphas(response(omega), skew)
     i = int(np.argmin(alpha))
     near = np.linspace(omega[max(i - 1, 0)], omega[min(i + 1, omega.size - 1)], MARGIN_REFINE_POINTS)
-    fine = disk_alphas(loop, near, skew)
+    fine = response_alphas(response(near), skew)
     if fine.min() < alpha[i]:
         w, a = float(near[np.argmin(fine)]), float(fine.min())
     else:
         w, a = float(omega[i]), float(alpha[i])
     low, high, phase = disk_range(a, skew)
-    return DiskMargin(loop=name or "+".join(loop.input_labels), alpha=a, skew=float(skew), freq_rad_s=w,
-                      gain_db=(low, high), phase_deg=phase)
+    return DiskMargin(loop=name, alpha=a, skew=float(skew), freq_rad_s=w, gain_db=(low, high), phase_deg=phase)
