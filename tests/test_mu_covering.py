@@ -15,6 +15,7 @@ from robustlv.mu import (
     BlockStructure,
     ComplexFull,
     ComplexScalar,
+    Effort,
     MuOptions,
     RealScalar,
     mu_sweep,
@@ -24,7 +25,8 @@ from robustlv.mu.certificate import lmi_matrix
 
 GRID = np.logspace(-1, 2, 10)
 """A coarse grid: the lightly damped modes are placed between its points."""
-FAST = MuOptions(sdp="never", upper_iterations=40, lower_restarts=1, lower_iterations=20, peak_candidates=1)
+FAST = MuOptions(sdp="never",
+                 effort=Effort(upper_iterations=40, lower_restarts=1, lower_iterations=20, peak_candidates=1))
 SYSTEMS = 30
 """Random systems per structure in the default suite (four structures: 120 in all)."""
 SYSTEMS_SLOW = 60

@@ -13,6 +13,7 @@ import numpy as np
 
 from robustlv.mu import (
     ComplexFull,
+    Effort,
     MuOptions,
     RealScalar,
     frequency_response,
@@ -22,7 +23,7 @@ from robustlv.mu import (
 )
 
 W0, ZETA, WEIGHT, EPS = 5.0, 0.002, 0.5, 1e-3
-OPTIONS = MuOptions(sdp="never", upper_iterations=30, peak_candidates=1, peak_rtol=1e-3)
+OPTIONS = MuOptions(sdp="never", peak_rtol=1e-3, effort=Effort(upper_iterations=30, peak_candidates=1))
 RS_BLOCKS = [RealScalar(1)]
 RP_BLOCKS = [RealScalar(1), ComplexFull(1, 1)]
 

@@ -16,6 +16,7 @@ import pytest
 from robustlv.mu import (
     ComplexFull,
     ComplexScalar,
+    Effort,
     MuError,
     MuOptions,
     RealScalar,
@@ -142,8 +143,9 @@ def test_lower_bounds_stay_below_certified_upper_bounds():
     system = _two_parameter_system()
     blocks = [RealScalar(2), RealScalar(1)]
     grid = np.concatenate([[0.0], np.logspace(-2, 2, 40)])
-    sweep = mu_sweep(system, blocks, grid, options=MuOptions(sdp="never", upper_iterations=30, lower_restarts=1,
-                                                             peak_candidates=1, peak_rtol=1e-3))
+    options = MuOptions(sdp="never", peak_rtol=1e-3,
+                        effort=Effort(upper_iterations=30, lower_restarts=1, peak_candidates=1))
+    sweep = mu_sweep(system, blocks, grid, options=options)
     bound = ray_lower_bound(system, blocks, omega=grid, starts=[sweep.peak_delta])
     at_omega = mu(frequency_response(system, [bound.omega])[0], blocks, options=MuOptions(sdp="never"))
     assert sweep.peak_lower * (1 - 1e-6) <= bound.lower <= sweep.peak_upper * (1 + 1e-9)
@@ -264,7 +266,7 @@ def test_bundled_t30_pitch_robust_stability_ray_bound_is_tight(early_flight):
                             omega=np.concatenate([[0.0], np.logspace(-1, np.log10(200), 60)]))
     mp = structure.pad(frequency_response(system, [bound.omega]))
     options = MuOptions()
-    fast, d, g, _ = fast_upper(structure, mp, options.upper_iterations, None, options.lmi_rtol)
+    fast, d, g, _ = fast_upper(structure, mp, options.effort.upper_iterations, None, options.lmi_rtol)
     target = min(bound.lower * (1 + 5e-4), fast[0] * (1 - 1e-4))  # the fast bound is 0.07 % above the ray bound
     exact, _, _ = exact_upper(structure, mp[0], d[0], g[0], bound.lower, fast[0], 1 - target / fast[0],
                               options.lmi_rtol, max_solves=1)

@@ -4,7 +4,17 @@ import control
 import numpy as np
 import pytest
 
-from robustlv.mu import ComplexFull, ComplexScalar, MuError, MuOptions, RealScalar, frequency_response, mu, mu_sweep
+from robustlv.mu import (
+    ComplexFull,
+    ComplexScalar,
+    Effort,
+    MuError,
+    MuOptions,
+    RealScalar,
+    frequency_response,
+    mu,
+    mu_sweep,
+)
 from robustlv.mu.sweep import BETWEEN_SPAN
 
 
@@ -84,7 +94,7 @@ def test_known_lower_bound_is_verified_before_it_is_kept():
     w, zeta, k = 5.0, 0.002, 0.5
     system = control.ss([[0, 1], [-w**2, -2 * zeta * w]], [[0], [1]], [[0, -2 * zeta * w * k]], [[0]])
     omega = np.logspace(-1, 2, 30)
-    options = MuOptions(sdp="never", peak_candidates=0)
+    options = MuOptions(sdp="never", effort=Effort(peak_candidates=0))
     plain = mu_sweep(system, [RealScalar(1)], omega, options=options)
     assert plain.peak_lower < 0.1   # the curve alone misses the zero-width spike
     right = mu_sweep(system, [RealScalar(1)], omega, options=options, known_lower=(k, w, np.array([[-1 / k]])))

@@ -75,18 +75,17 @@ GRID_HIGH_RAD_S = 200.0
 """Default grid: 400 log-spaced points from 0.1 to 200 rad/s (slosh 3-5, crossover ~10, rocking ~50 rad/s),
 extended to twice the highest flex-mode frequency of the slice; every grid also gets 0 rad/s."""
 
-ANALYSIS_MU_OPTIONS = MuOptions(sdp="never", upper_iterations=40, grid_effort=0.2, lower_iterations=30,
-                                lower_restarts=1, peak_candidates=1, search_max_blocks=20, peak_rtol=1e-3)
-"""Effort of the analysis sweeps: fast D,G upper bounds (each still certified by its LMI eigenvalue check; 8 warm
-iterations away from the peak, where only a certified bound below it is needed), refined by branch and bound over
-frequency where they could hold the peak, then by branch and bound over the parameter box down to 2 % above the best
-lower bound (the default ``box_rtol``; at max-Q robust stability 0.86 against 0.843, where the D,G bound alone gave
-0.91); the lower bound from the ray search of the state-space model
-(:func:`robustlv.mu.ray_seeded_sweep`), then, around the grid's largest upper bound, lower bound
-and balanced sigma_max, the sweep's local search over (parameters, frequency) and its zoom between grid points
-(peak frequency to 0.1 %). The ray search alone misses real-mu peaks whose worst perturbation is interior (not a
-vertex): on the bundled T180 it gave robust stability 0.226 where the sweep's search finds 0.383 at 3.0 rad/s,
-between grid points, and the grid's upper bounds (0.37) were below it."""
+ANALYSIS_MU_OPTIONS = MuOptions(sdp="never", peak_rtol=1e-3, effort="fast")
+"""Accuracy and effort of the analysis sweeps (the ``"fast"`` effort of :data:`robustlv.mu.EFFORTS`): fast D,G upper
+bounds (each still certified by its LMI eigenvalue check; 8 warm iterations away from the peak, where only a certified
+bound below it is needed), refined by branch and bound over frequency where they could hold the peak, then by branch and
+bound over the parameter box down to 2 % above the best lower bound (the default ``box_rtol``; at max-Q robust stability
+0.86 against 0.843, where the D,G bound alone gave 0.91); the lower bound from the ray search of the state-space model
+(:func:`robustlv.mu.ray_seeded_sweep`), then, around the grid's largest upper bound, lower bound and balanced sigma_max,
+the sweep's local search over (parameters, frequency) and its zoom between grid points (peak frequency to 0.1 %). The
+ray search alone misses real-mu peaks whose worst perturbation is interior (not a vertex): on the bundled T180 it gave
+robust stability 0.226 where the sweep's search finds 0.383 at 3.0 rad/s, between grid points, and the grid's upper
+bounds (0.37) were below it."""
 
 SAMPLE_RADIUS_MAX = 2.0
 """Largest ``|delta|`` the sampling check draws (twice the stated variation) when mu is far below 1."""

@@ -157,21 +157,21 @@ def stack_bounds(structure, m, options, warm=None, floor=0.0, iterations=None, l
     """Bounds for a stack (k, n, m) of original-size matrices; see :func:`mu`.
 
     ``warm`` is a warm start of the fast upper bound, ``iterations`` its
-    iterations (``options.upper_iterations`` by default), ``lower_warm`` one of
+    iterations (``options.effort.upper_iterations`` by default), ``lower_warm`` one of
     the power iteration (see :func:`robustlv.mu.lower.lower_bound`). The real-parameter search and the exact LMI
     run only where the gap exceeds ``options.gap_rtol`` and the fast upper
     bound exceeds ``floor`` (in a sweep, the best lower bound so far:
     elsewhere the peak cannot be).
     """
     mp = structure.pad(m)
-    iterations = options.upper_iterations if iterations is None else iterations
+    iterations = options.effort.upper_iterations if iterations is None else iterations
     upper, d, g, reached = fast_upper(structure, mp, iterations, warm, options.lmi_rtol)
     lower, delta, state = lower_bound(structure, m, upper, options, lower_warm)
     gap = (upper - lower > options.gap_rtol * upper) & (upper > floor)
-    if not structure.is_complex and len(structure.blocks) <= options.search_max_blocks:
+    if not structure.is_complex and len(structure.blocks) <= options.effort.search_max_blocks:
         rng = np.random.default_rng(options.seed)
         for i in np.flatnonzero(gap):
-            starts = search_starts(structure, delta[i], upper[i], rng, options.search_starts)
+            starts = search_starts(structure, delta[i], upper[i], rng, options.effort.search_starts)
             value, attaining, _ = local_search(structure, lambda _omega, i=i: m[i], starts)
             if value > lower[i]:
                 lower[i], delta[i] = value, attaining
@@ -179,7 +179,7 @@ def stack_bounds(structure, m, options, warm=None, floor=0.0, iterations=None, l
     if options.sdp != "never":
         want = gap if options.sdp == "gap" else np.ones(len(upper), dtype=bool)
         order = np.flatnonzero(want)
-        order = order[np.argsort(-upper[order])][:options.max_sdp]
+        order = order[np.argsort(-upper[order])][:options.effort.max_sdp]
         for i in order:
             upper[i], d[i], g[i] = exact_upper(structure, mp[i], d[i], g[i], lower[i], upper[i],
                                                options.sdp_rtol, options.lmi_rtol)
@@ -201,7 +201,7 @@ def mu(matrix: ArrayLike, blocks: BlockStructure | Sequence[RealScalar | Complex
 
     found by a fast first-order optimisation and, where the fast bound is not
     within ``options.gap_rtol`` of the lower bound, by the exact LMI (cvxpy +
-    Clarabel, at most ``options.max_sdp`` matrices of a stack, largest bounds
+    Clarabel, at most ``options.effort.max_sdp`` matrices of a stack, largest bounds
     first). The returned ``D``, ``G`` pass an eigenvalue check of the LMI at
     the returned ``upper``. The lower bound is a mixed power iteration with
     restarts, followed where the gap remains (structures with real blocks) by a

@@ -183,7 +183,8 @@ class _Cover:
         box, beta = point.box, max(point.upper, self.level)
         expand = np.repeat(np.arange(len(self.structure.blocks)), self.structure.padded_sizes)
         m_box, _ = recentred(self.structure, point.matrix, beta, box.centre, box.half)
-        _, d, g, _ = fast_upper(self.structure, m_box, self.options.upper_iterations, box.warm, self.options.lmi_rtol)
+        _, d, g, _ = fast_upper(self.structure, m_box, self.options.effort.upper_iterations, box.warm,
+                                self.options.lmi_rtol)
         low, high = 0.0, np.inf
         for k in range(box.centre.shape[0]):
             sub, poles = self.realisation.feedback(box.centre[k, expand] / beta, box.half[k, expand] / beta)
@@ -228,16 +229,16 @@ class _Cover:
 
     def add(self, omega, at_jump=False):
         """Bounds at a new frequency: the fast optimisation warm started from the nearest one known, on
-        ``grid_effort`` of the iterations and, where that exceeds every bound known, on all of them (and, at a
+        ``effort.grid_effort`` of the iterations and, where that exceeds every bound known, on all of them (and, at a
         jump of mu, :meth:`_alternatives`); where the bound still exceeds every bound known, the box branch and
         bound at ``box_level``. Returns its index."""
         nearest = int(np.argmin([abs(w - omega) for w in self.omegas]))
         mp = self.realisation.response(omega)[None]
         warm = tuple(part[None] for part in self.points[nearest].warm)
-        iterations = max(1, round(self.options.grid_effort * self.options.upper_iterations))
+        iterations = max(1, round(self.options.effort.grid_effort * self.options.effort.upper_iterations))
         upper, d, g, reached = fast_upper(self.structure, mp, iterations, warm, self.options.lmi_rtol)
         if upper[0] > self.peak:
-            upper, d, g, reached = fast_upper(self.structure, mp, self.options.upper_iterations, reached,
+            upper, d, g, reached = fast_upper(self.structure, mp, self.options.effort.upper_iterations, reached,
                                               self.options.lmi_rtol)
         alternatives = self._alternatives(mp) if at_jump else ()
         box = None
@@ -264,7 +265,7 @@ class _Cover:
         if not self.structure.is_complex:
             structures.append(self.complexified)
         for structure in structures:
-            _, d, g, _ = fast_upper(structure, mp, self.options.upper_iterations, None, self.options.lmi_rtol)
+            _, d, g, _ = fast_upper(structure, mp, self.options.effort.upper_iterations, None, self.options.lmi_rtol)
             found.append((d[0], g[0] if structure is self.structure else np.zeros_like(g[0])))
         return tuple(found)
 
@@ -286,7 +287,7 @@ def cover_axis(structure, realisation, points, options, budget, box_level=None, 
     points : sequence of ScaledPoint
         The frequencies evaluated, with their certificates; the feedthrough is added at inf.
     options : MuOptions
-        ``cover_rtol``, ``upper_iterations``, ``lmi_rtol`` (and the box branch and bound's settings).
+        ``cover_rtol``, ``lmi_rtol``, ``effort.upper_iterations`` (and the box branch and bound's settings).
     budget : int
         Most frequencies added.
     box_level : float, optional
@@ -303,7 +304,7 @@ def cover_axis(structure, realisation, points, options, budget, box_level=None, 
     AxisCovering
     """
     e = realisation.e.astype(complex)
-    upper, d, g, reached = fast_upper(structure, e[None], options.upper_iterations, None, options.lmi_rtol)
+    upper, d, g, reached = fast_upper(structure, e[None], options.effort.upper_iterations, None, options.lmi_rtol)
     at_infinity = ScaledPoint(np.inf, e, float(upper[0]), d[0], g[0], tuple(part[0] for part in reached))
     cover = _Cover(structure, realisation, list(points) + [at_infinity], options, box_level, partitions)
     intervals, pos, count, stalls = [], 0.0, 0, 0

@@ -26,12 +26,12 @@ from robustlv.mu.bounds import StackBounds
 from robustlv.mu.upper_box import BoxCertificate
 
 CHEAP = 0
-"""Effort spent on an upper bound: the fast bound warm started from a neighbour, ``MuOptions.grid_effort`` of the
+"""Effort spent on an upper bound: the fast bound warm started from a neighbour, ``Effort.grid_effort`` of the
 iterations (or the full fast optimisation of the first cold pass)."""
 FULL = 1
 """Effort spent on an upper bound: the full fast optimisation (cold, or from a nearby exact solution)."""
 EXACT = 2
-"""Effort spent on an upper bound: the exact LMI (or, above ``MuOptions.sdp_max_size``, ten times the fast
+"""Effort spent on an upper bound: the exact LMI (or, above ``Effort.sdp_max_size``, ten times the fast
 iterations)."""
 
 

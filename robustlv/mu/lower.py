@@ -254,7 +254,7 @@ def lower_bound(structure, m_orig, upper, options, warm=None):
     The power iteration starts from the top singular pair of ``M`` (exact for
     one full block), from ``warm`` when given (the state reached at a
     neighbouring frequency: the iteration then starts next to a fixed point)
-    and from ``options.lower_restarts`` random vectors and parameters; with
+    and from ``options.effort.lower_restarts`` random vectors and parameters; with
     ``warm`` half as many random restarts (rounded down).
 
     Parameters
@@ -286,7 +286,7 @@ def lower_bound(structure, m_orig, upper, options, warm=None):
     rng = np.random.default_rng(options.seed)
     u, _, vh = np.linalg.svd(m)
     b_starts, w_starts, q_starts = [np.conj(vh[:, 0, :])], [u[:, :, 0]], [np.ones((k, nb))]
-    restarts = options.lower_restarts
+    restarts = options.effort.lower_restarts
     if warm is not None:
         b_starts.append(np.asarray(warm[0], dtype=complex))
         w_starts.append(np.asarray(warm[1], dtype=complex))
@@ -300,7 +300,7 @@ def lower_bound(structure, m_orig, upper, options, warm=None):
     stack = np.concatenate([m] * starts)
     q_matrix, estimate, state = power_iteration(structure, stack, np.concatenate(b_starts),
                                                 np.concatenate(w_starts), np.concatenate(q_starts),
-                                                options.lower_iterations)
+                                                options.effort.lower_iterations)
     if structure.is_complex or structure.is_real:
         delta = structure.unpad_delta(q_matrix)
         values, attaining = verified_lower(structure, np.concatenate([m_orig] * starts), delta)

@@ -39,7 +39,7 @@ class RefineBudget:
     exact_solves : int
         Exact LMI solves left.
     exact : bool
-        Whether the exact bound may run at all: the LMI, or above ``options.sdp_max_size`` ``_DEEP`` times the
+        Whether the exact bound may run at all: the LMI, or above ``options.effort.sdp_max_size`` ``_DEEP`` times the
         fast iterations in its place. False (``RefineBudget.fast_only``) when ``options.sdp`` is
         ``"never"``, and for the zoom after a covering.
     """
@@ -99,16 +99,17 @@ def _seed_from_exact(points, structure, options, f, budget, peak_lower):
     optimisation can stall at a kink the exact solve got past)."""
     batch = np.flatnonzero((f.effort < EXACT) & ~f.seeded & f.near & (f.upper > f.upper[f.exact].max()))
     batch = batch[np.argsort(-f.upper[batch])][:min(_SEED_BATCH, budget.refinements)]
-    _refit(points, structure, batch, points.warm_of(f.nearest[batch]), options.upper_iterations, options.lmi_rtol)
+    _refit(points, structure, batch, points.warm_of(f.nearest[batch]), options.effort.upper_iterations,
+           options.lmi_rtol)
     for i in batch:
         points.mark_seeded(i)
     return replace(budget, refinements=budget.refinements - batch.size)
 
 
 def _deep_fast(points, structure, options, f, budget, peak_lower):
-    """Above ``options.sdp_max_size`` (the solver's time grows too fast with the size): ``_DEEP`` times the fast
+    """Above ``options.effort.sdp_max_size`` (the solver's time grows too fast with the size): ``_DEEP`` times the fast
     iterations from a cold start at the largest bound in place of the exact LMI, counted as a refinement."""
-    _refit(points, structure, [f.top], None, _DEEP * options.upper_iterations, options.lmi_rtol, EXACT)
+    _refit(points, structure, [f.top], None, _DEEP * options.effort.upper_iterations, options.lmi_rtol, EXACT)
     return replace(budget, refinements=budget.refinements - 1)
 
 
@@ -130,7 +131,7 @@ def _full_fast(points, structure, options, f, budget, peak_lower):
     settled = f.upper[f.effort > CHEAP].max(initial=f.floor)
     batch = np.flatnonzero((f.effort == CHEAP) & (f.upper > settled))
     batch = batch[np.argsort(-f.upper[batch])][:min(_REFINE_BATCH, budget.refinements)]
-    _refit(points, structure, batch, None, options.upper_iterations, options.lmi_rtol)
+    _refit(points, structure, batch, None, options.effort.upper_iterations, options.lmi_rtol)
     return replace(budget, refinements=budget.refinements - batch.size)
 
 
@@ -163,14 +164,14 @@ def refine_upper(points: EvaluatedFrequencies, structure, options, peak_lower: f
     ``_SEED_RTOL`` in frequency), it and the other bounds above the exact ones
     are refitted from the scalings of that solution; the first exact LMI goes
     to the largest bound, later ones to refined bounds (above
-    ``options.sdp_max_size``, ``_DEEP`` times the fast iterations from a cold
+    ``options.effort.sdp_max_size``, ``_DEEP`` times the fast iterations from a cold
     start replace it, counted as a refinement); a cheap bound is refined, with
     every cheap bound above the largest refined one, by the full fast
     optimisation from a cold start. It stops when the largest bound has had all
     the effort ``budget`` allows.
     """
     floor = peak_lower * (1 + options.gap_rtol)
-    oversized = structure.padded_size > options.sdp_max_size
+    oversized = structure.padded_size > options.effort.sdp_max_size
     while True:
         f = _frontier(points, floor)
         if f.upper[f.top] <= floor:

@@ -122,7 +122,7 @@ class MuSweep:
         ``"axis"`` when ``intervals`` cover ``[0, inf]``: then ``peak_upper``
         is their largest ``upper``, a bound of mu at every frequency.
         ``"grid"`` for frequency-response data or a covering that did not close
-        within ``options.cover_points`` added frequencies: then ``peak_upper``
+        within ``options.effort.cover_points`` added frequencies: then ``peak_upper``
         bounds mu at the frequencies evaluated only.
     """
 
@@ -171,14 +171,14 @@ def _check_omega(omega):
 
 
 def _cheap_iterations(options):
-    return max(1, round(options.grid_effort * options.upper_iterations))
+    return max(1, round(options.effort.grid_effort * options.effort.upper_iterations))
 
 
 def _evaluate(points, structure, omega, matrix, options, floor=np.inf, cold=False):
     """Records of new frequencies: bounds warm started from their nearest neighbours, cheap (``cold``: the full
     fast optimisation from Osborne balancing); returns their indices."""
     warm, state = (None, None) if cold or not len(points) else points.warm_near(omega)
-    iterations = options.upper_iterations if warm is None else _cheap_iterations(options)
+    iterations = options.effort.upper_iterations if warm is None else _cheap_iterations(options)
     bounds = stack_bounds(structure, matrix, options, warm=warm, floor=floor, iterations=iterations,
                           lower_warm=state)
     return points.add(omega, matrix, bounds)
@@ -328,15 +328,15 @@ def mu_sweep(system: control.StateSpace | ArrayLike,
         _evaluate(points, structure, np.zeros(1), matrix_at(np.zeros(1)), fast)
     if known_lower is not None and matrix_at is not None and np.isfinite(known_lower[1]):
         _add_known(points, structure, matrix_at, known_lower, fast)
-    searched = not structure.is_complex and len(structure.blocks) <= options.search_max_blocks
+    searched = not structure.is_complex and len(structure.blocks) <= options.effort.search_max_blocks
     if searched:
         _searched_grid(points, structure, fast)
     # The grid's peak first (half the exact solves): its solutions warm-start the zoom.
     budget = refine_upper(points, structure, options, points.best_lower(), _grid_budget(options))
-    budget = budget.with_more_exact_solves(options.max_sdp - options.max_sdp // 2)
+    budget = budget.with_more_exact_solves(options.effort.max_sdp - options.effort.max_sdp // 2)
     if matrix_at is not None:
         _peak_search(points, structure, omega, m, grid, matrix_at, options, searched, budget)
-    if not structure.is_complex and options.box_max:
+    if not structure.is_complex and options.effort.box_max:
         _box_refine(points, structure, options)
     covering = None if matrix_at is None else _cover(points, structure, system, matrix_at, options)
     return _result(omega, grid, points, covering)
@@ -346,19 +346,19 @@ def _grid_budget(options):
     """The effort of the first :func:`robustlv.mu.refine.refine_upper`, on the grid: every refinement and half
     the exact solves (none when ``options.sdp`` is ``"never"``)."""
     if options.sdp == "never":
-        return RefineBudget.fast_only(options.max_refine)
-    return RefineBudget(options.max_refine, options.max_sdp // 2)
+        return RefineBudget.fast_only(options.effort.max_refine)
+    return RefineBudget(options.effort.max_refine, options.effort.max_sdp // 2)
 
 
 def _peak_search(points, structure, omega, m, grid, matrix_at, options, searched, budget):
-    """The peak between grid points (models only): around each candidate of the grid (the ``peak_candidates``
-    largest upper bounds, lower bounds and, with real blocks, balanced ``sigma_max``), the local search over
-    (real parameters, frequency) for purely real structures (``_spike``), then nested dense grids (``_zoom``);
-    the upper bounds refined with the rest of ``budget``, with a last search for a perturbation at the largest
-    upper bound between two refinements."""
+    """The peak between grid points (models only): around each candidate of the grid (the ``effort.peak_candidates``
+    largest upper bounds, lower bounds and, with real blocks, balanced ``sigma_max``), the local search over (real
+    parameters, frequency) for purely real structures (``_spike``), then nested dense grids (``_zoom``); the upper
+    bounds refined with the rest of ``budget``, with a last search for a perturbation at the largest upper bound between
+    two refinements."""
     fast = replace(options, sdp="never")
     upper, lower = points.upper()[grid], points.lower()[grid]
-    count = options.peak_candidates
+    count = options.effort.peak_candidates
     picks = set(_candidates(upper, count)) | set(_candidates(lower, count))
     if not structure.is_complex:
         picks |= set(_candidates(_envelope(structure, m), count))
@@ -395,7 +395,7 @@ def _cover(points, structure, system, matrix_at, options):
             break
         low, high = covering.rise
         _zoom(points, structure, matrix_at, low, min(high, 2 * low + 1.0), fast, options.peak_rtol)
-        refine_upper(points, structure, options, points.best_lower(), RefineBudget.fast_only(options.max_refine))
+        refine_upper(points, structure, options, points.best_lower(), RefineBudget.fast_only(options.effort.max_refine))
     return covering
 
 
@@ -421,7 +421,7 @@ def _covering(points, structure, system, partitions, options, added, final):
               for r in points]
     certified = points.box_certified()
     box_level = max(points[i].upper for i in certified) if certified else None
-    return cover_axis(structure, realisation, scaled + list(added), options, options.cover_points, box_level,
+    return cover_axis(structure, realisation, scaled + list(added), options, options.effort.cover_points, box_level,
                       partitions, final)
 
 
@@ -445,7 +445,7 @@ def _search_lower(points, structure, i, options):
 def _searched_grid(points, structure, options):
     """Local search at the grid points whose upper bound could hold the peak."""
     upper, lower = points.upper(), points.lower()
-    for i in np.argsort(-upper)[:options.peak_candidates]:
+    for i in np.argsort(-upper)[:options.effort.peak_candidates]:
         if upper[i] <= lower.max() * (1 + options.gap_rtol):
             break
         _search_lower(points, structure, i, options)
@@ -525,7 +525,7 @@ def _box_refine(points, structure, options):
     split there), then, if that fails, from the whole box; each new partition
     is then tried as it is on every other frequency above the level at once
     (:func:`robustlv.mu.upper_box.partition_certified`). It stops at the
-    first frequency not certified within ``box_max`` sub-boxes or whose bound
+    first frequency not certified within ``effort.box_max`` sub-boxes or whose bound
     is not :func:`robustlv.mu.upper_box.within_reach` of the target, whose
     D,G bound then stands as the peak upper bound. Each record certified
     keeps its partition (:meth:`robustlv.mu.evaluated.EvaluatedFrequencies.certify_box`).
@@ -548,7 +548,7 @@ def _box_refine(points, structure, options):
         rest = np.flatnonzero(within_reach(points.upper(), target))
         if rest.size:
             passed = partition_certified(structure, structure.pad(points.matrices(rest)),
-                                         target, certificate, iterations=options.upper_iterations,
+                                         target, certificate, iterations=options.effort.upper_iterations,
                                          lmi_rtol=options.lmi_rtol)
             for i in rest[passed]:
                 points.certify_box(i, target, certificate)

@@ -191,16 +191,16 @@ def within_reach(upper, level):
 
 
 def certificate_near(structure, mp, beta, options, omega=None, partitions=()):
-    """:func:`box_certificate` of ``mp`` at ``beta`` (``options.upper_iterations``, ``options.box_max``) from the
-    partition of the frequency of ``partitions`` (frequency, certificate) nearest ``omega``, then, if that fails or
-    there is none, from the whole box."""
+    """:func:`box_certificate` of ``mp`` at ``beta`` (``options.effort.upper_iterations``,
+    ``options.effort.box_max``) from the partition of the frequency of ``partitions`` (frequency, certificate)
+    nearest ``omega``, then, if that fails or there is none, from the whole box."""
     starts = [None]
     if partitions and omega is not None:
         known = np.array([w for w, _ in partitions])
         starts.insert(0, partitions[int(np.abs(known - omega).argmin())][1])
     for start in starts:
-        certificate = box_certificate(structure, mp, beta, iterations=options.upper_iterations,
-                                      max_boxes=options.box_max, start=start, lmi_rtol=options.lmi_rtol)
+        certificate = box_certificate(structure, mp, beta, iterations=options.effort.upper_iterations,
+                                      max_boxes=options.effort.box_max, start=start, lmi_rtol=options.lmi_rtol)
         if certificate.certified:
             break
     return certificate
@@ -208,14 +208,14 @@ def certificate_near(structure, mp, beta, options, omega=None, partitions=()):
 
 def box_tightened(structure, m, upper, level, options, omega=None, partitions=()):
     """``upper`` lowered to ``level`` for each matrix of the stack ``m`` (original size) whose D,G bound is
-    :func:`within_reach` of it and where :func:`certificate_near` certifies ``level`` within ``options.box_max``
+    :func:`within_reach` of it and where :func:`certificate_near` certifies ``level`` within ``options.effort.box_max``
     sub-boxes (structures with real blocks only).
 
     ``partitions`` (a sweep's ``box_partitions``: frequency and certificate) and ``omega`` (the frequency of
     each matrix) start each attempt from the partition of the nearest frequency.
     """
     upper = np.array(upper, dtype=float)
-    if structure.is_complex or not options.box_max or not level > 0:
+    if structure.is_complex or not options.effort.box_max or not level > 0:
         return upper
     mp = structure.pad(m)
     for i in np.flatnonzero(within_reach(upper, level)):

@@ -18,7 +18,7 @@ import dkpy
 import numpy as np
 import slycot
 
-from robustlv.mu import ComplexFull, ComplexScalar, MuOptions, RealScalar, frequency_response, mu, mu_sweep
+from robustlv.mu import ComplexFull, ComplexScalar, Effort, MuOptions, RealScalar, frequency_response, mu, mu_sweep
 
 
 def _stable(states, outputs, inputs, seed):
@@ -41,9 +41,9 @@ def _timed(func):
     return value, time.perf_counter() - start
 
 
-CURVE = MuOptions(sdp="never", peak_candidates=0)
+CURVE = MuOptions(sdp="never", effort=Effort(peak_candidates=0))
 """The whole curve, tight where the peak can be (branch and bound) and certified everywhere."""
-TIGHT = MuOptions(sdp="never", peak_candidates=0, grid_effort=1.0)
+TIGHT = MuOptions(sdp="never", effort=Effort(peak_candidates=0, grid_effort=1.0))
 """The whole curve with the full effort at every frequency."""
 
 
