@@ -139,6 +139,6 @@ def test_design_runs_before_and_after_as_cached_tasks(mini_case, tmp_path, capsy
         assert main(command + ["--workers", "1"]) == 0
         outputs.append(capsys.readouterr().out)
     assert outputs[0] == outputs[1] and "robustness before:" in outputs[0] and "robustness after:" in outputs[0]
-    assert len(list((tmp_path / "cache").rglob("*.entry"))) == 2
+    assert len(list((tmp_path / "cache").rglob("*.entry"))) == 4  # before and after, one task per axis
     assert main(["design", str(mini_case), "T10", "--cache", str(tmp_path / "cache"), "--workers", "1"]) == 0
-    assert len(list((tmp_path / "cache").rglob("*.entry"))) == 2  # unchanged weights: "after" is "before"
+    assert len(list((tmp_path / "cache").rglob("*.entry"))) == 4  # unchanged weights: "after" is "before"

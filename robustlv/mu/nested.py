@@ -21,23 +21,30 @@ frequency, an RS upper bound above RP's is lowered to it (on the bundled T140 th
 bound was 0.870 against RP's 0.864).
 """
 
-import dataclasses
+from __future__ import annotations
 
+import dataclasses
+from collections.abc import Sequence
+
+import control
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robustlv.mu.blocks import BlockStructure
 from robustlv.mu.bounds import mu
 from robustlv.mu.frequency_response import frequency_response, response_function
-from robustlv.mu.lower_ray import ray_lower_bound
+from robustlv.mu.lower_ray import RayBound, ray_lower_bound
 from robustlv.mu.lower_search import local_search
-from robustlv.mu.sweep import mu_sweep
+from robustlv.mu.options import MuOptions
+from robustlv.mu.sweep import MuSweep, mu_sweep
 from robustlv.mu.upper_box import box_tightened
 
 RP_START_BRACKET = 0.05
 """Relative half-width of the frequency interval searched from the RP worst case's real blocks."""
 
 
-def with_frequencies(sweep, system, blocks, omegas, options):
+def with_frequencies(sweep: MuSweep, system: control.StateSpace, blocks: Sequence, omegas: ArrayLike,
+                     options: MuOptions) -> MuSweep:
     """``sweep`` with certified bounds added at ``omegas`` (rad/s) and its peaks updated; an upper bound above the
     sweep's peak is lowered to it where the box branch and bound certifies that (as the sweep's own are)."""
     omegas = np.array(sorted(set(float(w) for w in omegas) - set(sweep.evaluated_omega.tolist())))
@@ -67,7 +74,8 @@ def with_frequencies(sweep, system, blocks, omegas, options):
     return sweep
 
 
-def ray_seeded_sweep(system, blocks, omega, options, starts=(), stability=None):
+def ray_seeded_sweep(system: control.StateSpace, blocks: Sequence, omega: ArrayLike, options: MuOptions,
+                     starts: Sequence[np.ndarray] = (), stability: RayBound | None = None) -> tuple[MuSweep, RayBound]:
     """:func:`robustlv.mu.mu_sweep` of ``system`` seeded with the ray search's lower bound; returns the sweep
     and the ray bound.
 
@@ -81,7 +89,7 @@ def ray_seeded_sweep(system, blocks, omega, options, starts=(), stability=None):
     return mu_sweep(system, blocks, omega, options=options, known_lower=known), bound
 
 
-def padded_delta(delta, shape):
+def padded_delta(delta: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     """``diag(delta, 0)``: the RS perturbation as an RP one with no performance perturbation."""
     out = np.zeros(shape, dtype=complex)
     out[: delta.shape[0], : delta.shape[1]] = delta
@@ -113,7 +121,8 @@ def _from_performance_worst_case(rs, rp, rs_system, rs_blocks, options):
     return rs.with_peak_lower(value, omega, delta)
 
 
-def nested_sweeps(rs, rp, rs_system, rp_system, rs_blocks, rp_blocks, options):
+def nested_sweeps(rs: MuSweep, rp: MuSweep, rs_system: control.StateSpace, rp_system: control.StateSpace,
+                  rs_blocks: Sequence, rp_blocks: Sequence, options: MuOptions) -> tuple[MuSweep, MuSweep]:
     """The RS and RP sweeps, each evaluated at the other's peak frequencies, RS searched from the RP worst
     case, RP's lower bound at least RS's, RS's upper bound at most RP's wherever both evaluated.
 
