@@ -15,7 +15,7 @@ from robustlv.mu import EFFORTS, Effort, MuError, MuOptions
 DEFAULT_EFFORT = {
     "upper_iterations": 150, "grid_effort": 0.4, "max_refine": 128, "max_sdp": 4, "sdp_max_size": 24,
     "lower_restarts": 4, "lower_iterations": 40, "search_max_blocks": 16, "search_starts": 2,
-    "peak_candidates": 3, "box_max": 32, "cover_points": 200,
+    "peak_candidates": 3, "box_max": 32, "cover_points": 200, "box_budget": None,
 }
 DEFAULT_ACCURACY = {
     "gap_rtol": 1e-3, "sdp": "gap", "sdp_rtol": 1e-4, "sweep_sdp_rtol": 1e-3, "lmi_rtol": 1e-9, "seed": 0,
@@ -59,10 +59,14 @@ def test_analysis_options_resolve_to_the_former_values():
 
 
 def test_thorough_preset_doubles_every_count_of_work():
-    """The rule in ``EFFORTS``' docstring: twice every count of work, the fraction and the limits kept."""
+    """The rule in ``EFFORTS``' docstring: twice every count of work, the fraction and the limits kept, and a
+    budget of sub-boxes for the box branch and bound (which ``"default"`` spends by its fixed reach)."""
     kept = {"grid_effort", "search_max_blocks", "sdp_max_size"}
-    expected = {k: (v if k in kept else 2 * v) for k, v in DEFAULT_EFFORT.items()}
-    assert _fields(EFFORTS["thorough"]) == expected
+    expected = {k: (v if k in kept else 2 * v) for k, v in DEFAULT_EFFORT.items() if k != "box_budget"}
+    thorough = _fields(EFFORTS["thorough"])
+    assert {k: v for k, v in thorough.items() if k != "box_budget"} == expected
+    assert isinstance(thorough["box_budget"], int) and thorough["box_budget"] > 0
+    assert EFFORTS["fast"].box_budget is None and EFFORTS["default"].box_budget is None
 
 
 def test_unknown_preset_name_is_refused_in_one_paragraph():

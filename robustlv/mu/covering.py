@@ -41,6 +41,14 @@ and level, warm started from the partition's: a partition certified at one
 frequency is taken as it is at the frequencies next to it, and its stored
 scalings are those of the first frequency (on the bundled T350 lateral robust
 stability they gave a bound of 3.2 on a sub-box whose own bound was 0.82).
+Those sub-boxes, and those of a partition made at a frequency the covering
+adds, count in the sweep's :class:`robustlv.mu.upper_box.BoxSpending`. Where
+its limit (``Effort.box_budget``) does not allow a partition's sub-boxes, the
+frequency takes the interval of its D,G certificate only (at a level below
+its D,G bound there is none, so the covering adds frequencies there and,
+where their bounds exceed every bound known, stops or raises its level as
+for any peak: the bound stays sound, at the D,G level, or the covering stays
+``"grid"``).
 
 Every interval is checked again, like a pointwise certificate, at each
 frequency evaluated inside it (:func:`robustlv.mu.axis_intervals.holds`); one
@@ -145,9 +153,9 @@ class AxisCovering:
 class _Cover:
     """The covering's working state: frequencies known (sorted, inf last), their intervals, the level."""
 
-    def __init__(self, structure, realisation, points, options, box_level, partitions):
+    def __init__(self, structure, realisation, points, options, box_level, partitions, spending):
         self.structure, self.realisation, self.options = structure, realisation, options
-        self.box_level, self.partitions = box_level, list(partitions)
+        self.box_level, self.partitions, self.spending = box_level, list(partitions), spending
         self.complexified = BlockStructure.from_blocks([ComplexScalar(b.size) if isinstance(b, RealScalar) else b
                                                         for b in structure.blocks])
         self.points = sorted(points, key=lambda p: p.omega)
@@ -179,8 +187,13 @@ class _Cover:
         return best
 
     def _box_interval(self, point):
-        """The intersection of the sub-boxes' intervals (module docstring)."""
+        """The intersection of the sub-boxes' intervals (module docstring); the D,G certificate's interval when
+        the spending's limit does not allow the sub-boxes."""
         box, beta = point.box, max(point.upper, self.level)
+        if self.spending is not None:
+            if not self.spending.allows(box.centre.shape[0]):
+                return self._interval(point)
+            self.spending.spend(box.centre.shape[0])
         expand = np.repeat(np.arange(len(self.structure.blocks)), self.structure.padded_sizes)
         m_box, _ = recentred(self.structure, point.matrix, beta, box.centre, box.half)
         _, d, g, _ = fast_upper(self.structure, m_box, self.options.effort.upper_iterations, box.warm,
@@ -243,8 +256,9 @@ class _Cover:
         alternatives = self._alternatives(mp) if at_jump else ()
         box = None
         if upper[0] > self.peak and self.box_level is not None:
-            attempt = certificate_near(self.structure, mp[0], self.box_level, self.options, omega, self.partitions)
-            if attempt.certified:
+            attempt = certificate_near(self.structure, mp[0], self.box_level, self.options, omega, self.partitions,
+                                       self.spending)
+            if attempt is not None and attempt.certified:
                 box = attempt
                 self.partitions.append((omega, attempt))
         point = ScaledPoint(float(omega), mp[0], float(self.box_level if box else upper[0]), d[0], g[0],
@@ -276,7 +290,8 @@ class _Cover:
         self.cache = {}
 
 
-def cover_axis(structure, realisation, points, options, budget, box_level=None, partitions=(), final=True):
+def cover_axis(structure, realisation, points, options, budget, box_level=None, partitions=(), final=True,
+               spending=None):
     """Intervals covering ``[0, inf]`` from the certified points of a sweep (module docstring).
 
     Parameters
@@ -298,6 +313,8 @@ def cover_axis(structure, realisation, points, options, budget, box_level=None, 
         What to do at a frequency added whose bound exceeds every bound known (a peak the frequencies
         evaluated missed): False, stop there (``rise``, for the caller to search that peak and cover again);
         True, raise the level to that bound times ``1 + COVER_STEP`` and go on.
+    spending : BoxSpending, optional
+        The sweep's count of sub-boxes (and its limit), which the box intervals and partitions add to.
 
     Returns
     -------
@@ -306,7 +323,7 @@ def cover_axis(structure, realisation, points, options, budget, box_level=None, 
     e = realisation.e.astype(complex)
     upper, d, g, reached = fast_upper(structure, e[None], options.effort.upper_iterations, None, options.lmi_rtol)
     at_infinity = ScaledPoint(np.inf, e, float(upper[0]), d[0], g[0], tuple(part[0] for part in reached))
-    cover = _Cover(structure, realisation, list(points) + [at_infinity], options, box_level, partitions)
+    cover = _Cover(structure, realisation, list(points) + [at_infinity], options, box_level, partitions, spending)
     intervals, pos, count, stalls = [], 0.0, 0, 0
     while pos < np.inf:
         converging = _converging(intervals)

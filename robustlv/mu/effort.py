@@ -53,7 +53,17 @@ class Effort:
     box_max : int
         Most sub-boxes per frequency in the branch and bound of the upper
         bound over the real-parameter box (:mod:`robustlv.mu.upper_box`;
-        0: none).
+        0: none); with ``box_budget``, most sub-boxes of one attempt (one
+        frequency at one level).
+    box_budget : int or None
+        None: a sweep runs that branch and bound where the D,G bound is within
+        ``robustlv.mu.upper_box.BOX_REACH`` of the level to certify, at most
+        ``box_max`` sub-boxes per frequency. An integer: the sweep follows the
+        budgeted rule of :mod:`robustlv.mu.sweep` ("Box effort": largest gap
+        first, levels rising from the best lower bound) and evaluates at most
+        this many sub-boxes in all, counting new partitions, partitions tried
+        again at other frequencies and the covering's sub-box intervals
+        (:class:`robustlv.mu.upper_box.BoxSpending`).
     cover_points : int
         Most frequencies a sweep of a model adds to close the covering of the
         frequency axis (:mod:`robustlv.mu.covering`; past it the sweep is
@@ -72,6 +82,7 @@ class Effort:
     peak_candidates: int = 3
     box_max: int = 32
     cover_points: int = 200
+    box_budget: int | None = None
 
     def __post_init__(self):
         if isinstance(self.grid_effort, bool) or not isinstance(self.grid_effort, (int, float)) \
@@ -81,8 +92,12 @@ class Effort:
             if field.name == "grid_effort":
                 continue
             value = getattr(self, field.name)
+            if field.name == "box_budget" and value is None:
+                continue
             if not isinstance(value, int) or value < 0:
-                raise MuError(f"Effort.{field.name}: found {value!r}; expected a non-negative integer.")
+                expected = "None or a non-negative integer" if field.name == "box_budget" else \
+                    "a non-negative integer"
+                raise MuError(f"Effort.{field.name}: found {value!r}; expected {expected}.")
 
 
 EFFORTS = {
@@ -90,7 +105,7 @@ EFFORTS = {
                    search_max_blocks=20, peak_candidates=1),
     "default": Effort(),
     "thorough": Effort(upper_iterations=300, max_refine=256, max_sdp=8, lower_restarts=8, lower_iterations=80,
-                       search_starts=4, peak_candidates=6, box_max=64, cover_points=400),
+                       search_starts=4, peak_candidates=6, box_max=64, cover_points=400, box_budget=8192),
 }
 """The named efforts, by the rule of each:
 
@@ -104,7 +119,10 @@ EFFORTS = {
   refinements, exact solves, restarts, starts, peak candidates, sub-boxes,
   added frequencies); the same fraction ``grid_effort`` and the same limits
   ``search_max_blocks`` and ``sdp_max_size`` (the exact solve's time grows
-  with the sixth power of the size).
+  with the sixth power of the size); and the box branch and bound by the
+  budgeted rule of :mod:`robustlv.mu.sweep` ("Box effort") with
+  ``box_budget`` 8192 sub-boxes, where ``"fast"`` and ``"default"`` keep the
+  fixed reach (``box_budget`` None).
 """
 
 

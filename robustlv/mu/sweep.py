@@ -26,6 +26,44 @@ whose D,G bound still exceeds the best lower bound by more than
 real-parameter box (:mod:`robustlv.mu.upper_box`), which goes below the D,G
 bound where that is conservative.
 
+Box effort. With ``Effort.box_budget`` None (the presets ``"fast"`` and
+``"default"``), that branch and bound runs by a fixed reach: at the level
+``peak_lower (1 + box_rtol)`` only, on frequencies whose D,G bound is within
+``robustlv.mu.upper_box.BOX_REACH`` of it, at most ``Effort.box_max``
+sub-boxes per frequency (``_box_refine``). With an integer budget it follows
+this rule instead (``_box_refine_budgeted``), where ``peak_lower`` is the best
+verified lower bound of the sweep and the gap of a frequency is
+``upper / peak_lower - 1``:
+
+- largest gap first: the frequency with the largest upper bound is certified
+  at the lowest level it reaches among ``peak_lower (1 + box_rtol 2^j)``,
+  j = 0, 1, ..., not below the level already reached and below its D,G bound
+  (:func:`box_levels`), at most ``box_max`` sub-boxes an attempt (one
+  frequency, one level). The first frequency tries the levels from the highest
+  down and stops at its first failure (a poor lower bound puts the low levels
+  below mu, where every attempt fails); each later one from the level reached
+  up, to its first success. The level only rises: the peak upper bound is at
+  least the level of every frequency certified, so a lower one elsewhere would
+  not lower it;
+- each attempt starts from the partition of the nearest frequency certified,
+  then from the whole box; a new partition is then tried as it is, with no new
+  split, at the frequencies above the level whose nearest certified frequency
+  it is (largest bound first, as many as the budget allows);
+- it stops when the gap at the peak is within ``box_rtol`` (no upper bound
+  above the level), when no level below the frequency's D,G bound is
+  certified (that bound then stands as the peak), or when the budget is spent.
+
+The budget counts every sub-box evaluated
+(:class:`robustlv.mu.upper_box.BoxSpending`): the sub-boxes of new
+partitions, of partitions evaluated again at other frequencies, and of the
+covering's sub-box intervals and partitions below. For a model the branch
+and bound keeps back for the covering the sub-boxes of every partition certifying a frequency
+(each of their intervals once), and ``box_max`` more for the partition an
+attempt makes; the covering spends what is left, and past it uses D,G
+certificates only (:mod:`robustlv.mu.covering`). The work is so bounded by a
+count, the same on every machine. ``MuSweep.box_subboxes`` reports the
+sub-boxes evaluated, under either rule.
+
 For a model, the certificates of every frequency evaluated then cover the
 whole axis ``[0, inf]`` (:mod:`robustlv.mu.covering`): each holds on an
 interval computed from the state-space realisation. Where the covering finds
@@ -38,7 +76,8 @@ starts there.
 (:class:`robustlv.mu.evaluated.EvaluatedFrequencies`): the grid bounds
 (``_grid_bounds``), the branch and bound over frequency
 (:func:`robustlv.mu.refine.refine_upper`), the peak search around the grid's
-candidates (``_peak_search``), the box refinement (``_box_refine``) and the
+candidates (``_peak_search``), the box refinement (``_box_refine`` or
+``_box_refine_budgeted``) and the
 covering (``_cover``).
 """
 
@@ -64,7 +103,7 @@ from robustlv.mu.lower_search import local_search
 from robustlv.mu.options import MuOptions
 from robustlv.mu.refine import RefineBudget, refine_upper
 from robustlv.mu.stability import unstable_poles
-from robustlv.mu.upper_box import certificate_near, partition_certified, within_reach
+from robustlv.mu.upper_box import BoxSpending, certificate_near, partition_certified, within_reach
 from robustlv.mu.upper_fast import osborne_scaling, scaled_bound
 
 _CHUNK = 64
@@ -124,6 +163,10 @@ class MuSweep:
         ``"grid"`` for frequency-response data or a covering that did not close
         within ``options.effort.cover_points`` added frequencies: then ``peak_upper``
         bounds mu at the frequencies evaluated only.
+    box_subboxes : int
+        Sub-boxes the box branch and bound evaluated in the sweep and its
+        covering (module docstring, "Box effort"); at most
+        ``options.effort.box_budget`` when that is set.
     """
 
     omega: np.ndarray
@@ -140,6 +183,7 @@ class MuSweep:
     box_partitions: tuple = ()
     intervals: tuple = ()
     certified: str = "grid"
+    box_subboxes: int = 0
 
     def with_peak_lower(self, lower: float, omega: float, delta: np.ndarray) -> MuSweep:
         """This sweep with the peak lower bound ``lower`` at ``omega`` (rad/s), attained by ``delta``
@@ -336,10 +380,14 @@ def mu_sweep(system: control.StateSpace | ArrayLike,
     budget = budget.with_more_exact_solves(options.effort.max_sdp - options.effort.max_sdp // 2)
     if matrix_at is not None:
         _peak_search(points, structure, omega, m, grid, matrix_at, options, searched, budget)
+    spending = BoxSpending(options.effort.box_budget)
     if not structure.is_complex and options.effort.box_max:
-        _box_refine(points, structure, options)
-    covering = None if matrix_at is None else _cover(points, structure, system, matrix_at, options)
-    return _result(omega, grid, points, covering)
+        if options.effort.box_budget is None:
+            _box_refine(points, structure, options, spending)
+        else:
+            _box_refine_budgeted(points, structure, options, spending, covered=matrix_at is not None)
+    covering = None if matrix_at is None else _cover(points, structure, system, matrix_at, options, spending)
+    return _result(omega, grid, points, covering, spending.spent)
 
 
 def _grid_budget(options):
@@ -380,7 +428,7 @@ def _peak_search(points, structure, omega, m, grid, matrix_at, options, searched
     refine_upper(points, structure, options, points.best_lower(), budget)
 
 
-def _cover(points, structure, system, matrix_at, options):
+def _cover(points, structure, system, matrix_at, options, spending):
     """The covering of the whole axis (models only): at most ``COVER_ROUNDS`` rounds of
     :func:`robustlv.mu.covering.cover_axis`, each one that stops at a peak the frequencies evaluated missed
     followed by a zoom there and a refinement of the fast bounds. Returns the last covering."""
@@ -389,7 +437,7 @@ def _cover(points, structure, system, matrix_at, options):
     added = ()
     for round_ in range(COVER_ROUNDS):
         covering = _covering(points, structure, system, partitions, options, added,
-                             final=round_ == COVER_ROUNDS - 1)
+                             final=round_ == COVER_ROUNDS - 1, spending=spending)
         added += covering.added
         if covering.rise is None:
             break
@@ -399,7 +447,7 @@ def _cover(points, structure, system, matrix_at, options):
     return covering
 
 
-def _result(omega, grid, points, covering):
+def _result(omega, grid, points, covering, box_subboxes):
     """The :class:`MuSweep` of the records ``points`` (``grid``: the record of each grid frequency)."""
     all_omega, all_upper, all_lower = points.omega(), points.upper(), points.lower()
     best = int(np.argmax(all_lower))
@@ -410,10 +458,11 @@ def _result(omega, grid, points, covering):
     return MuSweep(omega, all_upper[grid], all_lower[grid], float(all_lower[best]), float(all_omega[best]),
                    points[best].delta, peak_upper, float(all_omega[top]),
                    all_omega[order], all_upper[order], all_lower[order], points.box_partitions(),
-                   () if covering is None else covering.intervals, "axis" if complete else "grid")
+                   () if covering is None else covering.intervals, "axis" if complete else "grid",
+                   box_subboxes)
 
 
-def _covering(points, structure, system, partitions, options, added, final):
+def _covering(points, structure, system, partitions, options, added, final, spending):
     """:func:`robustlv.mu.covering.cover_axis` from every frequency evaluated (its D,G scalings, or its box
     partition where the box branch and bound certified it) and those an earlier covering ``added``."""
     realisation = Realisation.padded(structure, system.A, system.B, system.C, system.D)
@@ -422,7 +471,7 @@ def _covering(points, structure, system, partitions, options, added, final):
     certified = points.box_certified()
     box_level = max(points[i].upper for i in certified) if certified else None
     return cover_axis(structure, realisation, scaled + list(added), options, options.effort.cover_points, box_level,
-                      partitions, final)
+                      partitions, final, spending)
 
 
 def _add_known(points, structure, matrix_at, known, options):
@@ -515,7 +564,7 @@ def _spike(structure, matrix_at, lo, hi, centre, options):
                         omega_bracket=(lo, hi), omega_start=centre)
 
 
-def _box_refine(points, structure, options):
+def _box_refine(points, structure, options, spending):
     """Branch and bound over the real-parameter box where the D,G bound exceeds the best lower bound.
 
     While the largest upper bound exceeds ``(1 + box_rtol)`` times the best
@@ -528,7 +577,8 @@ def _box_refine(points, structure, options):
     first frequency not certified within ``effort.box_max`` sub-boxes or whose bound
     is not :func:`robustlv.mu.upper_box.within_reach` of the target, whose
     D,G bound then stands as the peak upper bound. Each record certified
-    keeps its partition (:meth:`robustlv.mu.evaluated.EvaluatedFrequencies.certify_box`).
+    keeps its partition (:meth:`robustlv.mu.evaluated.EvaluatedFrequencies.certify_box`). ``spending``
+    (no limit) counts the sub-boxes.
     """
     target = points.best_lower() * (1 + options.box_rtol)
     if not target > 0:
@@ -541,7 +591,8 @@ def _box_refine(points, structure, options):
         record = points[top]
         mp = structure.pad(record.matrix[None])[0]
         certificate = certificate_near(structure, mp, target, options, record.omega,
-                                       [(points[i].omega, points[i].box) for i in points.box_certified()])
+                                       [(points[i].omega, points[i].box) for i in points.box_certified()],
+                                       spending)
         if not certificate.certified:
             return
         points.certify_box(top, target, certificate)
@@ -549,6 +600,81 @@ def _box_refine(points, structure, options):
         if rest.size:
             passed = partition_certified(structure, structure.pad(points.matrices(rest)),
                                          target, certificate, iterations=options.effort.upper_iterations,
-                                         lmi_rtol=options.lmi_rtol)
+                                         lmi_rtol=options.lmi_rtol, spending=spending)
             for i in rest[passed]:
                 points.certify_box(i, target, certificate)
+
+
+def box_levels(peak_lower: float, box_rtol: float, ceiling: float) -> list[float]:
+    """The levels of the budgeted box branch and bound, lowest first: ``peak_lower (1 + box_rtol 2^j)``,
+    j = 0, 1, ..., below ``ceiling`` (the D,G bound to improve on)."""
+    levels = []
+    excess = box_rtol
+    while peak_lower * (1 + excess) < ceiling:
+        levels.append(peak_lower * (1 + excess))
+        excess *= 2
+    return levels
+
+
+def _box_refine_budgeted(points, structure, options, spending, covered):
+    """Branch and bound over the real-parameter box by the budgeted rule of the module docstring ("Box effort"),
+    within ``spending``'s limit (``options.effort.box_budget``) less, when a covering follows (``covered``: a
+    model), its reserve (``_reserve``)."""
+    peak_lower = points.best_lower()
+    if not peak_lower > 0:
+        return
+    level = peak_lower * (1 + options.box_rtol)
+    while True:
+        upper = points.upper()
+        top = int(np.argmax(upper))
+        if upper[top] <= level:
+            return
+        record = points[top]
+        mp = structure.pad(record.matrix[None])[0]
+        known = [(points[i].omega, points[i].box) for i in points.box_certified()]
+        first = not known
+        candidates = [lv for lv in box_levels(peak_lower, options.box_rtol, upper[top]) if lv >= level]
+        certificate = None
+        for candidate in (candidates[::-1] if first else candidates):
+            # The new partition, of at most box_max sub-boxes, joins the reserve.
+            stage = BoxSpending(spending.limit - _reserve(points, covered) - covered * options.effort.box_max,
+                                spending.spent)
+            attempt = certificate_near(structure, mp, candidate, options, record.omega, known, stage)
+            spending.spend(stage.spent - spending.spent)
+            if attempt is not None and attempt.certified:
+                certificate, level = attempt, candidate
+                known = known + [(record.omega, certificate)]
+                if not first:
+                    break
+            elif first or attempt is None:
+                break
+        if certificate is None:
+            return
+        points.certify_box(top, level, certificate)
+        _reuse_partition(points, structure, options, spending, top, level, certificate, covered)
+
+
+def _reserve(points, covered):
+    """The sub-boxes kept back from the branch and bound's budget for the covering that follows (``covered``):
+    those of every partition certifying a record, what one covering spends on their intervals at most once
+    each; none without a covering."""
+    return sum(points[i].box.centre.shape[0] for i in points.box_certified()) if covered else 0
+
+
+def _reuse_partition(points, structure, options, spending, top, level, certificate, covered):
+    """Record ``top``'s partition tried as it is at the frequencies above ``level`` whose nearest certified
+    frequency is ``top``'s, largest bound first, as many as ``spending``'s limit allows with the covering's
+    reserve kept back (``covered``: then each costs the partition's sub-boxes now and as many in the reserve)."""
+    upper, omega = points.upper(), points.omega()
+    certified = np.array(points.box_certified())
+    nearest = certified[np.abs(omega[:, None] - omega[certified][None, :]).argmin(axis=1)]
+    rest = np.flatnonzero((upper > level) & (nearest == top))
+    rest = rest[np.argsort(-upper[rest], kind="stable")]
+    leaves = certificate.centre.shape[0]
+    rest = rest[:max(spending.limit - spending.spent - _reserve(points, covered), 0) // (leaves * (1 + covered))]
+    if rest.size:
+        passed = partition_certified(structure, structure.pad(points.matrices(rest)), level, certificate,
+                                     iterations=options.effort.upper_iterations, lmi_rtol=options.lmi_rtol,
+                                     spending=spending)
+        for i in rest[passed]:
+            points.certify_box(int(i), level, certificate)

@@ -18,6 +18,17 @@ half most, among the ``BOX_CANDIDATES`` blocks with the largest self-coupling
 ``||M'_ii||``. Sub-boxes are kept in coordinates relative to the box
 (``[-1, 1]`` per parameter) with their scalings, so a neighbouring frequency
 starts from the same partition (:class:`BoxCertificate`).
+
+Work is counted in sub-boxes evaluated (:class:`BoxSpending`): one sub-box's
+D,G bound of its recentred problem ``M'`` at one frequency and level. A
+partition's sub-boxes count once each time they are evaluated: the whole box
+(1), a partition started from (its sub-boxes), the two halves of each split
+(the at most ``2 BOX_CANDIDATES`` trial halves at ``SPLIT_ITERATIONS``
+iterations that choose the split are part of making them), a partition tried
+as it is at other frequencies (its sub-boxes per frequency) and, in the
+covering of the axis, a partition's sub-boxes optimised again for an interval
+(:mod:`robustlv.mu.covering`). Checks of fixed scalings (one eigenvalue
+decomposition per sub-box) are not counted.
 """
 
 from __future__ import annotations
@@ -35,9 +46,37 @@ SPLIT_ITERATIONS = 12
 """Fast-bound iterations (warm from the parent box) that rank the trial splits."""
 BOX_REACH = 0.15
 """Largest excess of the D,G bound over the level to certify that is attempted (one split lowered the bundled
-max-Q slice's bound by 5 %, so a larger gap would need more sub-boxes than a sweep allows)."""
+max-Q slice's bound by 5 %, so a larger gap would need more sub-boxes than a sweep allows): the rule of a sweep
+with no ``Effort.box_budget`` and of :func:`box_tightened` (with a budget a sweep follows
+:func:`robustlv.mu.sweep.mu_sweep`'s budgeted rule instead)."""
 SINGULAR_CENTRE = 1e-10
 """Smallest singular value of ``I - M C`` below which a sub-box centre counts as singular."""
+
+
+@dataclass
+class BoxSpending:
+    """Sub-boxes the box branch and bound of one sweep evaluated (module docstring), against ``limit``.
+
+    The one changing record of a sweep's box work: every evaluation of sub-boxes adds to ``spent`` before it
+    runs, and with a ``limit`` none runs that would take ``spent`` past it.
+
+    Attributes
+    ----------
+    limit : int or None
+        Most sub-boxes evaluated (``Effort.box_budget``); None: counted, not limited.
+    spent : int
+        Sub-boxes evaluated so far.
+    """
+
+    limit: int | None = None
+    spent: int = 0
+
+    def allows(self, count: int) -> bool:
+        """Whether ``count`` more sub-boxes stay within ``limit``."""
+        return self.limit is None or self.spent + count <= self.limit
+
+    def spend(self, count: int):
+        self.spent += int(count)
 
 
 @dataclass(frozen=True)
@@ -105,7 +144,8 @@ def _take(warm, index):
 
 
 def box_certificate(structure: BlockStructure, mp: np.ndarray, beta: float, *, iterations: int, max_boxes: int,
-                    start: BoxCertificate | None = None, lmi_rtol: float = 1e-9) -> BoxCertificate:
+                    start: BoxCertificate | None = None, lmi_rtol: float = 1e-9,
+                    spending: BoxSpending | None = None) -> BoxCertificate:
     """Try to certify ``mu(M) <= beta`` by branch and bound over the real-parameter box.
 
     Parameters
@@ -123,6 +163,9 @@ def box_certificate(structure: BlockStructure, mp: np.ndarray, beta: float, *, i
         A partition to start from (a neighbouring frequency's): its sub-boxes
         are evaluated first, warm started from their scalings.
     lmi_rtol : float
+    spending : BoxSpending, optional
+        Counts the sub-boxes evaluated; no split is made that its limit does
+        not allow (the caller checks that it allows the start's sub-boxes).
 
     Returns
     -------
@@ -137,11 +180,14 @@ def box_certificate(structure: BlockStructure, mp: np.ndarray, beta: float, *, i
         centre, half = start.centre, start.half
         bounds, warm = _warm_bounds(structure, mp, beta, centre, half, iterations, start.warm, lmi_rtol)
     boxes = centre.shape[0]
+    if spending is not None:
+        spending.spend(boxes)
     leaves = [(bounds[i], centre[i], half[i], _take(warm, [i])) for i in range(boxes)]
     while True:
         leaves.sort(key=lambda leaf: -leaf[0])
         worst = leaves[0]
-        if worst[0] < 1 or boxes + 2 > max_boxes or not np.isfinite(worst[0]):
+        if worst[0] < 1 or boxes + 2 > max_boxes or not np.isfinite(worst[0]) \
+                or (spending is not None and not spending.allows(2)):
             break
         leaves.pop(0)
         m_box, _ = recentred(structure, mp, beta, worst[1][None], worst[2][None])
@@ -160,6 +206,8 @@ def box_certificate(structure: BlockStructure, mp: np.ndarray, beta: float, *, i
         child_warm = tuple(np.repeat(part, 2, axis=0) for part in worst[3])
         child, reached = _bounds(structure, mp, beta, c_try[pair], h_try[pair], iterations, child_warm, lmi_rtol)
         boxes += 2
+        if spending is not None:
+            spending.spend(2)
         for j in range(2):
             leaves.append((min(child[j], trial[pair[j]]), c_try[pair[j]], h_try[pair[j]], _take(reached, [j])))
     bounds = np.array([leaf[0] for leaf in leaves])
@@ -169,14 +217,17 @@ def box_certificate(structure: BlockStructure, mp: np.ndarray, beta: float, *, i
                           bounds=bounds)
 
 
-def partition_certified(structure, mps, beta, certificate, *, iterations, lmi_rtol=1e-9):
+def partition_certified(structure, mps, beta, certificate, *, iterations, lmi_rtol=1e-9, spending=None):
     """Which matrices of the stack ``mps`` (padded) ``certificate``'s partition certifies at ``beta`` as it is.
 
     Every sub-box of every matrix in one vectorised fast bound, warm started
     from the certificate's scalings (``_warm_bounds``; neighbouring
-    frequencies of a certified one mostly pass with no new split).
+    frequencies of a certified one mostly pass with no new split); they count
+    in ``spending`` (a :class:`BoxSpending`, optional), whose limit the caller checks.
     """
     k, leaves = mps.shape[0], certificate.centre.shape[0]
+    if spending is not None:
+        spending.spend(k * leaves)
     centre, half = np.tile(certificate.centre, (k, 1)), np.tile(certificate.half, (k, 1))
     stack = np.repeat(mps, leaves, axis=0)
     warm = tuple(np.concatenate([part] * k) for part in certificate.warm)
@@ -190,17 +241,25 @@ def within_reach(upper, level):
     return (upper > level) & (upper <= level * (1 + BOX_REACH))
 
 
-def certificate_near(structure, mp, beta, options, omega=None, partitions=()):
+def certificate_near(structure, mp, beta, options, omega=None, partitions=(), spending=None):
     """:func:`box_certificate` of ``mp`` at ``beta`` (``options.effort.upper_iterations``,
     ``options.effort.box_max``) from the partition of the frequency of ``partitions`` (frequency, certificate)
-    nearest ``omega``, then, if that fails or there is none, from the whole box."""
+    nearest ``omega``, then, if that fails or there is none, from the whole box.
+
+    ``spending`` (a :class:`BoxSpending`, optional) counts the sub-boxes; a start whose sub-boxes its limit
+    does not allow is passed over. Returns the last certificate tried, or None when none was affordable.
+    """
     starts = [None]
     if partitions and omega is not None:
         known = np.array([w for w, _ in partitions])
         starts.insert(0, partitions[int(np.abs(known - omega).argmin())][1])
+    certificate = None
     for start in starts:
+        if spending is not None and not spending.allows(1 if start is None else start.centre.shape[0]):
+            continue
         certificate = box_certificate(structure, mp, beta, iterations=options.effort.upper_iterations,
-                                      max_boxes=options.effort.box_max, start=start, lmi_rtol=options.lmi_rtol)
+                                      max_boxes=options.effort.box_max, start=start, lmi_rtol=options.lmi_rtol,
+                                      spending=spending)
         if certificate.certified:
             break
     return certificate
