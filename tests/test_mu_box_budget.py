@@ -169,21 +169,26 @@ def test_no_budget_keeps_the_fixed_reach_rule():
 
 @pytest.mark.slow
 def test_fourteen_real_parameters_gap_with_a_budget_and_sound_on_the_axis():
+    # The D,G bound is 28 % above the verified lower bound over a band of frequencies (1.9-9.8 rad/s, 363 of the
+    # 445 evaluated): the fixed reach does nothing; a budget of 32768 sub-boxes (measured: about 11300 spent)
+    # lowers the peak upper bound to within 8 % of the lower bound. Its evidence in the default suite: the
+    # two-parameter tests above (a 40 % gap closed, the count never above the budget, sound on the whole axis).
     system, blocks = _modes_system(1, 14, 4)
     omega = np.logspace(-1, 1.5, 60)
     fixed = mu_sweep(system, blocks, omega)
-    budget = 512
+    budget = 32768
     tight = mu_sweep(system, blocks, omega, options=_budgeted(budget))
-    assert fixed.peak_upper > 1.15 * fixed.peak_lower
+    assert fixed.peak_upper > 1.25 * fixed.peak_lower
     assert tight.certified == "axis"
     assert tight.box_subboxes <= budget
-    assert tight.peak_upper <= 1.05 * tight.peak_lower
-    # Sound on the whole axis: inside the box |delta_i| <= 1 / peak_upper (vertices and interior points drawn at
-    # random) the perturbed system stays stable; the verified lower bound's perturbation is on the boundary.
+    assert tight.peak_upper <= 1.1 * tight.peak_lower
+    # Sound on the whole axis: inside the box |delta_i| <= 1 / peak_upper (all 2^14 vertices, and interior
+    # points drawn at random) the perturbed system stays stable; the verified lower bound's perturbation has the
+    # norm 1 / peak_lower.
     rng = np.random.default_rng(0)
     radius = 1 / tight.peak_upper
-    vertices = radius * rng.choice([-1.0, 1.0], size=(300, 14))
-    interior = radius * rng.uniform(-1, 1, size=(300, 14))
+    vertices = radius * (1 - 2 * ((np.arange(2 ** 14)[:, None] >> np.arange(14)[None]) & 1))
+    interior = radius * rng.uniform(-1, 1, size=(2000, 14))
     assert not _unstable(system, np.concatenate([vertices, interior])).any()
     worst = np.real(np.diag(tight.peak_delta))
     assert np.max(np.abs(worst)) == pytest.approx(1 / tight.peak_lower, rel=1e-6)

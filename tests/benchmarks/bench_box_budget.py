@@ -29,7 +29,7 @@ def main():
     omega = np.logspace(-1, 1.5, 60)
     print("14 real scalars, 4 modes, 60 frequencies; effort 'default' with box_budget:")
     reference = None
-    for budget in (None, 64, 512):
+    for budget in (None, 64, 512, 8192, 32768):
         options = MuOptions(effort=replace(EFFORTS["default"], box_budget=budget))
         start = time.perf_counter()
         sweep = mu_sweep(system, blocks, omega, options=options)
