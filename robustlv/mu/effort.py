@@ -105,7 +105,8 @@ EFFORTS = {
                    search_max_blocks=20, peak_candidates=1),
     "default": Effort(),
     "thorough": Effort(upper_iterations=300, max_refine=256, max_sdp=8, lower_restarts=8, lower_iterations=80,
-                       search_starts=4, peak_candidates=6, box_max=64, cover_points=400, box_budget=8192),
+                       search_starts=4, peak_candidates=6, box_max=64, cover_points=400,
+                       box_budget=32768),
 }
 """The named efforts, by the rule of each:
 
@@ -121,8 +122,16 @@ EFFORTS = {
   ``search_max_blocks`` and ``sdp_max_size`` (the exact solve's time grows
   with the sixth power of the size); and the box branch and bound by the
   budgeted rule of :mod:`robustlv.mu.sweep` ("Box effort") with
-  ``box_budget`` 8192 sub-boxes, where ``"fast"`` and ``"default"`` keep the
-  fixed reach (``box_budget`` None).
+  ``box_budget`` 32768 sub-boxes, where ``"fast"`` and ``"default"`` keep the
+  fixed reach (``box_budget`` None). Measured on the seeded 14-parameter real
+  problem of ``tests/test_mu_box_budget.py`` (60 frequencies, a shared 2-core
+  machine): ``"thorough"`` leaves a gap at the peak of 26.0 % (26536
+  sub-boxes, 106 s) against 27.1 % with no budget (14 s); ``"default"`` with
+  the same budget, 8.1 % (11299 sub-boxes, 32 s) against 27.7 % (7 s). The
+  64 sub-boxes an attempt of ``"thorough"`` let its first frequency reach a
+  lower level, which the budget then runs out of before every frequency
+  above it is certified there (their D,G bound stays the peak):
+  ``tests/benchmarks/bench_box_budget.py`` prints the figures of ``"default"``.
 """
 
 
