@@ -20,8 +20,8 @@ from robustlv.uncertainty.named import indices, named_ss
 
 class UpperLft:
     """:func:`upper_lft` of one named plant for many ``Delta``: ``UpperLft(system, wire_inputs, wire_outputs)(delta)``
-    equals ``upper_lft(system, delta, wire_inputs, wire_outputs)`` to rounding, with the wires located by name, the
-    matrices partitioned and the signal names of the result made once.
+    is ``upper_lft(system, delta, wire_inputs, wire_outputs)``, with the wires located by name, the matrices
+    partitioned and the signal names of the result made once.
 
     ``E = Delta (I - D11 Delta)^-1`` is formed by the push-through identity: with ``U = D11[:, K]`` the columns of
     ``D11`` that are not zero and ``V = Delta[K, :]`` (so ``D11 Delta = U V``),
@@ -97,28 +97,7 @@ def upper_lft(system: control.StateSpace, delta: ArrayLike, wire_inputs: Sequenc
         The plant without the wires; states, remaining inputs and outputs
         keep their names.
     """
-    delta = np.atleast_2d(np.asarray(delta))
-    if delta.shape != (len(wire_inputs), len(wire_outputs)):
-        raise RobustlvError(f"upper_lft: found a Delta of shape {delta.shape}; expected "
-                            f"({len(wire_inputs)}, {len(wire_outputs)}), wire inputs by wire outputs.")
-    w = indices(system.input_labels, wire_inputs, "upper_lft wire inputs")
-    z = indices(system.output_labels, wire_outputs, "upper_lft wire outputs")
-    u = [k for k in range(system.ninputs) if k not in set(w)]
-    y = [k for k in range(system.noutputs) if k not in set(z)]
-    a, b, c, d = system.A, system.B, system.C, system.D
-    loop = np.eye(len(z)) - d[np.ix_(z, w)] @ delta
-    if np.linalg.cond(loop) > 1e12:
-        raise RobustlvError("upper_lft: found I - D11 Delta singular (the wires form an algebraic loop "
-                            "that Delta closes exactly); expected a well-posed interconnection.")
-    e = delta @ np.linalg.inv(loop)
-    if np.isrealobj(system.A) and np.isrealobj(e):
-        e = e.real
-    a2 = a + b[:, w] @ e @ c[z, :]
-    b2 = b[:, u] + b[:, w] @ e @ d[np.ix_(z, u)]
-    c2 = c[y, :] + d[np.ix_(y, w)] @ e @ c[z, :]
-    d2 = d[np.ix_(y, u)] + d[np.ix_(y, w)] @ e @ d[np.ix_(z, u)]
-    return named_ss(a2, b2, c2, d2, states=system.state_labels,
-                    inputs=[system.input_labels[k] for k in u], outputs=[system.output_labels[k] for k in y])
+    return UpperLft(system, wire_inputs, wire_outputs)(delta)
 
 
 def lower_lft(plant: control.StateSpace, controller: control.StateSpace, *,
